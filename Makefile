@@ -1,0 +1,75 @@
+# ur10_catch: every target does its own set-up, idempotently, on a fresh Debian 12/13 machine.
+#   make demo   set up, then run the simulation and the controller headless for a few throws
+#   make test   set up, then lint and run every test (pytest on the core, rostest on the nodes)
+#   make bench  set up, then benchmark the strategies and write docs/benchmarks.md
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+
+BUILD := $(CURDIR)/build
+VENV := $(BUILD)/venv
+PY := $(VENV)/bin/python
+WS := $(BUILD)/ws
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+SEED ?= 7
+THROWS ?= 3
+STRATEGY ?= greedy
+
+APT_PACKAGES := ros-core catkin cmake g++ python3-dev python3-venv \
+	python3-rospy python3-roslaunch python3-rostest python3-rosservice python3-rostopic \
+	python3-rosnode python3-rosmsg python3-std-msgs python3-geometry-msgs python3-sensor-msgs \
+	python3-std-srvs python3-genmsg python3-genpy python3-catkin-pkg rospack-tools \
+	libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libstd-srvs-dev
+# The ROS environment for a command: the workspace overlay, then the venv's python first on PATH.
+ROSENV := source $(WS)/devel/setup.bash && export PATH=$(VENV)/bin:$$PATH ROS_HOME=$(BUILD)/ros_home &&
+
+.PHONY: help setup apt venv workspace demo test lint unit rostest bench clean
+
+help:
+	@echo "make demo | make test | make bench | make setup | make clean"
+
+setup: $(BUILD)/.apt.stamp $(BUILD)/.venv.stamp $(BUILD)/.ws.stamp
+
+apt: $(BUILD)/.apt.stamp
+$(BUILD)/.apt.stamp:
+	@mkdir -p $(BUILD)
+	@ok=$$(dpkg-query -W -f='$${Status}\n' $(APT_PACKAGES) 2>/dev/null | grep -c 'install ok installed'); \
+	if [ "$$ok" = "$(words $(APT_PACKAGES))" ]; then echo "ROS 1 packages: installed"; else \
+	  $(SUDO) apt-get update && DEBIAN_FRONTEND=noninteractive \
+	  $(SUDO) apt-get install -y --no-install-recommends $(APT_PACKAGES); fi
+	@touch $@
+
+venv: $(BUILD)/.venv.stamp
+$(BUILD)/.venv.stamp: requirements.txt $(BUILD)/.apt.stamp
+	[ -x $(PY) ] || /usr/bin/python3 -m venv --system-site-packages $(VENV)
+	$(PY) -m pip install --disable-pip-version-check -q -r requirements.txt
+	$(PY) -c "import site, pathlib; pathlib.Path(site.getsitepackages()[0], 'ur10_catch_src.pth').write_text('$(CURDIR)/src\n')"
+	@touch $@
+
+workspace: $(BUILD)/.ws.stamp
+$(BUILD)/.ws.stamp: $(BUILD)/.apt.stamp CMakeLists.txt package.xml setup.py $(wildcard srv/*.srv)
+	mkdir -p $(WS)/src
+	ln -sfn $(CURDIR) $(WS)/src/ur10_catch
+	cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 > $(BUILD)/catkin_make.log 2>&1 \
+	  || { tail -40 $(BUILD)/catkin_make.log; exit 1; }
+	@touch $@
+
+demo: setup
+	$(ROSENV) roslaunch ur10_catch catch.launch throws:=$(THROWS) seed:=$(SEED) strategy:=$(STRATEGY)
+
+test: setup lint unit rostest
+
+lint: $(BUILD)/.venv.stamp
+	$(VENV)/bin/ruff check src scripts tests
+
+unit: $(BUILD)/.venv.stamp
+	$(PY) -m pytest -q tests
+
+rostest: setup
+	@set -e; for t in tests/*.test; do echo "== rostest $$t"; \
+	  ( $(ROSENV) rostest --text ur10_catch $$(basename $$t) ); done
+
+bench: setup
+	$(PY) -m ur10_catch.bench --report docs/
+
+clean:
+	rm -rf $(BUILD)

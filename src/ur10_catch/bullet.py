@@ -1,0 +1,137 @@
+"""The one module that talks to PyBullet: the UR10 and the floor in a private physics client.
+
+Bodies and links are addressed by name and raw tuples come back as named records, so the rest of the
+package never sees pybullet's indices (the pattern of panda-gym's PyBullet wrapper).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple, Sequence
+
+import numpy as np
+import pybullet
+from pybullet_utils.bullet_client import BulletClient
+
+from .kinematics import JOINT_NAMES
+from .transforms import Pose
+
+URDF_PATH = Path(__file__).resolve().parents[2] / "urdf" / "ur10.urdf"
+
+BASE = "base_link"
+
+
+class Contact(NamedTuple):
+    """One contact: the two link names and the penetration depth in m (negative when overlapping)."""
+
+    link_a: str
+    link_b: str
+    distance: float
+
+
+@dataclass(frozen=True)
+class CameraView:
+    """A camera for headless rendering: target (m, base_link), distance (m), yaw and pitch (deg), size (px)."""
+
+    target: tuple = (0.0, 0.4, 0.6)
+    distance: float = 2.8
+    yaw_deg: float = 35.0
+    pitch_deg: float = -25.0
+    width: int = 480
+    height: int = 360
+
+
+class BulletScene:
+    """The UR10 (self-collision on) and a floor plane at z = 0, in one private BulletClient."""
+
+    def __init__(self, urdf_path: Path = URDF_PATH, gui: bool = False):
+        mode = pybullet.GUI if gui else pybullet.DIRECT
+        self._p = BulletClient(connection_mode=mode)
+        plane = self._p.createCollisionShape(pybullet.GEOM_PLANE)
+        self.floor = self._p.createMultiBody(baseMass=0, baseCollisionShapeIndex=plane)
+        self.robot = self._p.loadURDF(str(urdf_path), useFixedBase=True,
+                                      flags=pybullet.URDF_USE_SELF_COLLISION)
+        self._link_index = {BASE: -1}
+        self._joint_index = {}
+        for j in range(self._p.getNumJoints(self.robot)):
+            info = self._p.getJointInfo(self.robot, j)
+            self._link_index[info[12].decode()] = j
+            self._joint_index[info[1].decode()] = j
+        self._link_name = {i: n for n, i in self._link_index.items()}
+        self._arm_joints = [self._joint_index[n] for n in JOINT_NAMES]
+        self._shown = np.zeros(len(JOINT_NAMES))
+        # Parent-child link pairs are excluded by PyBullet's self-collision default; the base rests on
+        # the floor, so that pair is filtered too.
+        self._p.setCollisionFilterPair(self.robot, self.floor, -1, -1, 0)
+
+    def close(self) -> None:
+        """Disconnect the physics client."""
+        if self._p is not None:
+            self._p.disconnect()
+            self._p = None
+
+    def set_joints(self, q: Sequence[float]) -> None:
+        """Place and show the arm at joint angles q (rad), kinematically (no dynamics are stepped)."""
+        self._shown = np.array(q, dtype=float)
+        self._place(q)
+
+    def _place(self, q: Sequence[float]) -> None:
+        for index, angle in zip(self._arm_joints, q):
+            self._p.resetJointState(self.robot, index, float(angle))
+
+    def link_pose(self, link: str) -> Pose:
+        """The URDF frame of ``link`` in base_link (the world frame here) at the current joints."""
+        if self._link_index[link] == -1:
+            pos, orn = self._p.getBasePositionAndOrientation(self.robot)
+        else:
+            state = self._p.getLinkState(self.robot, self._link_index[link], computeForwardKinematics=True)
+            pos, orn = state[4], state[5]
+        return Pose(np.array(pos), np.array(orn))
+
+    def contacts(self) -> list[Contact]:
+        """Self-contacts and floor contacts (overlapping shapes only) of the arm at its current joints."""
+        self._p.performCollisionDetection()
+        raw = self._p.getContactPoints(self.robot, self.robot) + self._p.getContactPoints(self.robot, self.floor)
+        return [self._contact(c) for c in raw if c[8] < 0.0]
+
+    def _contact(self, raw) -> Contact:
+        name_b = "floor" if raw[2] == self.floor else self._link_name[raw[4]]
+        return Contact(self._link_name[raw[3]], name_b, float(raw[8]))
+
+    def first_collision(self, path: np.ndarray) -> tuple[int, Contact] | None:
+        """The first (index, contact) along a joint path (n x 6, rad), or None if the path is free.
+
+        The arm is shown where it was before the query.
+        """
+        try:
+            for i, q in enumerate(path):
+                self._place(q)
+                found = self.contacts()
+                if found:
+                    return i, found[0]
+            return None
+        finally:
+            self._place(self._shown)
+
+    def is_free(self, q: Sequence[float]) -> bool:
+        """Whether joint vector q (rad) is free of self- and floor collision."""
+        return self.first_collision(np.asarray([q], dtype=float)) is None
+
+    def add_line(self, start, end, rgb=(1.0, 0.3, 0.1), width: float = 2.0) -> None:
+        """Draw a debug line (m, base_link) for the GUI and renders."""
+        self._p.addUserDebugLine(list(start), list(end), list(rgb), lineWidth=width)
+
+    def add_marker(self, position, radius: float = 0.03, rgba=(1.0, 0.5, 0.0, 1.0)) -> None:
+        """A small visual-only sphere at ``position`` (m), e.g. a revealed catch point."""
+        shape = self._p.createVisualShape(pybullet.GEOM_SPHERE, radius=radius, rgbaColor=list(rgba))
+        self._p.createMultiBody(baseMass=0, baseVisualShapeIndex=shape, basePosition=list(position))
+
+    def render(self, view: CameraView = CameraView()) -> np.ndarray:
+        """An RGB image (height x width x 3, uint8) from PyBullet's software renderer (no display needed)."""
+        vm = self._p.computeViewMatrixFromYawPitchRoll(list(view.target), view.distance, view.yaw_deg,
+                                                       view.pitch_deg, 0.0, 2)
+        pm = self._p.computeProjectionMatrixFOV(60.0, view.width / view.height, 0.05, 10.0)
+        _, _, rgba, _, _ = self._p.getCameraImage(view.width, view.height, vm, pm,
+                                                  renderer=pybullet.ER_TINY_RENDERER)
+        return np.asarray(rgba, dtype=np.uint8).reshape(view.height, view.width, 4)[:, :, :3]

@@ -1,0 +1,86 @@
+"""Configuration records with their defaults (units in the names); ROS params fill these in the node.
+
+Sources: the throw ranges, g and the catch thresholds are the coursework's; the motion defaults are
+URScript's movej / movel defaults.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields, replace
+from typing import Optional
+
+from .exceptions import ConfigError
+
+
+def _check_range(name: str, bounds: tuple) -> None:
+    low, high = bounds
+    if not low <= high:
+        raise ConfigError(f"{name}: lower bound {low} is above upper bound {high}")
+
+
+@dataclass(frozen=True)
+class ThrowConfig:
+    """Ranges the hidden throw is drawn from (uniformly), base_link frame."""
+
+    x_range_m: tuple = (-0.2, 0.2)
+    y_range_m: tuple = (0.3, 0.7)
+    z_range_m: tuple = (1.3, 1.7)
+    speed_range_mps: tuple = (0.1, 1.5)
+    down_angle_range_deg: tuple = (0.0, 45.0)        # below horizontal
+    lateral_angle_range_deg: tuple = (-15.0, 15.0)   # about +z, from the forward +y heading
+    gravity_mps2: float = 9.81
+
+    def __post_init__(self):
+        for f in fields(self):
+            if "range" in f.name:
+                _check_range(f.name, getattr(self, f.name))
+        if self.gravity_mps2 <= 0:
+            raise ConfigError("gravity_mps2 must be positive")
+
+
+@dataclass(frozen=True)
+class CatchConfig:
+    """A throw is caught when both errors are below these at once."""
+
+    distance_threshold_m: float = 0.05
+    angle_threshold_deg: float = 5.0
+
+
+@dataclass(frozen=True)
+class MotionConfig:
+    """Move timing (URScript defaults, scaled by speed_scale) and path-check resolution."""
+
+    joint_speed_radps: float = 1.05
+    joint_accel_radps2: float = 1.4
+    linear_speed_mps: float = 0.25
+    linear_accel_mps2: float = 1.2
+    linear_rot_speed_radps: float = 1.05     # tool rotation speed bound for move_l
+    linear_rot_accel_radps2: float = 1.4
+    check_step_rad: float = 0.05             # largest joint change between collision checks of a path
+    line_step_m: float = 0.01                # move_l interpolation: translation per IK sample
+    line_step_rad: float = 0.035             # move_l interpolation: rotation per IK sample
+    max_line_joint_step_rad: float = 0.25    # a larger jump between move_l samples is a wrist flip
+
+
+@dataclass(frozen=True)
+class ReachConfig:
+    """How catch configurations are searched: points along the flight and hand rolls per point."""
+
+    samples_along_flight: int = 24
+    rolls: int = 8
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """Everything the simulation needs; ``seed`` None draws a fresh seed."""
+
+    seed: Optional[int] = None
+    throw: ThrowConfig = field(default_factory=ThrowConfig)
+    catch: CatchConfig = field(default_factory=CatchConfig)
+    motion: MotionConfig = field(default_factory=MotionConfig)
+    reach: ReachConfig = field(default_factory=ReachConfig)
+    catch_pause_s: float = 1.0
+    start_joints_rad: tuple = (-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0)  # hand down, in front
+
+
+__all__ = ["ThrowConfig", "CatchConfig", "MotionConfig", "ReachConfig", "SimConfig", "replace"]

@@ -1,0 +1,21 @@
+"""The package's exceptions: one base class, and refusals that carry their reason."""
+
+
+class Ur10CatchError(Exception):
+    """Base class of every error raised by ur10_catch."""
+
+
+class MoveRefused(Ur10CatchError):
+    """A move that was not executed; ``reason`` says why. The arm has not moved."""
+
+    def __init__(self, reason: str):
+        super().__init__(reason)
+        self.reason = reason
+
+
+class SimulationUnavailable(Ur10CatchError):
+    """The simulation could not be reached (e.g. its services never came up)."""
+
+
+class ConfigError(Ur10CatchError):
+    """A configuration value is out of its valid range."""

@@ -1,0 +1,105 @@
+"""Time-parameterised joint and Cartesian paths, planned before the arm moves (rad, m, s).
+
+Timing follows a UR controller: a trapezoidal profile at the leading axis (movej) or along the tool path
+(movel), scaled by ``speed_scale`` and slowed wherever a joint would exceed its velocity limit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import kinematics
+from .config import MotionConfig
+from .exceptions import MoveRefused
+from .kinematics import Ur10Model
+from .transforms import Pose, rotation_angle, slerp
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A path of joint vectors (n x 6, rad; first = start, last = goal) and its duration (s)."""
+
+    path: np.ndarray
+    duration_s: float
+
+
+def trapezoid_time(distance: float, speed: float, accel: float) -> float:
+    """Time (s) to travel ``distance`` from rest to rest at most ``speed`` with ``accel`` (any units)."""
+    if distance <= 0.0:
+        return 0.0
+    if distance >= speed * speed / accel:
+        return distance / speed + speed / accel
+    return 2.0 * np.sqrt(distance / accel)
+
+
+def joint_limit_time(path: np.ndarray, model: Ur10Model) -> float:
+    """The least time (s) the path needs with each joint at its velocity limit at most."""
+    travel = np.sum(np.abs(np.diff(path, axis=0)), axis=0)
+    return float(np.max(travel / np.array(model.max_velocity)))
+
+
+def check_speed_scale(speed_scale: float) -> float:
+    """0 means the default, 1.0; refuses NaN, inf and negative values."""
+    if not np.isfinite(speed_scale) or speed_scale < 0.0:
+        raise MoveRefused(f"speed_scale must be a finite number >= 0, got {speed_scale}")
+    return 1.0 if speed_scale == 0.0 else float(speed_scale)
+
+
+def sampled_segment(q0: np.ndarray, q1: np.ndarray, step_rad: float) -> np.ndarray:
+    """Straight joint-space samples from q0 to q1, no joint changing more than ``step_rad`` per step."""
+    n = max(1, int(np.ceil(np.max(np.abs(q1 - q0)) / step_rad)))
+    s = np.linspace(0.0, 1.0, n + 1)[:, None]
+    return q0 + s * (q1 - q0)
+
+
+def plan_joint_move(q0, q1, config: MotionConfig, model: Ur10Model, speed_scale: float = 0.0) -> Plan:
+    """A movej from q0 to q1 (rad): refused outside the joint limits."""
+    q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
+    if not model.within_limits(q1):
+        raise MoveRefused("the target is outside the joint limits")
+    scale = check_speed_scale(speed_scale)
+    path = sampled_segment(q0, q1, config.check_step_rad)
+    lead = float(np.max(np.abs(q1 - q0)))
+    duration = trapezoid_time(lead, config.joint_speed_radps * scale, config.joint_accel_radps2 * scale)
+    return Plan(path, max(duration, joint_limit_time(path, model)))
+
+
+def plan_pose_move(q0, target: Pose, config: MotionConfig, model: Ur10Model,
+                   speed_scale: float = 0.0) -> Plan:
+    """A move_j_pose: the IK solution nearest q0, then a movej; refused where no solution exists."""
+    q1 = kinematics.nearest_solution(target.matrix(), q0, model)
+    if q1 is None:
+        raise MoveRefused("the pose is unreachable: no inverse-kinematics solution within the joint limits")
+    return plan_joint_move(q0, q1, config, model, speed_scale)
+
+
+def plan_linear_move(q0, start: Pose, target: Pose, config: MotionConfig, model: Ur10Model,
+                     speed_scale: float = 0.0) -> Plan:
+    """A movel: tool0 on a straight line (orientation slerped), IK at each sample from the last one.
+
+    Refused where a sample has no IK solution (the line leaves the workspace) or the joints jump between
+    samples (a wrist flip or a change of arm configuration).
+    """
+    scale = check_speed_scale(speed_scale)
+    length = float(np.linalg.norm(target.position - start.position))
+    turn = rotation_angle(start.matrix()[:3, :3], target.matrix()[:3, :3])
+    n = max(1, int(np.ceil(max(length / config.line_step_m, turn / config.line_step_rad))))
+    path = [np.asarray(q0, dtype=float)]
+    for s in np.linspace(0.0, 1.0, n + 1)[1:]:
+        pose = Pose(start.position + s * (target.position - start.position),
+                    slerp(start.orientation, target.orientation, s))
+        q = kinematics.nearest_solution(pose.matrix(), path[-1], model)
+        if q is None:
+            raise MoveRefused(f"the line leaves the workspace at {100 * s:.0f}% of the way")
+        if np.max(np.abs(q - path[-1])) > config.max_line_joint_step_rad:
+            raise MoveRefused(f"the line passes a singularity (wrist flip) at {100 * s:.0f}% of the way")
+        path.append(q)
+    path = np.array(path)
+    duration = max(
+        trapezoid_time(length, config.linear_speed_mps * scale, config.linear_accel_mps2 * scale),
+        trapezoid_time(turn, config.linear_rot_speed_radps * scale, config.linear_rot_accel_radps2 * scale),
+        joint_limit_time(path, model),
+    )
+    return Plan(path, duration)

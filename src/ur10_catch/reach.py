@@ -1,0 +1,100 @@
+"""Where the arm can catch: configurations that put tool0 on a trajectory with the hand along the flight.
+
+Used by the simulation to hand out only catchable throws, and by strategies that aim at a fitted throw.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+from . import kinematics
+from .bullet import BulletScene
+from .config import ReachConfig
+from .kinematics import Ur10Model
+from .throws import Throw
+from .transforms import Pose, frame_with_z
+
+
+@dataclass(frozen=True)
+class CatchOption:
+    """A catch configuration: flight time t (s), the tool0 pose there and joints q (rad)."""
+
+    t_s: float
+    pose: Pose
+    joints: np.ndarray
+
+
+def manipulability(q, model: Ur10Model) -> float:
+    """Yoshikawa's measure of the positional Jacobian (finite differences): larger is better conditioned."""
+    eps = 1e-6
+    p0 = kinematics.forward(q, model)[:3, 3]
+    J = np.empty((3, 6))
+    for i in range(6):
+        dq = np.array(q, dtype=float)
+        dq[i] += eps
+        J[:, i] = (kinematics.forward(dq, model)[:3, 3] - p0) / eps
+    return float(np.sqrt(max(np.linalg.det(J @ J.T), 0.0)))
+
+
+class Reach:
+    """Finds collision-free, in-limit joint solutions for catch poses along a throw."""
+
+    def __init__(self, scene: BulletScene, model: Ur10Model = kinematics.UR10,
+                 config: ReachConfig = ReachConfig()):
+        self.scene = scene
+        self.model = model
+        self.config = config
+
+    def free_solutions(self, pose: Pose, q_ref=None) -> list:
+        """Every in-limit, collision-free IK solution for ``pose``, each unwrapped nearest ``q_ref``."""
+        q_ref = np.zeros(6) if q_ref is None else np.asarray(q_ref, dtype=float)
+        lower, upper = np.array(self.model.lower), np.array(self.model.upper)
+        found = []
+        for q in kinematics.inverse_all(pose.matrix(), self.model):
+            q = kinematics.unwrap_near(q, q_ref, lower, upper)
+            if q is not None and self.scene.is_free(q):
+                found.append(q)
+        return found
+
+    def catch_poses(self, throw: Throw, t_s: float) -> list:
+        """Poses at flight time t with the hand along the flight, one per roll about the hand axis."""
+        point, direction = throw.position(t_s), throw.velocity(t_s)
+        rolls = np.linspace(0.0, 2 * np.pi, self.config.rolls, endpoint=False)
+        return [Pose.from_matrix(_transform(frame_with_z(direction, r), point)) for r in rolls]
+
+    def options(self, throw: Throw, q_ref=None, first_only: bool = False) -> list:
+        """Catch options along the flight (sampled evenly in time, launch to just above the floor)."""
+        times = np.linspace(0.0, throw.flight_time_s, self.config.samples_along_flight)
+        found = []
+        for t in times:
+            for pose in self.catch_poses(throw, t):
+                for q in self.free_solutions(pose, q_ref):
+                    found.append(CatchOption(float(t), pose, q))
+                    if first_only:
+                        return found
+        return found
+
+    def is_catchable(self, throw: Throw) -> bool:
+        """Whether some point of the throw can be reached with the hand along the flight."""
+        return bool(self.options(throw, first_only=True))
+
+    def best_option(self, throw: Throw, q_ref) -> Optional[CatchOption]:
+        """The option nearest ``q_ref`` in joint space, among the better-conditioned half."""
+        found = self.options(throw, q_ref)
+        if not found:
+            return None
+        q_ref = np.asarray(q_ref, dtype=float)
+        conditioning = np.array([manipulability(o.joints, self.model) for o in found])
+        keep = conditioning >= np.median(conditioning)
+        travel = np.array([np.max(np.abs(o.joints - q_ref)) for o in found])
+        travel[~keep] = np.inf
+        return found[int(np.argmin(travel))]
+
+
+def _transform(R: np.ndarray, p: np.ndarray) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, p
+    return T

@@ -1,0 +1,5 @@
+"""The rospy adapter: the only part of ur10_catch that imports rospy.
+
+conversions (messages <-> core types), params (ROS params -> core config), sim_node (the simulation
+node), arm_client (the Arm interface over ROS services and topics), controller_node (the controller).
+"""

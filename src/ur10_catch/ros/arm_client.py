@@ -1,0 +1,123 @@
+"""The Arm interface over ROS: persistent service proxies for moves, the latched topics for state."""
+
+from __future__ import annotations
+
+import threading
+
+import rospy
+from geometry_msgs.msg import PoseStamped
+from std_msgs.msg import Bool, Float64, UInt32
+from std_srvs.srv import Trigger
+
+from ur10_catch.srv import MoveJoints, MovePose
+
+from ..arm import Arm
+from ..exceptions import SimulationUnavailable
+from ..feedback import Feedback, MoveResult
+from ..transforms import Pose
+from . import conversions
+
+SERVICES = {"move_j_pose": MovePose, "move_l": MovePose, "move_joints": MoveJoints, "new_throw": Trigger}
+
+
+class _Latest:
+    """The latest message of each state topic, and a condition to wait on a change."""
+
+    def __init__(self):
+        self.cond = threading.Condition()
+        self.values = {}
+        self.stamps = {}  # topic -> count of messages received
+
+    def callback(self, key):
+        def store(msg):
+            with self.cond:
+                self.values[key] = msg
+                self.stamps[key] = self.stamps.get(key, 0) + 1
+                self.cond.notify_all()
+        return store
+
+    def wait(self, predicate, timeout_s: float, what: str):
+        with self.cond:
+            if not self.cond.wait_for(lambda: predicate(self), timeout=timeout_s):
+                raise SimulationUnavailable(f"no {what} from the simulation within {timeout_s:.0f} s")
+
+
+class RosArm(Arm):
+    """Moves through /move_j_pose, /move_l, /move_joints; reads /distance_error, /angular_error, /caught."""
+
+    def __init__(self, timeout_s: float = 30.0, relative_motion: str = "move_j"):
+        self.relative_motion = relative_motion
+        self.timeout_s = timeout_s
+        self._latest = _Latest()
+        for topic, kind in (("distance_error", Float64), ("angular_error", Float64), ("caught", Bool),
+                            ("throw_id", UInt32), ("ee_pose", PoseStamped)):
+            rospy.Subscriber(topic, kind, self._latest.callback(topic), queue_size=1)
+        self._proxies = {name: self._connect(name) for name in SERVICES}
+        self._latest.wait(lambda s: {"distance_error", "angular_error", "caught", "throw_id", "ee_pose"}
+                          <= set(s.values), timeout_s, "state topics")
+        self._last: MoveResult | None = None
+
+    def _connect(self, name: str):
+        try:
+            rospy.wait_for_service(name, timeout=self.timeout_s)
+        except rospy.ROSException:
+            raise SimulationUnavailable(
+                f"service {rospy.resolve_name(name)} did not come up within {self.timeout_s:.0f} s: "
+                "is the simulation (throw_sim.py, launch/sim.launch) running?") from None
+        return rospy.ServiceProxy(name, SERVICES[name], persistent=True)
+
+    def _call(self, name: str, *args):
+        try:
+            return self._proxies[name](*args)
+        except (rospy.ServiceException, rospy.ROSSerializationException):
+            self._proxies[name].close()              # a persistent link that broke: reconnect once
+            self._proxies[name] = self._connect(name)
+            return self._proxies[name](*args)
+
+    def _move(self, name: str, *args) -> MoveResult:
+        self._last = conversions.result_from_response(self._call(name, *args))
+        return self._last
+
+    def move_j_pose(self, pose: Pose, speed_scale: float = 0.0) -> MoveResult:
+        return self._move("move_j_pose", conversions.pose_to_msg(pose), speed_scale)
+
+    def move_l(self, pose: Pose, speed_scale: float = 0.0) -> MoveResult:
+        return self._move("move_l", conversions.pose_to_msg(pose), speed_scale)
+
+    def move_joints(self, positions, speed_scale: float = 0.0) -> MoveResult:
+        return self._move("move_joints", [float(q) for q in positions], speed_scale)
+
+    def feedback(self) -> Feedback:
+        if self._last is not None:
+            return self._last.feedback
+        v = self._latest.values
+        return Feedback(v["distance_error"].data, v["angular_error"].data, v["caught"].data)
+
+    def tool_pose(self) -> Pose:
+        if self._last is not None:
+            return self._last.pose
+        return conversions.pose_from_msg(self._latest.values["ee_pose"].pose)
+
+    def _throw_id(self) -> int:
+        with self._latest.cond:
+            return self._latest.values["throw_id"].data
+
+    def new_throw(self) -> Feedback:
+        before = self._throw_id()
+        self._call("new_throw")
+        return self._await_throw_after(before)
+
+    def next_throw(self) -> Feedback:
+        return self._await_throw_after(self._throw_id())
+
+    def _await_throw_after(self, throw_id: int) -> Feedback:
+        """Wait for /throw_id to pass ``throw_id``, then for fresh errors of the new throw."""
+        latest = self._latest
+        latest.wait(lambda s: s.values["throw_id"].data > throw_id, self.timeout_s, "new throw")
+        with latest.cond:
+            seen = dict(latest.stamps)
+        latest.wait(lambda s: all(s.stamps[k] > seen[k] for k in ("distance_error", "angular_error", "caught",
+                                                                   "ee_pose")),
+                    self.timeout_s, "errors for the new throw")
+        self._last = None
+        return self.feedback()

@@ -1,0 +1,54 @@
+"""The controller node: catches throw after throw with a strategy over the simulation's services."""
+
+from __future__ import annotations
+
+import rospy
+from std_msgs.msg import String
+
+from ..exceptions import SimulationUnavailable
+from ..runner import run_throws, summary_line
+from ..strategies import make_strategy
+from . import params
+from .arm_client import RosArm
+
+
+def _say(line: str) -> None:
+    print(line, flush=True)
+
+
+class CatchControllerNode:
+    """Runs ~strategy for ~throws throws (0 = until shut down), then prints and publishes a summary.
+
+    Publishers: ~summary (std_msgs/String, latched): e.g. "caught 5/5 throws; moves per throw median 61,
+        max 88; simulated time median 95 s", once the throws are done.
+    Parameters: ~strategy (greedy | model), ~throws (int, 0 = forever), ~max_moves (per throw, 300),
+        ~home_selection (all | fixed, greedy only), ~motion (move_j | move_l, for relative moves),
+        ~wait_timeout (s to wait for the simulation, 30).
+    Uses: the services and topics of throw_sim (see ThrowSimNode).
+    """
+
+    def __init__(self):
+        self.options = params.controller_options()
+        self._summary = rospy.Publisher("~summary", String, queue_size=1, latch=True)
+
+    def _strategy(self):
+        o = self.options
+        extra = {"home_selection": o.home_selection} if o.strategy == "greedy" else {}
+        return make_strategy(o.strategy, log=_say, **extra)
+
+    def run(self) -> int:
+        """Catch the throws; 0 when done, 1 when the simulation never came up or a setting is wrong."""
+        o = self.options
+        try:
+            strategy = self._strategy()
+            arm = RosArm(timeout_s=o.wait_timeout_s, relative_motion=o.motion)
+        except (SimulationUnavailable, ValueError) as error:
+            rospy.logfatal("catch_controller: %s", error)
+            return 1
+        records = run_throws(strategy, arm, o.throws, o.max_moves, log=_say,
+                             keep_going=lambda: not rospy.is_shutdown())
+        line = summary_line(records)
+        _say(line)
+        self._summary.publish(String(line))
+        rospy.sleep(0.5)  # let the latched summary reach late subscribers before the node exits
+        return 0

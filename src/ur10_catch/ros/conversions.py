@@ -1,0 +1,64 @@
+"""Message <-> core-type conversions, in one place (the pattern of moveit_commander.conversions)."""
+
+from __future__ import annotations
+
+import numpy as np
+from geometry_msgs.msg import Point, PoseStamped, Quaternion
+from geometry_msgs.msg import Pose as PoseMsg
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, Header
+
+from ..feedback import Feedback, MoveResult
+from ..kinematics import JOINT_NAMES
+from ..throws import Throw
+from ..transforms import Pose
+
+FRAME = "base_link"
+
+
+def pose_from_msg(msg: PoseMsg) -> Pose:
+    """A core Pose from geometry_msgs/Pose (not validated: the world refuses NaN and zero quaternions)."""
+    p, q = msg.position, msg.orientation
+    return Pose(np.array([p.x, p.y, p.z], dtype=float), np.array([q.x, q.y, q.z, q.w], dtype=float))
+
+
+def pose_to_msg(pose: Pose) -> PoseMsg:
+    """geometry_msgs/Pose from a core Pose."""
+    x, y, z = (float(v) for v in pose.position)
+    qx, qy, qz, qw = (float(v) for v in pose.orientation)
+    return PoseMsg(position=Point(x, y, z), orientation=Quaternion(qx, qy, qz, qw))
+
+
+def pose_stamped(pose: Pose, stamp) -> PoseStamped:
+    """tool0's pose as geometry_msgs/PoseStamped in base_link."""
+    return PoseStamped(header=Header(stamp=stamp, frame_id=FRAME), pose=pose_to_msg(pose))
+
+
+def joint_state(joints, stamp) -> JointState:
+    """sensor_msgs/JointState with the URDF's joint names (rad)."""
+    return JointState(header=Header(stamp=stamp, frame_id=FRAME), name=list(JOINT_NAMES),
+                      position=[float(q) for q in joints], velocity=[], effort=[])
+
+
+def fill_response(response, result: MoveResult):
+    """Fill a MovePose or MoveJoints response from a core MoveResult."""
+    response.success = result.success
+    response.message = result.message
+    response.distance_error = result.feedback.distance_error_m
+    response.angular_error = result.feedback.angular_error_deg
+    response.caught = result.feedback.caught
+    response.pose = pose_to_msg(result.pose)
+    response.duration = result.duration_s
+    return response
+
+
+def result_from_response(response) -> MoveResult:
+    """A core MoveResult from a MovePose or MoveJoints response (joints are not in the response)."""
+    feedback = Feedback(response.distance_error, response.angular_error, response.caught)
+    return MoveResult(response.success, response.message, feedback, pose_from_msg(response.pose),
+                      np.full(len(JOINT_NAMES), np.nan), response.duration)
+
+
+def throw_msg(throw: Throw) -> Float64MultiArray:
+    """/debug/throw: [x0, y0, z0, vx, vy, vz], launch point in m and velocity in m/s, base_link."""
+    return Float64MultiArray(data=[float(v) for v in throw.as_array()])

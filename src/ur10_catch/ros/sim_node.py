@@ -1,0 +1,127 @@
+"""The simulation node: a PyBullet UR10 with a hidden throw, moved through services."""
+
+from __future__ import annotations
+
+import os
+import threading
+
+import rospy
+from geometry_msgs.msg import PoseStamped
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Bool, Float64, Float64MultiArray, UInt32
+from std_srvs.srv import Trigger, TriggerResponse
+
+from ur10_catch.srv import MoveJoints, MoveJointsResponse, MovePose, MovePoseResponse
+
+from ..bullet import BulletScene
+from ..feedback import MoveResult
+from ..world import World
+from . import conversions, params
+
+
+class ThrowSimNode:
+    """The catch game over ROS. Moves are served one at a time; state goes out on latched topics.
+
+    Publishers (latched, republished at ~publish_rate):
+        /distance_error (std_msgs/Float64, m), /angular_error (std_msgs/Float64, deg),
+        /caught (std_msgs/Bool), /throw_id (std_msgs/UInt32: throws drawn so far),
+        /joint_states (sensor_msgs/JointState, rad), /ee_pose (geometry_msgs/PoseStamped, base_link),
+        /debug/throw (std_msgs/Float64MultiArray [x0, y0, z0, vx, vy, vz]; only with ~reveal_throw).
+    Services:
+        /move_j_pose, /move_l (ur10_catch/MovePose), /move_joints (ur10_catch/MoveJoints),
+        /new_throw (std_srvs/Trigger).
+    Parameters: ~seed (int, -1 random), ~gui, ~real_time, ~publish_rate (Hz), ~catch_pause (s),
+        ~reveal_throw, ~throw_x_range, ~throw_y_range, ~throw_z_range (m), ~speed_range (m/s),
+        ~down_angle_range, ~lateral_angle_range (deg), ~gravity (m/s^2), ~distance_threshold (m),
+        ~angle_threshold (deg).
+    """
+
+    def __init__(self):
+        self.options = params.sim_options()
+        gui = self.options.gui and bool(os.environ.get("DISPLAY"))
+        if self.options.gui and not gui:
+            rospy.logwarn("~gui is set but there is no DISPLAY: running headless")
+        self.world = World(params.sim_config(), BulletScene(gui=gui), animate=gui and self.options.real_time)
+        self._lock = threading.Lock()
+        self._pubs = self._advertise()
+        rospy.Service("move_j_pose", MovePose, lambda req: self._move_pose(req, self.world.move_j_pose))
+        rospy.Service("move_l", MovePose, lambda req: self._move_pose(req, self.world.move_l))
+        rospy.Service("move_joints", MoveJoints, self._move_joints)
+        rospy.Service("new_throw", Trigger, self._new_throw)
+        with self._lock:
+            self._publish_state(new_throw=True)
+        rospy.Timer(rospy.Duration(1.0 / self.options.publish_rate_hz), lambda _: self._republish())
+        rospy.loginfo("throw_sim ready: throw %d, distance error %.3f m, angular error %.1f deg",
+                      self.world.throws, self.world.feedback.distance_error_m,
+                      self.world.feedback.angular_error_deg)
+
+    def _advertise(self) -> dict:
+        def latched(topic, kind):
+            return rospy.Publisher(topic, kind, queue_size=1, latch=True)
+        pubs = {"distance": latched("distance_error", Float64), "angle": latched("angular_error", Float64),
+                "caught": latched("caught", Bool), "throw_id": latched("throw_id", UInt32),
+                "joints": latched("joint_states", JointState), "pose": latched("ee_pose", PoseStamped)}
+        if self.options.reveal_throw:
+            pubs["throw"] = latched("debug/throw", Float64MultiArray)
+        return pubs
+
+    def _move_pose(self, request, move) -> MovePoseResponse:
+        result = self._serve(lambda: move(conversions.pose_from_msg(request.target), request.speed_scale))
+        return conversions.fill_response(MovePoseResponse(), result)
+
+    def _move_joints(self, request) -> MoveJointsResponse:
+        result = self._serve(lambda: self.world.move_joints(request.positions, request.speed_scale))
+        return conversions.fill_response(MoveJointsResponse(), result)
+
+    def _serve(self, move) -> MoveResult:
+        with self._lock:
+            result = move()
+            self._publish_state()
+            if not result.success:
+                rospy.loginfo("move %d %s", self.world.moves, result.message)
+            elif result.caught:
+                self._on_catch()
+        return result
+
+    def _on_catch(self) -> None:
+        rospy.loginfo("CAUGHT throw %d (%d caught so far); next throw in %.1f s",
+                      self.world.throws, self.world.catches, self.world.config.catch_pause_s)
+        caught_throw = self.world.throws
+        rospy.Timer(rospy.Duration(max(self.world.config.catch_pause_s, 1e-3)),
+                    lambda _: self._throw_after_catch(caught_throw), oneshot=True)
+
+    def _throw_after_catch(self, caught_throw: int) -> None:
+        with self._lock:
+            if self.world.throws == caught_throw:  # /new_throw may have been called meanwhile
+                self.world.new_throw()
+                self._publish_state(new_throw=True)
+
+    def _new_throw(self, _request) -> TriggerResponse:
+        with self._lock:
+            self.world.new_throw()
+            self._publish_state(new_throw=True)
+            f = self.world.feedback
+        return TriggerResponse(True, f"throw {self.world.throws}: distance error {f.distance_error_m:.3f} m, "
+                                     f"angular error {f.angular_error_deg:.1f} deg")
+
+    def _publish_state(self, new_throw: bool = False) -> None:
+        f, now = self.world.feedback, rospy.Time.now()
+        self._pubs["distance"].publish(Float64(f.distance_error_m))
+        self._pubs["angle"].publish(Float64(f.angular_error_deg))
+        self._pubs["caught"].publish(Bool(f.caught))
+        self._pubs["joints"].publish(conversions.joint_state(self.world.joints, now))
+        self._pubs["pose"].publish(conversions.pose_stamped(self.world.pose, now))
+        if new_throw and "throw" in self._pubs:
+            self._pubs["throw"].publish(conversions.throw_msg(self.world.throw))
+        self._pubs["throw_id"].publish(UInt32(self.world.throws))
+
+    def _republish(self) -> None:
+        if self._lock.acquire(blocking=False):
+            try:
+                self._publish_state()
+            finally:
+                self._lock.release()
+
+    def spin(self) -> None:
+        rospy.spin()
+        self.world.scene.close()

@@ -1,0 +1,74 @@
+"""Running strategies throw after throw: per-throw records and the one-line summary."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass, field
+from typing import Callable, Optional
+
+import numpy as np
+
+from .arm import Arm
+from .strategies.base import Log, Strategy, ThrowOver, TrackedArm
+
+
+@dataclass
+class ThrowRecord:
+    """One throw's outcome; ``trace`` holds (distance m, angle deg, x, y, z m) after each move."""
+
+    index: int
+    strategy: str
+    caught: bool
+    moves: int
+    refused: int
+    sim_time_s: float
+    wall_time_s: float
+    distance_error_m: float
+    angular_error_deg: float
+    trace: list = field(default_factory=list)
+    throw: Optional[list] = None   # [x0, y0, z0, vx, vy, vz], filled in after the fact by the bench
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def run_throw(strategy: Strategy, arm: Arm, max_moves: int, index: int = 0) -> ThrowRecord:
+    """Let ``strategy`` work on the current throw until it is caught or ``max_moves`` moves are spent."""
+    tracked = TrackedArm(arm, max_moves)
+    start = time.perf_counter()
+    try:
+        strategy.catch(tracked)
+    except ThrowOver:
+        pass
+    wall = time.perf_counter() - start
+    last = tracked.feedback()
+    trace = [[r.feedback.distance_error_m, r.feedback.angular_error_deg, *map(float, r.pose.position)]
+             for r in tracked.log.results]
+    return ThrowRecord(index, strategy.name, tracked.caught_throw, tracked.log.moves, tracked.log.refused,
+                       tracked.log.sim_time_s, wall, last.distance_error_m, last.angular_error_deg, trace)
+
+
+def run_throws(strategy: Strategy, arm: Arm, throws: int, max_moves: int, log: Log = print,
+               keep_going: Callable[[], bool] = lambda: True) -> list:
+    """Catch ``throws`` throws in a row (0 = until ``keep_going`` says stop); a miss asks for a new throw."""
+    records = []
+    while (throws == 0 or len(records) < throws) and keep_going():
+        record = run_throw(strategy, arm, max_moves, index=len(records))
+        records.append(record)
+        if record.caught:
+            arm.next_throw()
+        else:
+            log(f"MISSED: throw {record.index + 1} not caught in {record.moves} moves; asking for a new throw")
+            arm.new_throw()
+    return records
+
+
+def summary_line(records: list) -> str:
+    """E.g. ``caught 5/5 throws; moves per throw median 61, max 88; simulated time median 95 s``."""
+    if not records:
+        return "caught 0/0 throws"
+    moves = [r.moves for r in records]
+    sim = [r.sim_time_s for r in records]
+    caught = sum(r.caught for r in records)
+    return (f"caught {caught}/{len(records)} throws; moves per throw median {np.median(moves):.0f}, "
+            f"max {max(moves)}; simulated time median {np.median(sim):.0f} s")

@@ -1,0 +1,125 @@
+"""The coursework's strategy: the best home waypoint, then greedy coordinate loops (Table 1), then rotations.
+
+Faithful to the report, including its log lines (Figures 8 and 9) and its known limitation (a step
+back can leave the error slightly higher), which the move budget keeps from hanging.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..arm import Arm
+from ..feedback import MoveResult
+from ..transforms import Pose, frame_with_z, matrix_to_quat
+from .base import Log, Strategy, ThrowCaught
+
+# (while distance error > threshold m, step forward m, step back m): the report's Table 1.
+TABLE_1 = ((0.25, 0.10, -0.20), (0.10, 0.05, -0.10), (0.05, 0.02, -0.04))
+
+
+def home_pose(position, hand) -> Pose:
+    """A home waypoint: tool0 at ``position`` (m) with the hand vector along ``hand``."""
+    return Pose(np.array(position, dtype=float), matrix_to_quat(frame_with_z(hand)))
+
+
+# The four home waypoints, tool0 facing +X, -X, +Y and -Y (the report's Figures 4-7), in front of the robot.
+HOMES = (
+    home_pose((0.3, 0.6, 1.0), (1, 0, 0)),
+    home_pose((-0.3, 0.6, 1.0), (-1, 0, 0)),
+    home_pose((0.0, 0.5, 1.0), (0, 1, 0)),
+    home_pose((0.0, 0.8, 1.0), (0, -1, 0)),
+)
+HOME_3 = 2  # facing +Y: the report's final choice
+
+
+@dataclass(frozen=True)
+class GreedyConfig:
+    """``home_selection``: 'all' (try four homes, keep the best) or 'fixed' (home 3 only)."""
+
+    home_selection: str = "all"
+    tiers: tuple = TABLE_1
+    rotation_threshold_deg: float = 5.0
+    rotation_step_rad: float = 0.1
+    rotation_back_rad: float = -0.2
+
+    def __post_init__(self):
+        if self.home_selection not in ("all", "fixed"):
+            raise ValueError(f"home_selection must be 'all' or 'fixed', got {self.home_selection!r}")
+
+
+class GreedyStrategy(Strategy):
+    """Home waypoint selection, distance loops per Table 1, a rotation loop, repeated until caught."""
+
+    name = "greedy"
+
+    def __init__(self, config: GreedyConfig = GreedyConfig(), log: Log = print):
+        super().__init__(log)
+        self.config = config
+
+    def catch(self, arm: Arm) -> None:
+        try:
+            self.go_home(arm)
+            while True:
+                self.reduce_distance(arm)
+                self.reduce_rotation(arm)
+                if arm.caught():
+                    break
+        except ThrowCaught:
+            pass
+        self.log("THE BALL HAS BEEN CAUGHT")
+
+    def go_home(self, arm: Arm) -> None:
+        """Visit the home waypoints and return to the one with the smallest distance error."""
+        homes = HOMES if self.config.home_selection == "all" else (HOMES[HOME_3],)
+        errors = []
+        for pose in homes:
+            result = arm.move_j_pose(pose)
+            errors.append(result.feedback.distance_error_m if result.success else np.inf)
+        best = int(np.argmin(errors))
+        if len(homes) > 1 and best != len(homes) - 1 and np.isfinite(errors[best]):
+            arm.move_j_pose(homes[best])
+
+    def reduce_distance(self, arm: Arm) -> None:
+        """Table 1: per tier, step along x, y, z; step back where the error grew."""
+        for threshold, forward, back in self.config.tiers:
+            while arm.errors()[0] > threshold:
+                for axis in "xyz":
+                    before = arm.errors()[0]
+                    if not self._improved(self._translate(arm, axis, forward), before, 0):
+                        self._translate(arm, axis, back)
+        self.log("##### --- Distance Threshold Reached! --- #####")
+
+    def reduce_rotation(self, arm: Arm) -> None:
+        """Rotate about roll, pitch, yaw in turn; rotate back where the angular error grew."""
+        c = self.config
+        while arm.errors()[1] > c.rotation_threshold_deg:
+            for dimension in ("roll", "pitch", "yaw"):
+                before = arm.errors()[1]
+                if not self._improved(self._rotate(arm, dimension, c.rotation_step_rad), before, 1):
+                    self._rotate(arm, dimension, c.rotation_back_rad)
+
+    @staticmethod
+    def _improved(result: MoveResult, before: float, which: int) -> bool:
+        """A refused move counts as 'the error grew'."""
+        after = (result.feedback.distance_error_m, result.feedback.angular_error_deg)[which]
+        return result.success and after <= before
+
+    def _translate(self, arm: Arm, axis: str, distance: float) -> MoveResult:
+        self.log(f"MOVE:\tAxis: {axis}\tDistance: {distance}")
+        result = arm.move_relative(axis, distance)
+        self._report_refusal(result)
+        self.log(f"Distance Error:\t{result.feedback.distance_error_m}")
+        return result
+
+    def _rotate(self, arm: Arm, dimension: str, angle: float) -> MoveResult:
+        self.log(f"MOVE:\tDimension: {dimension}\tDeviation: {angle}")
+        result = arm.rotate_relative(dimension, angle)
+        self._report_refusal(result)
+        self.log(f"Rotational Error:\t{result.feedback.angular_error_deg}")
+        return result
+
+    def _report_refusal(self, result: MoveResult) -> None:
+        if not result.success:
+            self.log(f"REFUSED: {result.message}")

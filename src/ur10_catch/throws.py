@@ -1,0 +1,85 @@
+"""The hidden throw: a drag-free parabola under gravity from a launch point until it meets the floor."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from .config import ThrowConfig
+from .exceptions import Ur10CatchError
+
+
+@dataclass(frozen=True)
+class Throw:
+    """Launch point (m) and velocity (m/s) in base_link; the flight ends at z = 0."""
+
+    launch_point: np.ndarray
+    launch_velocity: np.ndarray
+    gravity_mps2: float = 9.81
+
+    @property
+    def gravity(self) -> np.ndarray:
+        """Acceleration vector (m/s^2)."""
+        return np.array([0.0, 0.0, -self.gravity_mps2])
+
+    @property
+    def flight_time_s(self) -> float:
+        """Time (s) at which the object reaches the floor."""
+        z0, vz, g = self.launch_point[2], self.launch_velocity[2], self.gravity_mps2
+        return float((vz + np.sqrt(vz * vz + 2 * g * z0)) / g)
+
+    def position(self, t):
+        """Position (m) at time(s) t (s); t may be an array, giving n x 3."""
+        t = np.asarray(t, dtype=float)[..., None]
+        return self.launch_point + self.launch_velocity * t + 0.5 * self.gravity * t * t
+
+    def velocity(self, t):
+        """Velocity (m/s) at time(s) t (s)."""
+        t = np.asarray(t, dtype=float)[..., None]
+        return self.launch_velocity + self.gravity * t
+
+    def as_array(self) -> np.ndarray:
+        """[x0, y0, z0, vx, vy, vz]: the /debug/throw layout."""
+        return np.concatenate([self.launch_point, self.launch_velocity])
+
+    @staticmethod
+    def from_array(values, gravity_mps2: float = 9.81) -> "Throw":
+        """The inverse of as_array."""
+        v = np.asarray(values, dtype=float)
+        return Throw(v[:3].copy(), v[3:6].copy(), gravity_mps2)
+
+
+def launch_velocity(speed_mps: float, down_angle_deg: float, lateral_angle_deg: float) -> np.ndarray:
+    """Velocity (m/s) from speed, angle below horizontal and heading turned about +z from +y."""
+    down, lateral = np.radians(down_angle_deg), np.radians(lateral_angle_deg)
+    heading = np.array([-np.sin(lateral), np.cos(lateral), 0.0])
+    return speed_mps * (np.cos(down) * heading + np.array([0.0, 0.0, -np.sin(down)]))
+
+
+class ThrowSampler:
+    """Draws throws uniformly from the configured ranges, keeping only those ``is_catchable`` accepts."""
+
+    def __init__(self, config: ThrowConfig, rng: np.random.Generator,
+                 is_catchable: Callable[[Throw], bool] = lambda throw: True, max_draws: int = 1000):
+        self.config = config
+        self.rng = rng
+        self.is_catchable = is_catchable
+        self.max_draws = max_draws
+
+    def draw_any(self) -> Throw:
+        """One throw from the ranges, catchable or not."""
+        c, u = self.config, self.rng.uniform
+        point = np.array([u(*c.x_range_m), u(*c.y_range_m), u(*c.z_range_m)])
+        velocity = launch_velocity(u(*c.speed_range_mps), u(*c.down_angle_range_deg),
+                                   u(*c.lateral_angle_range_deg))
+        return Throw(point, velocity, c.gravity_mps2)
+
+    def sample(self) -> Throw:
+        """A catchable throw; raises if none is found in ``max_draws`` draws (ranges out of reach)."""
+        for _ in range(self.max_draws):
+            throw = self.draw_any()
+            if self.is_catchable(throw):
+                return throw
+        raise Ur10CatchError(f"no catchable throw in {self.max_draws} draws: are the throw ranges reachable?")

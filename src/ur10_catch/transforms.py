@@ -1,0 +1,121 @@
+"""Rigid transforms: the Pose record and quaternion / rotation-matrix helpers (quaternions x, y, z, w)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .exceptions import MoveRefused
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A tool0 pose in base_link: ``position`` (x, y, z) in m, ``orientation`` quaternion (x, y, z, w)."""
+
+    position: np.ndarray
+    orientation: np.ndarray
+
+    @staticmethod
+    def from_matrix(T: np.ndarray) -> "Pose":
+        """The pose of a 4x4 homogeneous transform."""
+        return Pose(np.array(T[:3, 3], dtype=float), matrix_to_quat(T[:3, :3]))
+
+    def matrix(self) -> np.ndarray:
+        """This pose as a 4x4 homogeneous transform."""
+        T = np.eye(4)
+        T[:3, :3] = quat_to_matrix(self.orientation)
+        T[:3, 3] = self.position
+        return T
+
+    @property
+    def hand(self) -> np.ndarray:
+        """The hand vector: tool0's +z axis in base_link (unit)."""
+        return quat_to_matrix(self.orientation)[:, 2]
+
+    def as_list(self) -> list:
+        """[x, y, z, qx, qy, qz, qw] as plain floats."""
+        return [float(v) for v in (*self.position, *self.orientation)]
+
+
+def checked_pose(position, orientation) -> Pose:
+    """A Pose from raw numbers, normalising the quaternion; refuses NaN/inf and a zero quaternion."""
+    p = np.asarray(position, dtype=float).reshape(-1)
+    q = np.asarray(orientation, dtype=float).reshape(-1)
+    if p.shape != (3,) or q.shape != (4,):
+        raise MoveRefused("a pose needs 3 position values and 4 quaternion values")
+    if not (np.all(np.isfinite(p)) and np.all(np.isfinite(q))):
+        raise MoveRefused("the pose contains NaN or infinite values")
+    norm = np.linalg.norm(q)
+    if norm < 1e-9:
+        raise MoveRefused("the orientation quaternion is zero")
+    return Pose(p, q / norm)
+
+
+def quat_to_matrix(q) -> np.ndarray:
+    """3x3 rotation matrix of a unit quaternion (x, y, z, w)."""
+    x, y, z, w = q
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def matrix_to_quat(R: np.ndarray) -> np.ndarray:
+    """Unit quaternion (x, y, z, w) of a 3x3 rotation matrix, with w >= 0 (Shepperd's method)."""
+    tr = R[0, 0] + R[1, 1] + R[2, 2]
+    if tr > 0:
+        s = 2.0 * np.sqrt(tr + 1.0)
+        q = [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s]
+    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
+        s = 2.0 * np.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2])
+        q = [0.25 * s, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s, (R[2, 1] - R[1, 2]) / s]
+    elif R[1, 1] > R[2, 2]:
+        s = 2.0 * np.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2])
+        q = [(R[0, 1] + R[1, 0]) / s, 0.25 * s, (R[1, 2] + R[2, 1]) / s, (R[0, 2] - R[2, 0]) / s]
+    else:
+        s = 2.0 * np.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1])
+        q = [(R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s, (R[1, 0] - R[0, 1]) / s]
+    q = np.array(q)
+    q /= np.linalg.norm(q)
+    return -q if q[3] < 0 else q
+
+
+def axis_rotation(axis: int, angle_rad: float) -> np.ndarray:
+    """3x3 rotation by ``angle_rad`` about the x (0), y (1) or z (2) axis."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    R = np.eye(3)
+    R[i, i], R[i, j], R[j, i], R[j, j] = c, -s, s, c
+    return R
+
+
+def rotation_angle(Ra: np.ndarray, Rb: np.ndarray) -> float:
+    """The angle (rad) of the rotation that takes Ra to Rb."""
+    c = (np.trace(Ra.T @ Rb) - 1.0) / 2.0
+    return float(np.arccos(np.clip(c, -1.0, 1.0)))
+
+
+def slerp(qa: np.ndarray, qb: np.ndarray, s: float) -> np.ndarray:
+    """Spherical interpolation between unit quaternions, s in [0, 1], along the shorter arc."""
+    d = float(np.dot(qa, qb))
+    if d < 0:
+        qb, d = -qb, -d
+    if d > 0.9995:
+        q = qa + s * (qb - qa)
+        return q / np.linalg.norm(q)
+    theta = np.arccos(d)
+    return (np.sin((1 - s) * theta) * qa + np.sin(s * theta) * qb) / np.sin(theta)
+
+
+def frame_with_z(z_axis, roll_rad: float = 0.0) -> np.ndarray:
+    """A rotation matrix whose +z is ``z_axis``; ``roll_rad`` turns the frame about that axis."""
+    z = np.asarray(z_axis, dtype=float)
+    z = z / np.linalg.norm(z)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = np.cross(helper, z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    R = np.column_stack([x, y, z])
+    return R @ axis_rotation(2, roll_rad)

@@ -1,0 +1,124 @@
+"""The catch game: the arm, the current hidden throw, the simulated clock and the counters.
+
+Every move is planned and checked along its whole path before the arm moves; a refused move returns a
+MoveResult with success False and leaves the world exactly as it was.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Callable, Optional
+
+import numpy as np
+
+from . import kinematics
+from .bullet import BulletScene
+from .config import SimConfig
+from .exceptions import MoveRefused
+from .feedback import Feedback, MoveResult, measure
+from .kinematics import JOINT_NAMES, Ur10Model
+from .motion import Plan, plan_joint_move, plan_linear_move, plan_pose_move
+from .reach import Reach
+from .throws import Throw, ThrowSampler
+from .transforms import Pose, checked_pose
+
+
+class World:
+    """A UR10 in PyBullet playing the catch game; the throw stays hidden behind ``feedback``."""
+
+    def __init__(self, config: SimConfig = SimConfig(), scene: Optional[BulletScene] = None,
+                 model: Ur10Model = kinematics.UR10, animate: bool = False,
+                 sleep: Callable[[float], None] = time.sleep):
+        self.config = config
+        self.model = model
+        self.scene = scene or BulletScene()
+        self.reach = Reach(self.scene, model, config.reach)
+        self.sampler = ThrowSampler(config.throw, np.random.default_rng(config.seed), self.reach.is_catchable)
+        self.animate = animate
+        self._sleep = sleep
+        self.joints = np.array(config.start_joints_rad, dtype=float)
+        self.scene.set_joints(self.joints)
+        self.sim_time_s = 0.0
+        self.moves = 0
+        self.refused = 0
+        self.catches = 0
+        self.throws = 0
+        self._throw: Throw = None
+        self.feedback: Feedback = None
+        self.new_throw()
+
+    @property
+    def pose(self) -> Pose:
+        """tool0 in base_link at the current joints."""
+        return Pose.from_matrix(kinematics.forward(self.joints, self.model))
+
+    @property
+    def throw(self) -> Throw:
+        """The hidden throw: for the bench's after-the-fact records and ~reveal_throw only."""
+        return self._throw
+
+    def new_throw(self, throw: Optional[Throw] = None) -> Feedback:
+        """Start a new throw (drawn, or the one given) and return the feedback for it."""
+        self._throw = throw if throw is not None else self.sampler.sample()
+        self.throws += 1
+        self.feedback = measure(self._throw, self.pose, self.config.catch)
+        return self.feedback
+
+    def move_joints(self, positions, speed_scale: float = 0.0) -> MoveResult:
+        """Joint-space move to ``positions`` (rad, URDF joint order)."""
+        def plan() -> Plan:
+            q = np.asarray(positions, dtype=float).reshape(-1)
+            if q.shape != (len(JOINT_NAMES),):
+                raise MoveRefused(f"expected {len(JOINT_NAMES)} joint positions, got {q.size}")
+            if not np.all(np.isfinite(q)):
+                raise MoveRefused("the joint positions contain NaN or infinite values")
+            return plan_joint_move(self.joints, q, self.config.motion, self.model, speed_scale)
+        return self._execute(plan)
+
+    def move_j_pose(self, target: Pose, speed_scale: float = 0.0) -> MoveResult:
+        """IK to the tool0 pose, then a joint-space move."""
+        return self._execute(lambda: plan_pose_move(
+            self.joints, _checked(target), self.config.motion, self.model, speed_scale))
+
+    def move_l(self, target: Pose, speed_scale: float = 0.0) -> MoveResult:
+        """tool0 along a straight line to the pose."""
+        return self._execute(lambda: plan_linear_move(
+            self.joints, self.pose, _checked(target), self.config.motion, self.model, speed_scale))
+
+    def _execute(self, plan: Callable[[], Plan]) -> MoveResult:
+        self.moves += 1
+        try:
+            chosen = plan()
+            self._check_path(chosen.path)
+        except MoveRefused as refusal:
+            self.refused += 1
+            return self._result(False, f"refused: {refusal.reason}", 0.0)
+        if self.animate:
+            self._play(chosen)
+        self.joints = chosen.path[-1].copy()
+        self.scene.set_joints(self.joints)
+        self.sim_time_s += chosen.duration_s
+        self.feedback = measure(self._throw, self.pose, self.config.catch)
+        if self.feedback.caught:
+            self.catches += 1
+        return self._result(True, "caught" if self.feedback.caught else "moved", chosen.duration_s)
+
+    def _check_path(self, path: np.ndarray) -> None:
+        hit = self.scene.first_collision(path)
+        if hit is not None:
+            index, contact = hit
+            where = "at the goal" if index == len(path) - 1 else f"at {100 * index / (len(path) - 1):.0f}% of the path"
+            raise MoveRefused(f"collision {where}: {contact.link_a} with {contact.link_b}")
+
+    def _play(self, chosen: Plan) -> None:
+        pause = chosen.duration_s / max(1, len(chosen.path) - 1)
+        for q in chosen.path[1:]:
+            self.scene.set_joints(q)
+            self._sleep(pause)
+
+    def _result(self, success: bool, message: str, duration_s: float) -> MoveResult:
+        return MoveResult(success, message, self.feedback, self.pose, self.joints.copy(), duration_s)
+
+
+def _checked(target: Pose) -> Pose:
+    return checked_pose(target.position, target.orientation)
