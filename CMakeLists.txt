@@ -6,6 +6,15 @@ find_package(catkin REQUIRED COMPONENTS genmsg std_msgs geometry_msgs)
 
 catkin_python_setup()
 
+# The Makefile passes the virtual environment holding pybullet, numpy and scipy; sourcing
+# devel/setup.bash then makes it visible to every node (see env-hooks/).
+set(UR10_CATCH_VENV "" CACHE PATH "virtual environment made from /usr/bin/python3 --system-site-packages")
+if(UR10_CATCH_VENV)
+  execute_process(COMMAND ${UR10_CATCH_VENV}/bin/python -c "import site; print(site.getsitepackages()[0])"
+                  OUTPUT_VARIABLE UR10_CATCH_VENV_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
+  catkin_add_env_hooks(50.ur10_catch_venv SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
+endif()
+
 add_service_files(FILES MovePose.srv MoveJoints.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 

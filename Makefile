@@ -18,9 +18,9 @@ APT_PACKAGES := ros-core catkin cmake g++ python3-dev python3-venv \
 	python3-rospy python3-roslaunch python3-rostest python3-rosservice python3-rostopic \
 	python3-rosnode python3-rosmsg python3-std-msgs python3-geometry-msgs python3-sensor-msgs \
 	python3-std-srvs python3-genmsg python3-genpy python3-catkin-pkg rospack-tools \
-	libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libstd-srvs-dev
-# The ROS environment for a command: the workspace overlay, then the venv's python first on PATH.
-ROSENV := source $(WS)/devel/setup.bash && export PATH=$(VENV)/bin:$$PATH ROS_HOME=$(BUILD)/ros_home &&
+	libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libstd-srvs-dev ros-std-msgs ros-geometry-msgs
+# The ROS environment for a command: the workspace overlay (whose env hook adds the venv).
+ROSENV := source $(WS)/devel/setup.bash && export ROS_HOME=$(BUILD)/ros_home &&
 
 .PHONY: help setup apt venv workspace demo test lint unit rostest bench clean
 
@@ -30,7 +30,7 @@ help:
 setup: $(BUILD)/.apt.stamp $(BUILD)/.venv.stamp $(BUILD)/.ws.stamp
 
 apt: $(BUILD)/.apt.stamp
-$(BUILD)/.apt.stamp:
+$(BUILD)/.apt.stamp: Makefile
 	@mkdir -p $(BUILD)
 	@ok=$$(dpkg-query -W -f='$${Status}\n' $(APT_PACKAGES) 2>/dev/null | grep -c 'install ok installed'); \
 	if [ "$$ok" = "$(words $(APT_PACKAGES))" ]; then echo "ROS 1 packages: installed"; else \
@@ -46,10 +46,13 @@ $(BUILD)/.venv.stamp: requirements.txt $(BUILD)/.apt.stamp
 	@touch $@
 
 workspace: $(BUILD)/.ws.stamp
-$(BUILD)/.ws.stamp: $(BUILD)/.apt.stamp CMakeLists.txt package.xml setup.py $(wildcard srv/*.srv)
-	mkdir -p $(WS)/src
-	ln -sfn $(CURDIR) $(WS)/src/ur10_catch
-	cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 > $(BUILD)/catkin_make.log 2>&1 \
+$(BUILD)/.ws.stamp: $(BUILD)/.venv.stamp CMakeLists.txt package.xml setup.py $(wildcard srv/*.srv env-hooks/*)
+	@# The package in the workspace links to each top-level entry of the repository but build/ itself
+	@# (a link to the whole root would make roslaunch's file search walk build/ws/... forever).
+	[ ! -L $(WS)/src/ur10_catch ] || rm $(WS)/src/ur10_catch
+	mkdir -p $(WS)/src/ur10_catch
+	for f in $(filter-out build,$(wildcard *)); do ln -sfn $(CURDIR)/$$f $(WS)/src/ur10_catch/$$f; done
+	cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DUR10_CATCH_VENV=$(VENV) > $(BUILD)/catkin_make.log 2>&1 \
 	  || { tail -40 $(BUILD)/catkin_make.log; exit 1; }
 	@touch $@
 

@@ -6,9 +6,10 @@ package never sees pybullet's indices (the pattern of panda-gym's PyBullet wrapp
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import NamedTuple, Sequence
+from typing import NamedTuple
 
 import numpy as np
 import pybullet

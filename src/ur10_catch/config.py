@@ -7,7 +7,6 @@ URScript's movej / movel defaults.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, fields, replace
-from typing import Optional
 
 from .exceptions import ConfigError
 
@@ -74,7 +73,7 @@ class ReachConfig:
 class SimConfig:
     """Everything the simulation needs; ``seed`` None draws a fresh seed."""
 
-    seed: Optional[int] = None
+    seed: int | None = None
     throw: ThrowConfig = field(default_factory=ThrowConfig)
     catch: CatchConfig = field(default_factory=CatchConfig)
     motion: MotionConfig = field(default_factory=MotionConfig)

@@ -6,7 +6,6 @@ Used by the simulation to hand out only catchable throws, and by strategies that
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
 
 import numpy as np
 
@@ -81,7 +80,7 @@ class Reach:
         """Whether some point of the throw can be reached with the hand along the flight."""
         return bool(self.options(throw, first_only=True))
 
-    def best_option(self, throw: Throw, q_ref) -> Optional[CatchOption]:
+    def best_option(self, throw: Throw, q_ref) -> CatchOption | None:
         """The option nearest ``q_ref`` in joint space, among the better-conditioned half."""
         found = self.options(throw, q_ref)
         if not found:

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
-from typing import Callable, Optional
 
 import numpy as np
 
@@ -26,7 +26,7 @@ class ThrowRecord:
     distance_error_m: float
     angular_error_deg: float
     trace: list = field(default_factory=list)
-    throw: Optional[list] = None   # [x0, y0, z0, vx, vy, vz], filled in after the fact by the bench
+    throw: list | None = None   # [x0, y0, z0, vx, vy, vz], filled in after the fact by the bench
 
     def as_dict(self) -> dict:
         return asdict(self)

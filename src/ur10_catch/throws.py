@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
@@ -45,7 +45,7 @@ class Throw:
         return np.concatenate([self.launch_point, self.launch_velocity])
 
     @staticmethod
-    def from_array(values, gravity_mps2: float = 9.81) -> "Throw":
+    def from_array(values, gravity_mps2: float = 9.81) -> Throw:
         """The inverse of as_array."""
         v = np.asarray(values, dtype=float)
         return Throw(v[:3].copy(), v[3:6].copy(), gravity_mps2)

@@ -17,7 +17,7 @@ class Pose:
     orientation: np.ndarray
 
     @staticmethod
-    def from_matrix(T: np.ndarray) -> "Pose":
+    def from_matrix(T: np.ndarray) -> Pose:
         """The pose of a 4x4 homogeneous transform."""
         return Pose(np.array(T[:3, 3], dtype=float), matrix_to_quat(T[:3, :3]))
 

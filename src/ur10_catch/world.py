@@ -7,7 +7,7 @@ MoveResult with success False and leaves the world exactly as it was.
 from __future__ import annotations
 
 import time
-from typing import Callable, Optional
+from collections.abc import Callable
 
 import numpy as np
 
@@ -26,7 +26,7 @@ from .transforms import Pose, checked_pose
 class World:
     """A UR10 in PyBullet playing the catch game; the throw stays hidden behind ``feedback``."""
 
-    def __init__(self, config: SimConfig = SimConfig(), scene: Optional[BulletScene] = None,
+    def __init__(self, config: SimConfig = SimConfig(), scene: BulletScene | None = None,
                  model: Ur10Model = kinematics.UR10, animate: bool = False,
                  sleep: Callable[[float], None] = time.sleep):
         self.config = config
@@ -57,7 +57,7 @@ class World:
         """The hidden throw: for the bench's after-the-fact records and ~reveal_throw only."""
         return self._throw
 
-    def new_throw(self, throw: Optional[Throw] = None) -> Feedback:
+    def new_throw(self, throw: Throw | None = None) -> Feedback:
         """Start a new throw (drawn, or the one given) and return the feedback for it."""
         self._throw = throw if throw is not None else self.sampler.sample()
         self.throws += 1
