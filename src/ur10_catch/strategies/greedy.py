@@ -24,12 +24,14 @@ def home_pose(position, hand) -> Pose:
     return Pose(np.array(position, dtype=float), matrix_to_quat(frame_with_z(hand)))
 
 
-# The four home waypoints, tool0 facing +X, -X, +Y and -Y (the report's Figures 4-7), in front of the robot.
+# The four home waypoints, tool0 facing +X, -X, +Y and -Y (the report's Figures 4-7), in front of the
+# robot at 0.6 m height: close to where throws are reachable (catch points: median y 0.71 m, z 0.71 m),
+# leaving the wrist room to rotate. Higher homes (z = 1.0-1.2 m) caught markedly fewer throws.
 HOMES = (
-    home_pose((0.3, 0.6, 1.0), (1, 0, 0)),
-    home_pose((-0.3, 0.6, 1.0), (-1, 0, 0)),
-    home_pose((0.0, 0.5, 1.0), (0, 1, 0)),
-    home_pose((0.0, 0.8, 1.0), (0, -1, 0)),
+    home_pose((0.3, 0.6, 0.6), (1, 0, 0)),
+    home_pose((-0.3, 0.6, 0.6), (-1, 0, 0)),
+    home_pose((0.0, 0.5, 0.6), (0, 1, 0)),
+    home_pose((0.0, 0.8, 0.6), (0, -1, 0)),
 )
 HOME_3 = 2  # facing +Y: the report's final choice
 
@@ -111,13 +113,20 @@ class GreedyStrategy(Strategy):
         result = arm.move_relative(axis, distance)
         self._report_refusal(result)
         self.log(f"Distance Error:\t{result.feedback.distance_error_m}")
-        return result
+        return self._stop_if_caught(result)
 
     def _rotate(self, arm: Arm, dimension: str, angle: float) -> MoveResult:
         self.log(f"MOVE:\tDimension: {dimension}\tDeviation: {angle}")
         result = arm.rotate_relative(dimension, angle)
         self._report_refusal(result)
         self.log(f"Rotational Error:\t{result.feedback.angular_error_deg}")
+        return self._stop_if_caught(result)
+
+    @staticmethod
+    def _stop_if_caught(result: MoveResult) -> MoveResult:
+        """End the loops at the catching move, as the report's checks would, not a round later."""
+        if result.caught:
+            raise ThrowCaught("caught")
         return result
 
     def _report_refusal(self, result: MoveResult) -> None:
