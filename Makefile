@@ -67,9 +67,12 @@ lint: $(BUILD)/.venv.stamp
 unit: $(BUILD)/.venv.stamp
 	$(PY) -m pytest -q tests
 
+# Without --text rostest's exit code says whether the tests passed; node output goes to build/ros_home.
 rostest: setup
 	@set -e; for t in tests/*.test; do echo "== rostest $$t"; \
-	  ( $(ROSENV) rostest --text ur10_catch $$(basename $$t) ); done
+	  ( $(ROSENV) rostest ur10_catch $$(basename $$t) > $(BUILD)/rostest-$$(basename $$t .test).log 2>&1 ) \
+	  || { tail -60 $(BUILD)/rostest-$$(basename $$t .test).log; exit 1; }; \
+	  sed -n '/^SUMMARY/,$$p' $(BUILD)/rostest-$$(basename $$t .test).log; done
 
 bench: setup
 	$(PY) -m ur10_catch.bench --report docs/

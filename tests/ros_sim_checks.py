@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""rostest checks of throw_sim: responses match the topics, refusals keep the arm, a catch brings a new throw."""
+
+import threading
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+from geometry_msgs.msg import Pose as PoseMsg
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Bool, Float64, Float64MultiArray, UInt32
+
+from ur10_catch.bullet import BulletScene
+from ur10_catch.reach import Reach
+from ur10_catch.ros import conversions
+from ur10_catch.srv import MoveJoints, MovePose
+from ur10_catch.throws import Throw
+
+TIMEOUT_S = 20.0
+
+
+class Topics:
+    """Latest message per topic, with a wait for the next one."""
+
+    def __init__(self, kinds: dict):
+        self.cond = threading.Condition()
+        self.msgs, self.counts = {}, {}
+        for topic, kind in kinds.items():
+            rospy.Subscriber(topic, kind, self._store(topic), queue_size=1)
+
+    def _store(self, topic):
+        def store(msg):
+            with self.cond:
+                self.msgs[topic] = msg
+                self.counts[topic] = self.counts.get(topic, 0) + 1
+                self.cond.notify_all()
+        return store
+
+    def mark(self) -> dict:
+        """How many messages each topic has had so far, for ``next(..., since=mark)``."""
+        with self.cond:
+            return dict(self.counts)
+
+    def next(self, topic, predicate=lambda msg: True, since=None):
+        """The latest message on ``topic`` received after ``since`` (default: now) satisfying ``predicate``."""
+        with self.cond:
+            start = (self.counts if since is None else since).get(topic, 0)
+            ok = self.cond.wait_for(lambda: self.counts.get(topic, 0) > start and predicate(self.msgs[topic]),
+                                    timeout=TIMEOUT_S)
+            assert ok, f"no fitting message on {topic} within {TIMEOUT_S} s"
+            return self.msgs[topic]
+
+    def latest(self, topic):
+        """The latest message on a latched ``topic`` (waiting for the first one)."""
+        return self.next(topic, since={})
+
+
+class SimServices(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("sim_checks")
+        for name in ("move_j_pose", "move_joints", "new_throw"):
+            rospy.wait_for_service(name, timeout=TIMEOUT_S)
+        cls.move_j_pose = rospy.ServiceProxy("move_j_pose", MovePose)
+        cls.move_joints = rospy.ServiceProxy("move_joints", MoveJoints)
+        cls.topics = Topics({"distance_error": Float64, "angular_error": Float64, "caught": Bool,
+                             "joint_states": JointState, "throw_id": UInt32, "debug/throw": Float64MultiArray})
+
+    def test_response_errors_match_published_errors(self):
+        target = PoseMsg()
+        target.position.x, target.position.y, target.position.z = 0.1, 0.6, 0.9
+        target.orientation.x, target.orientation.y, target.orientation.z, target.orientation.w = 1, 0, 0, 0
+        response = self.move_j_pose(target, 0.0)
+        self.assertTrue(response.success, response.message)
+        self.assertGreater(response.duration, 0.0)
+        distance = self.topics.next("distance_error").data
+        angle = self.topics.next("angular_error").data
+        self.assertAlmostEqual(distance, response.distance_error, places=9)
+        self.assertAlmostEqual(angle, response.angular_error, places=9)
+        self.assertAlmostEqual(response.pose.position.y, 0.6, places=6)
+
+    def test_refused_move_leaves_joint_states_unchanged(self):
+        before = self.topics.next("joint_states").position
+        target = PoseMsg()
+        target.position.x = float("nan")
+        target.orientation.w = 1.0
+        response = self.move_j_pose(target, 0.0)
+        self.assertFalse(response.success)
+        self.assertIn("NaN", response.message)
+        folded = self.move_joints([0.0, -1.57, 3.0, 0.0, 0.0, 0.0], 0.0)
+        self.assertFalse(folded.success)
+        self.assertIn("collision", folded.message)
+        after = self.topics.next("joint_states").position
+        np.testing.assert_allclose(after, before, atol=1e-12)
+
+    def test_move_onto_revealed_throw_is_caught_and_a_new_throw_follows(self):
+        throw_id = self.topics.latest("throw_id").data
+        revealed = self.topics.latest("debug/throw").data
+        throw = Throw.from_array(revealed)
+        scene = BulletScene()
+        options = Reach(scene).options(throw, q_ref=self.topics.next("joint_states").position)
+        scene.close()
+        self.assertTrue(options, "the simulation handed out a throw with no catch configuration")
+        response, mark = None, self.topics.mark()
+        for option in options:
+            response = self.move_joints(list(option.joints), 0.0)
+            if response.success:
+                break
+        self.assertTrue(response.success, response.message)
+        self.assertTrue(response.caught, f"{response.distance_error} m, {response.angular_error} deg")
+        self.assertLess(response.distance_error, 0.05)
+        self.assertLess(response.angular_error, 5.0)
+        new_id = self.topics.next("throw_id", lambda msg: msg.data > throw_id, since=mark).data
+        self.assertEqual(new_id, throw_id + 1)
+        new_throw = self.topics.next("debug/throw", since=mark).data
+        self.assertFalse(np.allclose(new_throw, revealed))
+        self.assertFalse(self.topics.next("caught").data)
+        new_distance = self.topics.next("distance_error").data
+        self.assertNotAlmostEqual(new_distance, response.distance_error, places=6)
+        conversions.pose_from_msg(response.pose)  # the response pose converts back to a core pose
+
+
+if __name__ == "__main__":
+    rostest.rosrun("ur10_catch", "sim_services", SimServices)
