@@ -45,26 +45,32 @@ class _Latest:
 class RosArm(Arm):
     """Moves through /move_j_pose, /move_l, /move_joints; reads /distance_error, /angular_error, /caught."""
 
-    def __init__(self, timeout_s: float = 30.0, relative_motion: str = "move_j"):
+    def __init__(self, timeout_s: float = 30.0, relative_motion: str = "move_j", namespace: str = ""):
+        """Connect to the simulation's services and topics (in ``namespace``, default the node's own);
+        raises SimulationUnavailable after ``timeout_s`` (s) if they are not there."""
         self.relative_motion = relative_motion
         self.timeout_s = timeout_s
+        self._ns = namespace
         self._latest = _Latest()
         for topic, kind in (("distance_error", Float64), ("angular_error", Float64), ("caught", Bool),
                             ("throw_id", UInt32), ("ee_pose", PoseStamped)):
-            rospy.Subscriber(topic, kind, self._latest.callback(topic), queue_size=1)
+            rospy.Subscriber(self._name(topic), kind, self._latest.callback(topic), queue_size=1)
         self._proxies = {name: self._connect(name) for name in SERVICES}
         self._latest.wait(lambda s: {"distance_error", "angular_error", "caught", "throw_id", "ee_pose"}
                           <= set(s.values), timeout_s, "state topics")
         self._last: MoveResult | None = None
 
+    def _name(self, name: str) -> str:
+        return rospy.names.ns_join(self._ns, name) if self._ns else name
+
     def _connect(self, name: str):
         try:
-            rospy.wait_for_service(name, timeout=self.timeout_s)
+            rospy.wait_for_service(self._name(name), timeout=self.timeout_s)
         except rospy.ROSException:
             raise SimulationUnavailable(
-                f"service {rospy.resolve_name(name)} did not come up within {self.timeout_s:.0f} s: "
+                f"service {rospy.resolve_name(self._name(name))} did not come up within {self.timeout_s:.0f} s: "
                 "is the simulation (throw_sim.py, launch/sim.launch) running?") from None
-        return rospy.ServiceProxy(name, SERVICES[name], persistent=True)
+        return rospy.ServiceProxy(self._name(name), SERVICES[name], persistent=True)
 
     def _call(self, name: str, *args):
         try:
