@@ -41,6 +41,7 @@ if __name__ == "__main__":
 
     if "--ros" in sys.argv:
         import rospy
+
         from ur10_catch.ros.arm_client import RosArm
 
         rospy.init_node("pattern_search")

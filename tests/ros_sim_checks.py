@@ -10,11 +10,11 @@ import rostest
 from geometry_msgs.msg import Pose as PoseMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, UInt32
+from ur10_catch.srv import MoveJoints, MovePose
 
 from ur10_catch.bullet import BulletScene
 from ur10_catch.reach import Reach
 from ur10_catch.ros import conversions
-from ur10_catch.srv import MoveJoints, MovePose
 from ur10_catch.throws import Throw
 
 TIMEOUT_S = 20.0
