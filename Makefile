@@ -62,7 +62,7 @@ demo: setup
 test: setup lint unit rostest
 
 lint: $(BUILD)/.venv.stamp
-	$(VENV)/bin/ruff check src scripts tests
+	$(VENV)/bin/ruff check src scripts tests examples
 
 unit: $(BUILD)/.venv.stamp
 	$(PY) -m pytest -q tests

@@ -36,6 +36,7 @@ class PatternSearch(Strategy):
         if offset:
             move(axis, -offset)
 
+
 if __name__ == "__main__":
     from ur10_catch.runner import run_throws, summary_line
 
