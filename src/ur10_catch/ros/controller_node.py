@@ -45,8 +45,12 @@ class CatchControllerNode:
         except (SimulationUnavailable, ValueError) as error:
             rospy.logfatal("catch_controller: %s", error)
             return 1
-        records = run_throws(strategy, arm, o.throws, o.max_moves, log=_say,
-                             keep_going=lambda: not rospy.is_shutdown())
+        try:
+            records = run_throws(strategy, arm, o.throws, o.max_moves, log=_say,
+                                 keep_going=lambda: not rospy.is_shutdown())
+        except SimulationUnavailable as error:
+            rospy.logfatal("catch_controller: lost the simulation: %s", error)
+            return 1
         line = summary_line(records)
         _say(line)
         self._summary.publish(String(line))
