@@ -35,9 +35,22 @@ def trapezoid_time(distance: float, speed: float, accel: float) -> float:
 
 
 def joint_limit_time(path: np.ndarray, model: Ur10Model) -> float:
-    """The least time (s) the path needs with each joint at its velocity limit at most."""
-    travel = np.sum(np.abs(np.diff(path, axis=0)), axis=0)
-    return float(np.max(travel / np.array(model.max_velocity)))
+    """The least time (s) the path needs with each joint at its velocity limit at most.
+
+    Each segment takes at least as long as its slowest joint needs; the segments' times add up.
+    """
+    steps = np.abs(np.diff(path, axis=0)) / np.array(model.max_velocity)
+    return float(np.sum(np.max(steps, axis=1))) if len(steps) else 0.0
+
+
+def lead_speed_cap(delta: np.ndarray, model: Ur10Model) -> float:
+    """The fastest lead-joint speed (rad/s) of a synchronous joint move with joint travels ``delta`` (rad)
+    at which no joint exceeds its velocity limit."""
+    delta = np.abs(delta)
+    moving = delta > 0.0
+    if not np.any(moving):
+        return np.inf
+    return float(np.min(np.array(model.max_velocity)[moving] * np.max(delta) / delta[moving]))
 
 
 def check_speed_scale(speed_scale: float) -> float:
@@ -62,8 +75,8 @@ def plan_joint_move(q0, q1, config: MotionConfig, model: Ur10Model, speed_scale:
     scale = check_speed_scale(speed_scale)
     path = sampled_segment(q0, q1, config.check_step_rad)
     lead = float(np.max(np.abs(q1 - q0)))
-    duration = trapezoid_time(lead, config.joint_speed_radps * scale, config.joint_accel_radps2 * scale)
-    return Plan(path, max(duration, joint_limit_time(path, model)))
+    speed = min(config.joint_speed_radps * scale, lead_speed_cap(q1 - q0, model))
+    return Plan(path, trapezoid_time(lead, speed, config.joint_accel_radps2 * scale))
 
 
 def plan_pose_move(q0, target: Pose, config: MotionConfig, model: Ur10Model,

@@ -1,0 +1,63 @@
+"""Shared fixtures for the core's unit tests: one headless BulletScene per module, fresh seeded Worlds."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ur10_catch.bullet import BulletScene
+from ur10_catch.config import SimConfig
+from ur10_catch.world import World
+
+# URDF joint limits (rad), the issue's numbers: +-2 pi on every joint but the elbow (+-pi).
+LOWER = np.array([-2 * np.pi, -2 * np.pi, -np.pi, -2 * np.pi, -2 * np.pi, -2 * np.pi])
+UPPER = -LOWER
+
+
+@pytest.fixture(scope="module")
+def scene():
+    """A headless scene shared by a module's tests (its arm pose is whatever the last test left)."""
+    s = BulletScene()
+    yield s
+    s.close()
+
+
+@pytest.fixture
+def rng():
+    """A seeded generator, fresh per test."""
+    return np.random.default_rng(20260)
+
+
+@pytest.fixture
+def make_world():
+    """Build Worlds (each with its own scene, closed afterwards): ``make_world(seed=3, **SimConfig fields)``."""
+    built = []
+
+    def build(seed: int = 11, **fields) -> World:
+        world = World(SimConfig(seed=seed, **fields))
+        built.append(world)
+        return world
+
+    yield build
+    for world in built:
+        world.scene.close()
+
+
+@pytest.fixture
+def world(make_world):
+    """A fresh World, seed 11, at the default start joints."""
+    return make_world()
+
+
+def random_joints(rng: np.random.Generator, n: int, elbow_margin: float = 0.0) -> np.ndarray:
+    """n x 6 joint vectors (rad) uniform inside the URDF limits (the elbow kept ``elbow_margin`` inside)."""
+    lower, upper = LOWER.copy(), UPPER.copy()
+    lower[2] += elbow_margin
+    upper[2] -= elbow_margin
+    return rng.uniform(lower, upper, size=(n, 6))
+
+
+def rotation_angle_deg(Ra: np.ndarray, Rb: np.ndarray) -> float:
+    """Angle (deg) of the rotation taking Ra to Rb."""
+    c = (np.trace(Ra.T @ Rb) - 1.0) / 2.0
+    return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))

@@ -1,0 +1,211 @@
+"""The World's moves: refusals leave everything as it was; successful moves advance the clock and feedback."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from ur10_catch import kinematics
+from ur10_catch.config import SimConfig
+from ur10_catch.feedback import measure
+from ur10_catch.motion import trapezoid_time
+from ur10_catch.transforms import Pose
+
+LINKS = ("base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link", "wrist_2_link",
+         "wrist_3_link", "tool0")
+ADJACENT = {frozenset(pair) for pair in zip(LINKS, LINKS[1:])}
+FOLDED = np.array([0.0, -1.57, 3.0, 0.0, 0.0, 0.0])        # forearm folded back onto the upper arm
+HAND_DOWN = np.array([1.0, 0.0, 0.0, 0.0])                   # tool0 +z along base -z
+SOMEWHERE = np.array([-1.2, -1.4, 1.5, -1.7, -1.5708, 0.4])  # where the world is moved before each refusal
+
+
+def snapshot(world) -> dict:
+    """Everything a refusal must leave alone (the move counters apart)."""
+    return {
+        "joints": world.joints.copy(), "pose": world.pose.as_list(), "feedback": world.feedback,
+        "sim_time_s": world.sim_time_s, "throw": world.throw.as_array(), "catches": world.catches,
+        "throws": world.throws, "shown": world.scene.link_pose("tool0").as_list(),
+    }
+
+
+def assert_unchanged(before: dict, after: dict) -> None:
+    before, after = dict(before), dict(after)
+    np.testing.assert_array_equal(after.pop("joints"), before.pop("joints"))
+    np.testing.assert_array_equal(after.pop("throw"), before.pop("throw"))
+    assert after == before
+
+
+def straight_path(qa, qb, n: int = 201) -> np.ndarray:
+    return np.linspace(np.asarray(qa, dtype=float), np.asarray(qb, dtype=float), n)
+
+
+def contacts_at(scene, q) -> list:
+    scene.set_joints(q)
+    return scene.contacts()
+
+
+@pytest.fixture
+def moved(world):
+    """The world after one successful joint move away from its start."""
+    assert world.move_joints(SOMEWHERE).success
+    return world
+
+
+def far_pose(world) -> Pose:
+    return Pose(np.array([3.0, 0.0, 0.5]), world.pose.orientation)
+
+
+REFUSALS = {
+    "nan position": (lambda w: w.move_j_pose(Pose(np.array([np.nan, 0.5, 0.5]), HAND_DOWN)), "NaN"),
+    "inf position": (lambda w: w.move_j_pose(Pose(np.array([0.1, np.inf, 0.5]), HAND_DOWN)), "infinite"),
+    "nan quaternion": (lambda w: w.move_j_pose(Pose(w.pose.position, np.array([0, np.nan, 0, 1.0]))), "NaN"),
+    "zero quaternion": (lambda w: w.move_j_pose(Pose(w.pose.position, np.zeros(4))), "quaternion is zero"),
+    "zero quaternion move_l": (lambda w: w.move_l(Pose(w.pose.position, np.zeros(4))), "quaternion is zero"),
+    "nan move_l": (lambda w: w.move_l(Pose(np.array([0.1, 0.5, -np.inf]), HAND_DOWN)), "infinite"),
+    "short position": (lambda w: w.move_j_pose(Pose(np.array([0.1, 0.5]), HAND_DOWN)), "3 position values"),
+    "5 joints": (lambda w: w.move_joints(SOMEWHERE[:5]), "expected 6 joint positions, got 5"),
+    "7 joints": (lambda w: w.move_joints(np.append(SOMEWHERE, 0.0)), "expected 6 joint positions, got 7"),
+    "nan joints": (lambda w: w.move_joints(SOMEWHERE + [0, 0, np.nan, 0, 0, 0]), "NaN"),
+    "elbow past pi": (lambda w: w.move_joints(SOMEWHERE + [0, 0, 3.5 - SOMEWHERE[2], 0, 0, 0]), "joint limits"),
+    "pan past 2 pi": (lambda w: w.move_joints([6.4, *SOMEWHERE[1:]]), "joint limits"),
+    "unreachable pose": (lambda w: w.move_j_pose(far_pose(w)), "unreachable"),
+    "unreachable line": (lambda w: w.move_l(far_pose(w)), "leaves the workspace"),
+    "self-collision": (lambda w: w.move_joints(FOLDED), "collision"),
+    "floor": (lambda w: w.move_j_pose(Pose(np.array([0.0, 0.7, -0.05]), HAND_DOWN)), "with floor"),
+    "nan speed_scale": (lambda w: w.move_joints(SOMEWHERE + 0.1, speed_scale=np.nan), "speed_scale"),
+    "negative speed_scale": (lambda w: w.move_j_pose(w.pose, speed_scale=-1.0), "speed_scale"),
+    "inf speed_scale move_l": (lambda w: w.move_l(w.pose, speed_scale=np.inf), "speed_scale"),
+}
+
+
+@pytest.mark.parametrize("case", list(REFUSALS))
+def test_refused_move_leaves_the_world_as_it_was(moved, case):
+    move, reason = REFUSALS[case]
+    before, moves, refused = snapshot(moved), moved.moves, moved.refused
+    result = move(moved)
+    assert not result.success
+    assert result.message.startswith("refused: ") and reason in result.message, result.message
+    assert result.duration_s == 0.0
+    assert moved.moves == moves + 1 and moved.refused == refused + 1
+    assert_unchanged(before, snapshot(moved))
+    np.testing.assert_array_equal(result.joints, before["joints"])
+    assert result.pose.as_list() == before["pose"] and result.feedback == before["feedback"]
+
+
+def test_refused_world_still_moves_afterwards(moved):
+    assert not moved.move_joints(FOLDED).success
+    result = moved.move_joints(SOMEWHERE + [0.2, 0.0, 0.0, 0.0, 0.0, 0.0])
+    assert result.success and result.message == "moved"
+
+
+def test_folded_pose_is_a_self_collision_named_in_the_refusal(world, scene):
+    found = contacts_at(scene, FOLDED)
+    assert found, "the folded pose must be in self-collision"
+    assert all(c.link_b != "floor" and frozenset((c.link_a, c.link_b)) not in ADJACENT for c in found)
+    result = world.move_joints(FOLDED)
+    assert not result.success
+    named = re.search(r"collision (?:at the goal|at \d+% of the path): (\w+) with (\w+)", result.message)
+    assert named, result.message
+    pair = {named.group(1), named.group(2)}
+    assert pair <= set(LINKS)
+    # The pair named is one that collides somewhere along the straight joint path to the folded pose.
+    along = {frozenset((c.link_a, c.link_b)) for q in straight_path(world.joints, FOLDED, 101)
+             for c in contacts_at(scene, q)}
+    assert frozenset(pair) in along
+
+
+def test_adjacent_links_are_never_reported(scene, rng):
+    # Parent and child overlap at every joint; they must be filtered, as must the base on the floor.
+    assert contacts_at(scene, SimConfig().start_joints_rad) == []
+    reported = set()
+    for q in rng.uniform(-np.pi, np.pi, size=(300, 6)):
+        reported |= {frozenset((c.link_a, c.link_b)) for c in contacts_at(scene, q)}
+    assert reported, "random configurations should collide now and then"
+    assert not reported & ADJACENT
+    assert frozenset(("base_link", "floor")) not in reported
+
+
+def find_colliding_path(scene, seed: int = 3):
+    """Two collision-free joint vectors whose straight joint path collides for at least a tenth of the way."""
+    rng = np.random.default_rng(seed)
+    bound = np.array([np.pi, np.pi, 2.6, np.pi, np.pi, np.pi])
+    for _ in range(500):
+        qa, qb = rng.uniform(-bound, bound), rng.uniform(-bound, bound)
+        if contacts_at(scene, qa) or contacts_at(scene, qb):
+            continue
+        hit = np.array([bool(contacts_at(scene, q)) for q in straight_path(qa, qb)])
+        if hit.mean() >= 0.1:
+            return qa, qb
+    raise AssertionError("no colliding path found")
+
+
+def test_path_through_a_collision_is_refused_though_both_ends_are_free(make_world, scene):
+    qa, qb = find_colliding_path(scene)
+    world = make_world(start_joints_rad=tuple(qa))
+    assert world.scene.is_free(qb) and world.scene.is_free(qa)
+    before = snapshot(world)
+    result = world.move_joints(qb)
+    assert not result.success
+    assert re.search(r"collision at \d+% of the path", result.message), result.message
+    assert_unchanged(before, snapshot(world))
+    assert world.refused == 1
+
+
+def test_floor_collision_is_caught_for_joint_moves_too(world, scene):
+    # The arm swung down through the floor from the start: shoulder lift well below horizontal.
+    target = np.array([-1.5708, 0.6, 0.0, -1.5708, -1.5708, 0.0])
+    assert any(c.link_b == "floor" for c in contacts_at(scene, target))
+    result = world.move_joints(target)
+    assert not result.success and "floor" in result.message
+
+
+def test_successful_joint_move_reports_its_duration_and_advances_the_clock(world):
+    before_time, moves, refused = world.sim_time_s, world.moves, world.refused
+    target = world.joints + np.array([0.8, 0.3, -0.2, 0.1, 0.0, 0.5])
+    result = world.move_joints(target)
+    assert result.success and result.message in ("moved", "caught")
+    assert result.duration_s == pytest.approx(trapezoid_time(0.8, 1.05, 1.4))
+    assert world.sim_time_s == pytest.approx(before_time + result.duration_s)
+    assert (world.moves, world.refused) == (moves + 1, refused)
+    np.testing.assert_allclose(world.joints, target)
+    np.testing.assert_allclose(result.pose.matrix(), kinematics.forward(target), atol=1e-12)
+    np.testing.assert_allclose(world.scene.link_pose("tool0").position, result.pose.position, atol=1e-6)
+    assert result.feedback == world.feedback == measure(world.throw, world.pose, world.config.catch)
+
+
+def test_successful_pose_moves_advance_the_clock(world):
+    start = world.pose
+    total = 0.0
+    for move, offset in ((world.move_j_pose, (0.05, 0.0, 0.0)), (world.move_l, (0.0, -0.1, 0.05))):
+        target = Pose(world.pose.position + np.array(offset), start.orientation)
+        result = move(target)
+        assert result.success, result.message
+        assert result.duration_s > 0.0
+        total += result.duration_s
+        np.testing.assert_allclose(world.pose.position, target.position, atol=1e-9)
+    assert world.sim_time_s == pytest.approx(total)
+    assert world.refused == 0 and world.moves == 2
+
+
+def test_non_unit_quaternion_is_normalised_and_accepted(world):
+    turn = Rotation.from_quat(world.pose.orientation) * Rotation.from_euler("x", 0.2)
+    target = Pose(world.pose.position + np.array([0.0, 0.05, 0.0]), 3.7 * turn.as_quat())
+    result = world.move_j_pose(target)
+    assert result.success, result.message
+    got = Rotation.from_quat(world.pose.orientation)
+    assert (got.inv() * turn).magnitude() < 1e-9
+    np.testing.assert_allclose(world.pose.position, target.position, atol=1e-9)
+
+
+def test_moving_onto_the_trajectory_is_caught(world):
+    option = world.reach.best_option(world.throw, world.joints)
+    assert option is not None
+    result = world.move_j_pose(option.pose)
+    if not result.success:   # the straight joint path from the start may collide: go through a free pose
+        result = world.move_joints(option.joints)
+    assert result.success, result.message
+    assert result.caught and result.message == "caught" and world.catches == 1
+    assert result.feedback.distance_error_m < 1e-6 and result.feedback.angular_error_deg < 1e-4
