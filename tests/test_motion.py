@@ -163,3 +163,14 @@ def test_move_l_out_of_the_workspace_is_refused(target_position):
 def test_joint_target_outside_the_limits_is_refused():
     with pytest.raises(MoveRefused, match="joint limits"):
         plan_joint_move(START, START + np.array([0.0, 0.0, 2.0, 0.0, 0.0, 0.0]), MotionConfig(), UR10)
+
+
+def test_move_l_path_is_checked_at_the_joint_step_of_joint_moves():
+    """Between its 1 cm IK samples a line's joints may change a lot near singular poses; the checked
+    path is densified so no joint changes more than MotionConfig.check_step_rad between checks."""
+    config = MotionConfig()
+    q0 = np.array([-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0])
+    start = Pose.from_matrix(kinematics.forward(q0))
+    target = Pose(np.array([0.1, 0.2, 0.6]), start.orientation)  # passes near the base axis: fast pan
+    plan = plan_linear_move(q0, start, target, config, kinematics.UR10)
+    assert np.max(np.abs(np.diff(plan.path, axis=0))) <= config.check_step_rad + 1e-12

@@ -67,6 +67,12 @@ def sampled_segment(q0: np.ndarray, q1: np.ndarray, step_rad: float) -> np.ndarr
     return q0 + s * (q1 - q0)
 
 
+def densified(path: np.ndarray, step_rad: float) -> np.ndarray:
+    """``path`` with joint-space samples added so no joint changes more than ``step_rad`` between checks."""
+    pieces = [sampled_segment(a, b, step_rad)[:-1] for a, b in zip(path[:-1], path[1:])]
+    return np.vstack([*pieces, path[-1:]])
+
+
 def plan_joint_move(q0, q1, config: MotionConfig, model: Ur10Model, speed_scale: float = 0.0) -> Plan:
     """A movej from q0 to q1 (rad): refused outside the joint limits."""
     q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
@@ -109,7 +115,7 @@ def plan_linear_move(q0, start: Pose, target: Pose, config: MotionConfig, model:
         if np.max(np.abs(q - path[-1])) > config.max_line_joint_step_rad:
             raise MoveRefused(f"the line passes a singularity (wrist flip) at {100 * s:.0f}% of the way")
         path.append(q)
-    path = np.array(path)
+    path = densified(np.array(path), config.check_step_rad)
     duration = max(
         trapezoid_time(length, config.linear_speed_mps * scale, config.linear_accel_mps2 * scale),
         trapezoid_time(turn, config.linear_rot_speed_radps * scale, config.linear_rot_accel_radps2 * scale),
