@@ -125,10 +125,11 @@ def test_sampler_draws_again_until_catchable(scene):
 
 
 def test_impossible_throw_range_raises_a_clear_error(make_world):
-    # Launch 5 m away, far out of the UR10's 1.3 m reach. A coarse reach search keeps this quick.
+    # Launch 5 m away, far out of the UR10's 1.3 m reach: with the default reach search this must still
+    # end quickly (points beyond the arm's length are skipped without IK).
     far = ThrowConfig(x_range_m=(5.0, 5.5))
     with pytest.raises(Ur10CatchError, match="no catchable throw in 1000 draws"):
-        make_world(seed=1, throw=far, reach=ReachConfig(samples_along_flight=3, rolls=2))
+        make_world(seed=1, throw=far)
 
 
 def test_sampler_gives_up_after_max_draws():

@@ -36,6 +36,11 @@ class Ur10Model:
         return ((self.d1, 0.0, np.pi / 2), (0.0, self.a2, 0.0), (0.0, self.a3, 0.0),
                 (self.d4, 0.0, np.pi / 2), (self.d5, 0.0, -np.pi / 2), (self.d6, 0.0, 0.0))
 
+    @property
+    def max_reach_m(self) -> float:
+        """An upper bound (m) on tool0's distance from the shoulder point (0, 0, d1): the links' lengths."""
+        return abs(self.a2) + abs(self.a3) + self.d4 + self.d5 + self.d6
+
     def within_limits(self, q: np.ndarray) -> bool:
         """Whether joint vector q (rad) lies inside the position limits."""
         return bool(np.all(q >= np.array(self.lower) - 1e-9) and np.all(q <= np.array(self.upper) + 1e-9))
