@@ -59,6 +59,7 @@ class RosArm(Arm):
         self._latest.wait(lambda s: {"distance_error", "angular_error", "caught", "throw_id", "ee_pose"}
                           <= set(s.values), timeout_s, "state topics")
         self._last: MoveResult | None = None
+        self._throw = self._throw_id()  # the throw being worked on
 
     def _name(self, name: str) -> str:
         return rospy.names.ns_join(self._ns, name) if self._ns else name
@@ -109,17 +110,17 @@ class RosArm(Arm):
             return self._latest.values["throw_id"].data
 
     def new_throw(self) -> Feedback:
-        before = self._throw_id()
         self._call("new_throw")
-        return self._await_throw_after(before)
+        return self._await_next_throw()
 
     def next_throw(self) -> Feedback:
-        return self._await_throw_after(self._throw_id())
+        return self._await_next_throw()
 
-    def _await_throw_after(self, throw_id: int) -> Feedback:
-        """Wait for /throw_id to pass ``throw_id``, then for fresh errors of the new throw."""
+    def _await_next_throw(self) -> Feedback:
+        """Wait for /throw_id to pass the throw worked on, then for fresh errors of the new throw."""
         latest = self._latest
-        latest.wait(lambda s: s.values["throw_id"].data > throw_id, self.timeout_s, "new throw")
+        latest.wait(lambda s: s.values["throw_id"].data > self._throw, self.timeout_s, "new throw")
+        self._throw = self._throw_id()
         with latest.cond:
             seen = dict(latest.stamps)
         latest.wait(lambda s: all(s.stamps[k] > seen[k] for k in ("distance_error", "angular_error", "caught",

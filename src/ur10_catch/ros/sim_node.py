@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import threading
+from dataclasses import dataclass
 
 import rospy
 from geometry_msgs.msg import PoseStamped
@@ -14,15 +15,28 @@ from std_srvs.srv import Trigger, TriggerResponse
 from ur10_catch.srv import MoveJoints, MoveJointsResponse, MovePose, MovePoseResponse
 
 from ..bullet import BulletScene
-from ..feedback import MoveResult
+from ..feedback import Feedback, MoveResult
+from ..throws import Throw
+from ..transforms import Pose
 from ..world import World
 from . import conversions, params
+
+
+@dataclass(frozen=True)
+class _State:
+    """What the topics carry, captured under the lock and published outside it."""
+
+    feedback: Feedback
+    joints: tuple
+    pose: Pose
+    throw_id: int
+    throw: Throw
 
 
 class ThrowSimNode:
     """The catch game over ROS. Moves are served one at a time; state goes out on latched topics.
 
-    Publishers (latched, republished at ~publish_rate):
+    Publishers (latched; published after every change and republished at ~publish_rate):
         /distance_error (std_msgs/Float64, m), /angular_error (std_msgs/Float64, deg),
         /caught (std_msgs/Bool), /throw_id (std_msgs/UInt32: throws drawn so far),
         /joint_states (sensor_msgs/JointState, rad), /ee_pose (geometry_msgs/PoseStamped, base_link),
@@ -48,9 +62,10 @@ class ThrowSimNode:
         rospy.Service("move_l", MovePose, lambda req: self._move_pose(req, self.world.move_l))
         rospy.Service("move_joints", MoveJoints, self._move_joints)
         rospy.Service("new_throw", Trigger, self._new_throw)
+        self._wake = threading.Event()
         with self._lock:
-            self._publish_state(new_throw=True)
-        rospy.Timer(rospy.Duration(1.0 / self.options.publish_rate_hz), lambda _: self._republish())
+            self._changed()
+        threading.Thread(target=self._publish_loop, name="state_publisher", daemon=True).start()
         rospy.loginfo("throw_sim ready: throw %d, distance error %.3f m, angular error %.1f deg",
                       self.world.throws, self.world.feedback.distance_error_m,
                       self.world.feedback.angular_error_deg)
@@ -76,7 +91,7 @@ class ThrowSimNode:
     def _serve(self, move) -> MoveResult:
         with self._lock:
             result = move()
-            self._publish_state()
+            self._changed()
             if not result.success:
                 rospy.loginfo("move %d %s", self.world.moves, result.message)
             elif result.caught:
@@ -94,33 +109,43 @@ class ThrowSimNode:
         with self._lock:
             if self.world.throws == caught_throw:  # /new_throw may have been called meanwhile
                 self.world.new_throw()
-                self._publish_state(new_throw=True)
+                self._changed()
 
     def _new_throw(self, _request) -> TriggerResponse:
         with self._lock:
             self.world.new_throw()
-            self._publish_state(new_throw=True)
+            self._changed()
             f = self.world.feedback
         return TriggerResponse(True, f"throw {self.world.throws}: distance error {f.distance_error_m:.3f} m, "
                                      f"angular error {f.angular_error_deg:.1f} deg")
 
-    def _publish_state(self, new_throw: bool = False) -> None:
-        f, now = self.world.feedback, rospy.Time.now()
+    def _changed(self) -> None:
+        """Capture the state for the topics and wake the publisher (call with the lock held)."""
+        w = self.world
+        self._state = _State(w.feedback, tuple(w.joints), w.pose, w.throws, w.throw)
+        self._wake.set()
+
+    def _publish_loop(self) -> None:
+        """Publish at once after every change, and at ~publish_rate otherwise; services never wait on it."""
+        period, published_throw = 1.0 / self.options.publish_rate_hz, None
+        while not rospy.is_shutdown():
+            self._wake.wait(timeout=period)
+            self._wake.clear()
+            with self._lock:
+                state = self._state
+            self._publish(state, reveal=state.throw_id != published_throw)
+            published_throw = state.throw_id
+
+    def _publish(self, state: _State, reveal: bool) -> None:
+        f, now = state.feedback, rospy.Time.now()
         self._pubs["distance"].publish(Float64(f.distance_error_m))
         self._pubs["angle"].publish(Float64(f.angular_error_deg))
         self._pubs["caught"].publish(Bool(f.caught))
-        self._pubs["joints"].publish(conversions.joint_state(self.world.joints, now))
-        self._pubs["pose"].publish(conversions.pose_stamped(self.world.pose, now))
-        if new_throw and "throw" in self._pubs:
-            self._pubs["throw"].publish(conversions.throw_msg(self.world.throw))
-        self._pubs["throw_id"].publish(UInt32(self.world.throws))
-
-    def _republish(self) -> None:
-        if self._lock.acquire(blocking=False):
-            try:
-                self._publish_state()
-            finally:
-                self._lock.release()
+        self._pubs["joints"].publish(conversions.joint_state(state.joints, now))
+        self._pubs["pose"].publish(conversions.pose_stamped(state.pose, now))
+        if reveal and "throw" in self._pubs:
+            self._pubs["throw"].publish(conversions.throw_msg(state.throw))
+        self._pubs["throw_id"].publish(UInt32(state.throw_id))  # last: a new id means the rest is new
 
     def spin(self) -> None:
         rospy.spin()

@@ -1,0 +1,148 @@
+"""The command line of ``python -m ur10_catch.bench`` (see the package docstring for what it does)."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+import time
+from pathlib import Path
+
+from ..exceptions import Ur10CatchError
+from . import results
+from .options import BenchOptions
+from .suite import make_suite, throw_from_list
+from .table import markdown_table, summarise, text_table
+from .worker import check_strategies, run_suite
+
+
+def parser() -> argparse.ArgumentParser:
+    d = BenchOptions()
+    p = argparse.ArgumentParser(prog="python -m ur10_catch.bench",
+                                description="Benchmark catch strategies over a seeded suite of throws.")
+    p.add_argument("--strategies", default=",".join(d.strategies),
+                   help=f"comma-separated strategy names (default: all, {','.join(d.strategies)})")
+    p.add_argument("--throws", type=int, default=d.throws, help=f"throws in the suite (default {d.throws})")
+    p.add_argument("--seed", type=int, default=d.seed, help=f"seed of the suite (default {d.seed})")
+    p.add_argument("--max-moves", type=int, default=d.max_moves,
+                   help=f"move budget per throw (default {d.max_moves})")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
+    p.add_argument("--json", metavar="FILE", help="write every per-throw record and the summary as JSON")
+    p.add_argument("--plots", metavar="DIR", help="write the plots (PNG) into DIR")
+    p.add_argument("--report", metavar="DIR", help="write DIR/benchmarks.md with the plots in DIR/img/")
+    p.add_argument("--record", metavar="FILE.gif", help="render one throw of the first strategy as a GIF")
+    p.add_argument("--record-throw", type=int, default=None, metavar="INDEX",
+                   help="the suite index to record (default: the first throw every strategy caught)")
+    p.add_argument("--speed", action="store_true", help="also measure moves, IK and collision checks per second "
+                                                        "(always done with --report)")
+    p.add_argument("--ros", action="store_true", help="also run the first --ros-throws throws through the real "
+                                                      "nodes and report the ROS cost per move")
+    p.add_argument("--ros-throws", type=int, default=10, help="throws per strategy over ROS (default 10)")
+    p.add_argument("--ros-timeout", type=float, default=30.0,
+                   help="s to wait for roscore and the simulation to come up (default 30)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p
+
+
+class UsageError(ValueError):
+    """A bad command line: printed as one line, exit status 2."""
+
+
+def options_from(args) -> BenchOptions:
+    """BenchOptions from the parsed arguments; UsageError for a bad value or an unknown strategy."""
+    names = tuple(n.strip() for n in args.strategies.split(",") if n.strip())
+    try:
+        options = BenchOptions(strategies=names, throws=args.throws, seed=args.seed, max_moves=args.max_moves,
+                               workers=args.workers, progress=not args.no_progress)
+        check_strategies(names)
+    except ValueError as error:
+        raise UsageError(str(error)) from None
+    if args.record_throw is not None and not 0 <= args.record_throw < options.throws:
+        raise UsageError(f"--record-throw {args.record_throw} is not in the suite (0 to {options.throws - 1})")
+    return options
+
+
+def _say(line: str = "") -> None:
+    print(line, flush=True)
+
+
+def _pictures(args, options, doc, summaries):
+    images, recording = {}, None
+    folder = Path(args.report) / "img" if args.report else (Path(args.plots) if args.plots else None)
+    if folder is not None:
+        from .plots import write_all
+        images = write_all(doc["records"], options.strategies, options.max_moves, folder, options.sim)
+    if args.record:
+        from .recording import record_throw
+        index = args.record_throw if args.record_throw is not None else results.pick_throw(doc["records"])
+        throw = throw_from_list(results.throw_of(doc["records"], index), options.sim.throw.gravity_mps2)
+        recording = record_throw(options.strategies[0], throw, args.record, options.sim, options.max_moves, index)
+        _say(f"recording: {recording.path} ({recording.frames} frames, {options.strategies[0]} on throw {index})")
+    return images, recording
+
+
+def _in_process(options: BenchOptions) -> tuple:
+    """(suite, records, wall s) of the in-process run, with its table printed."""
+    start = time.perf_counter()
+    suite = make_suite(options.throws, options.seed, options.sim)
+    records = run_suite(options, suite)
+    wall = time.perf_counter() - start
+    _say(f"suite: {options.throws} throws, seed {options.seed}, move budget {options.max_moves}; "
+         f"{options.worker_count} workers, {wall:.1f} s")
+    _say(text_table(summarise(records, options.strategies)))
+    return suite, records, wall
+
+
+def _over_ros(args, options: BenchOptions, suite: list) -> tuple:
+    """(the JSON ros section, its table cells, failed rows) of the --ros comparison, printed."""
+    from .ros_bench import RosOptions, compare, failures, ros_cells
+    section = compare(options, RosOptions(throws=args.ros_throws, timeout_s=args.ros_timeout), suite)
+    cells = ros_cells(section)
+    _say("\nover ROS (same throws, own roscore and throw_sim):")
+    _say(text_table([], cells))
+    for row in failures(section):
+        print(f"ur10_catch.bench: over ROS, {row['error']}", file=sys.stderr)
+    return section, cells, failures(section)
+
+
+def _speed(options: BenchOptions) -> list:
+    from .speed import measure_speed, speed_lines
+    lines = speed_lines(measure_speed(sim=options.sim))
+    _say("\nspeed of the simulation, one process:\n  " + "\n  ".join(lines))
+    return lines
+
+
+def run(args, command: str) -> int:
+    """The whole run: 0, or 1 when a strategy failed over ROS (everything else is written all the same)."""
+    options = options_from(args)
+    suite, records, wall = _in_process(options)
+    summaries = summarise(records, options.strategies)
+    ros_section, ros_text, failed = _over_ros(args, options, suite) if args.ros else (None, None, [])
+    doc = results.document(command, options, options.worker_count, wall, records, summaries, ros_section)
+    if args.json:
+        _say(f"records: {results.write(args.json, doc)}")
+    speed = _speed(options) if args.speed or args.report else None
+    images, recording = _pictures(args, options, doc, summaries)
+    if args.report:
+        from .report import write_report
+        table = markdown_table([], ros_text) if ros_text else None
+        _say(f"report: {write_report(args.report, doc, summaries, images, speed, table, recording)}")
+    return 1 if failed else 0
+
+
+def main(argv=None) -> int:
+    """Parse ``argv`` (default sys.argv[1:]), run, print; 0 on success, 1 on a bench error, 2 on bad usage.
+
+    A strategy that raises is a bug, not a bench error: its traceback is shown as it is.
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = parser().parse_args(argv)
+    command = " ".join(["python -m ur10_catch.bench", *map(shlex.quote, argv)])
+    try:
+        return run(args, command)
+    except UsageError as error:
+        print(f"ur10_catch.bench: {error}", file=sys.stderr)
+        return 2
+    except Ur10CatchError as error:
+        print(f"ur10_catch.bench: {error}", file=sys.stderr)
+        return 1

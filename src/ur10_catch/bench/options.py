@@ -1,0 +1,43 @@
+"""The benchmark's settings with their documented defaults (the issue's default suite: 200 throws, seed 2026)."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+
+from ..config import SimConfig
+
+
+def _all_strategies() -> tuple:
+    from ..strategies import STRATEGIES
+    return tuple(STRATEGIES)
+
+
+@dataclass(frozen=True)
+class BenchOptions:
+    """What to run: strategies over a seeded suite of throws, in ``workers`` processes (None = all cores).
+
+    ``sim`` holds the throw ranges and catch thresholds; its own seed is not used (the suite has ``seed``).
+    """
+
+    strategies: tuple = field(default_factory=_all_strategies)
+    throws: int = 200
+    seed: int = 2026
+    max_moves: int = 300
+    workers: int | None = None
+    progress: bool = True
+    sim: SimConfig = field(default_factory=SimConfig)
+
+    def __post_init__(self):
+        if self.throws < 1:
+            raise ValueError(f"throws must be at least 1, got {self.throws}")
+        if self.max_moves < 1:
+            raise ValueError(f"max_moves must be at least 1, got {self.max_moves}")
+        if not self.strategies:
+            raise ValueError("no strategy to run")
+
+    @property
+    def worker_count(self) -> int:
+        """Processes to use: ``workers``, or every core; never more than there are runs."""
+        wanted = self.workers or os.cpu_count() or 1
+        return max(1, min(wanted, self.throws * len(self.strategies)))

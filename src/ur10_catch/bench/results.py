@@ -1,0 +1,106 @@
+"""The benchmark's JSON file: its schema (TOP_FIELDS, RECORD_FIELDS; see the package docstring and
+docs/benchmarks.md), writing and reading.
+"""
+
+from __future__ import annotations
+
+import json
+from datetime import UTC, datetime
+from pathlib import Path
+
+SCHEMA = "ur10_catch.bench/1"
+
+# (field, JSON type, meaning): the document's top level.
+TOP_FIELDS = (
+    ("schema", "str", f"{SCHEMA!r}"),
+    ("command", "str", "the command line that made the file"),
+    ("created", "str", "when, ISO 8601 in UTC"),
+    ("suite", "object", "throws, seed, max_moves (per throw), gravity_mps2"),
+    ("workers", "int", "worker processes of the in-process run"),
+    ("wall_time_s", "float", "wall time of the whole in-process run (s), suite drawing included"),
+    ("strategies", "list[str]", "the strategies, in the table's order"),
+    ("summary", "list[object]", "one per strategy: the table's figures (catch_rate, moves_median, moves_p95, "
+                                "moves_max, sim_time_median_s, wall_ms_per_move, wall_ms_per_throw_median, "
+                                "refused, moves_per_s, ...)"),
+    ("records", "list[object]", "one per strategy and throw, sorted by strategy then index (fields below)"),
+    ("ros", "object or null", "with --ros: throws, records (same fields, plus from_start) and comparison "
+                              "(per strategy: in_process_ms_per_move, ros_ms_per_move, ratio, "
+                              "overhead_ms_per_move, same_outcome)"),
+)
+
+# (field, JSON type, meaning): one per-throw record.
+RECORD_FIELDS = (
+    ("index", "int", "the throw's position in the suite (0-based); every strategy sees the same throw at an index"),
+    ("strategy", "str", "the strategy's name"),
+    ("caught", "bool", "caught within the move budget (distance < 0.05 m and angle < 5 deg at once)"),
+    ("moves", "int", "moves asked for, refused ones included"),
+    ("refused", "int", "moves the simulation refused (collision, unreachable, joint limits); the arm stayed"),
+    ("sim_time_s", "float", "simulated time of the moves (s), as a UR controller would take them"),
+    ("wall_time_s", "float", "wall-clock time of the throw (s): the strategy's thinking and the simulation"),
+    ("distance_error_m", "float", "distance error after the last move (m)"),
+    ("angular_error_deg", "float", "angular error after the last move (deg)"),
+    ("throw", "list[6]", "the throw, revealed after the fact: [x0, y0, z0] m and [vx, vy, vz] m/s, base_link"),
+    ("trace", "list[moves][5]", "after each move: [distance error m, angular error deg, tool0 x, y, z m]"),
+)
+RECORD_KEYS = tuple(name for name, _, _ in RECORD_FIELDS)
+
+
+def record_dict(record) -> dict:
+    """A ThrowRecord as a JSON-ready dict with exactly RECORD_KEYS, numbers as plain Python types."""
+    d = record.as_dict() if hasattr(record, "as_dict") else dict(record)
+    return {k: _plain(d[k]) for k in RECORD_KEYS}
+
+
+def _plain(value):
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if hasattr(value, "item"):  # numpy scalars
+        return value.item()
+    return value
+
+
+def document(command: str, options, workers: int, wall_time_s: float, records: list, summaries: list,
+             ros: dict | None = None) -> dict:
+    """The whole JSON document of one run."""
+    return {
+        "schema": SCHEMA,
+        "command": command,
+        "created": datetime.now(UTC).isoformat(timespec="seconds"),
+        "suite": {"throws": options.throws, "seed": options.seed, "max_moves": options.max_moves,
+                  "gravity_mps2": options.sim.throw.gravity_mps2},
+        "workers": workers,
+        "wall_time_s": wall_time_s,
+        "strategies": list(options.strategies),
+        "summary": [s.as_dict() for s in summaries],
+        "records": [record_dict(r) for r in records],
+        "ros": ros,
+    }
+
+
+def write(path, doc: dict) -> Path:
+    """Write the document as compact JSON (the traces make it large), parent folders made as needed."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(doc) + "\n")
+    return path
+
+
+def read(path) -> dict:
+    """Read a document written by ``write``; refuses another schema."""
+    doc = json.loads(Path(path).read_text())
+    if doc.get("schema") != SCHEMA:
+        raise ValueError(f"{path}: not a {SCHEMA} file (schema {doc.get('schema')!r})")
+    return doc
+
+
+def pick_throw(records: list) -> int:
+    """The first suite index that every strategy in ``records`` (dicts) caught; else the first index."""
+    caught, indices = {}, sorted({r["index"] for r in records})
+    for r in records:
+        caught.setdefault(r["index"], []).append(bool(r["caught"]))
+    return next((i for i in indices if all(caught[i])), indices[0])
+
+
+def throw_of(records: list, index: int) -> list:
+    """The [x0, y0, z0, vx, vy, vz] of suite throw ``index``, from the records (dicts)."""
+    return next(r["throw"] for r in records if r["index"] == index)

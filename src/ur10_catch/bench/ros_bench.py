@@ -1,0 +1,233 @@
+"""The --ros mode: the same strategies and throws through the real nodes, and what ROS costs per move.
+
+It starts its own roscore on a free port, then per strategy a fresh ``throw_sim`` (``~seed`` = the suite's
+seed, ``~catch_pause`` 0) and the client ``ur10_catch.ros.bench_client`` (RosArm, persistent service
+connections) in the ROS environment sourced from the workspace. Each of these runs in its own process
+group, and every one is stopped in a ``finally``. The in-process reference runs the same throws in this
+process just before and just after (averaged, as the machine's load drifts), so ROS cost per move =
+ROS wall ms per move - in-process wall ms per move.
+No rospy here: everything ROS happens in the child processes.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import xmlrpc.client
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from ..exceptions import Ur10CatchError
+from .options import BenchOptions
+from .suite import throw_to_list
+from .table import summarise_one
+from .worker import run_suite
+
+REPO = Path(__file__).resolve().parents[3]
+
+
+class RosBenchError(Ur10CatchError):
+    """The ROS benchmark could not run: no ROS environment, roscore or the simulation did not come up."""
+
+
+@dataclass(frozen=True)
+class RosOptions:
+    """Throws per strategy, how long to wait for roscore and the simulation (s), the workspace setup."""
+
+    throws: int = 10
+    timeout_s: float = 30.0
+    stop_timeout_s: float = 5.0
+    seconds_per_move: float = 0.05   # a generous bound on one move over ROS, for the client's time limit
+    setup_bash: Path = REPO / "build" / "ws" / "devel" / "setup.bash"
+
+
+def ros_environment(setup_bash: Path, port: int, ros_home: Path) -> dict:
+    """This environment with the workspace sourced, the master on ``port`` and logs under ``ros_home``."""
+    if not Path(setup_bash).is_file():
+        raise RosBenchError(f"{setup_bash} not found: run `make setup` to build the catkin workspace")
+    dump = subprocess.run(["bash", "-c", f'source "{setup_bash}" && env -0'], capture_output=True, check=True)
+    env = dict(line.split("=", 1) for line in dump.stdout.decode().split("\0") if "=" in line)
+    env.update(ROS_MASTER_URI=f"http://localhost:{port}", ROS_HOSTNAME="localhost", ROS_HOME=str(ros_home),
+               ROS_LOG_DIR=str(ros_home / "log"))
+    env.pop("ROS_IP", None)
+    return env
+
+
+def free_port() -> int:
+    """A TCP port that was free a moment ago (the kernel's pick)."""
+    with socket.socket() as s:
+        s.bind(("localhost", 0))
+        return s.getsockname()[1]
+
+
+class Processes:
+    """Child processes, each in its own process group, stopped together (SIGINT, then SIGKILL)."""
+
+    def __init__(self, env: dict, logs: Path, stop_timeout_s: float):
+        self.env, self.logs, self.stop_timeout_s = env, logs, stop_timeout_s
+        self.running: list = []
+
+    def start(self, name: str, command: list) -> subprocess.Popen:
+        log = open(self.logs / f"{name}.log", "w")
+        proc = subprocess.Popen(command, env=self.env, stdout=log, stderr=subprocess.STDOUT,
+                                stdin=subprocess.DEVNULL, start_new_session=True)
+        log.close()
+        self.running.append(proc)
+        return proc
+
+    def stop(self, proc: subprocess.Popen) -> None:
+        for sig in (signal.SIGINT, signal.SIGKILL):
+            try:
+                os.killpg(proc.pid, sig)
+            except ProcessLookupError:
+                break
+            try:
+                proc.wait(self.stop_timeout_s)
+                break
+            except subprocess.TimeoutExpired:
+                continue
+        if proc in self.running:
+            self.running.remove(proc)
+
+    def stop_all(self) -> None:
+        for proc in reversed(list(self.running)):
+            self.stop(proc)
+
+    def tail(self, name: str, lines: int = 15) -> str:
+        path = self.logs / f"{name}.log"
+        text = path.read_text(errors="replace").splitlines() if path.exists() else []
+        return "\n".join(text[-lines:])
+
+
+def wait_for_master(uri: str, core: subprocess.Popen, timeout_s: float) -> None:
+    """Until the master at ``uri`` answers; raises if roscore exits or ``timeout_s`` passes."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if core.poll() is not None:
+            raise RosBenchError(f"roscore exited with status {core.returncode} before the master came up")
+        try:
+            xmlrpc.client.ServerProxy(uri).getPid("/ur10_catch_bench")
+            return
+        except OSError:
+            time.sleep(0.2)
+    raise RosBenchError(f"the ROS master at {uri} did not come up within {timeout_s:.0f} s")
+
+
+def _client(procs: Processes, strategy: str, options: BenchOptions, ros: RosOptions, out: Path) -> list:
+    sim = procs.start(f"throw_sim_{strategy}", ["rosrun", "ur10_catch", "throw_sim.py", f"_seed:={options.seed}",
+                                                 "_catch_pause:=0.0"])
+    try:
+        command = [sys.executable, "-m", "ur10_catch.ros.bench_client", "--strategy", strategy,
+                   "--throws", str(ros.throws), "--max-moves", str(options.max_moves),
+                   "--timeout", str(ros.timeout_s), "--out", str(out)]
+        limit = ros.timeout_s + ros.throws * options.max_moves * ros.seconds_per_move + 30.0
+        client = procs.start(f"client_{strategy}", command)
+        try:
+            status = client.wait(limit)
+        except subprocess.TimeoutExpired:
+            raise RosBenchError(f"the ROS client for {strategy} did not finish within {limit:.0f} s") from None
+        if status != 0:
+            raise RosBenchError(f"the ROS client for {strategy} failed (status {status}):\n"
+                                f"{procs.tail(f'client_{strategy}')}\n-- throw_sim log:\n"
+                                f"{procs.tail(f'throw_sim_{strategy}')}")
+        return json.loads(out.read_text())
+    finally:
+        procs.stop(sim)
+
+
+def run_ros(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
+    """{strategy: records over ROS, or the RosBenchError it failed with} for the first ``ros.throws`` throws.
+
+    roscore not coming up fails the whole run; one strategy's client failing does not stop the others.
+    """
+    with tempfile.TemporaryDirectory(prefix="ur10_catch_bench_ros_") as tmp:
+        tmp = Path(tmp)
+        port = free_port()
+        procs = Processes(ros_environment(ros.setup_bash, port, tmp), tmp, ros.stop_timeout_s)
+        try:
+            core = procs.start("roscore", ["roscore", "-p", str(port)])
+            wait_for_master(f"http://localhost:{port}", core, ros.timeout_s)
+            found = {}
+            for name in options.strategies:
+                try:
+                    records = _client(procs, name, options, ros, tmp / f"{name}.json")
+                except RosBenchError as error:
+                    found[name] = error
+                    continue
+                for r in records:
+                    r["throw"] = throw_to_list(suite[r["index"]])
+                found[name] = records
+            return found
+        finally:
+            procs.stop_all()
+
+
+def _same(a: dict, b) -> bool:
+    return bool(a["caught"]) == bool(b.caught) and a["moves"] == b.moves and a["refused"] == b.refused
+
+
+def _row(name: str, throws: int, there: list, before: list, after: list) -> dict:
+    b = summarise_one(name, there)
+    local_ms = (summarise_one(name, before).wall_ms_per_move + summarise_one(name, after).wall_ms_per_move) / 2
+    return {"strategy": name, "throws": throws, "error": None, "moves": b.moves_total,
+            "in_process_ms_per_move": local_ms, "ros_ms_per_move": b.wall_ms_per_move,
+            "ratio": b.wall_ms_per_move / local_ms, "overhead_ms_per_move": b.wall_ms_per_move - local_ms,
+            "same_outcome": sum(_same(x, y) for x, y in zip(there, before)), "caught_over_ros": b.caught}
+
+
+def compare(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
+    """The ROS run and an in-process run of the same throws, side by side: the JSON ``ros`` section.
+
+    A strategy whose ROS client failed gets a row with ``error`` set (its message) and no figures.
+    """
+    throws = min(ros.throws, len(suite))
+    ros = replace(ros, throws=throws)
+    local_options = replace(options, throws=throws, workers=1, progress=False)
+    before = run_suite(local_options, suite[:throws])
+    over_ros = run_ros(options, ros, suite)
+    after = run_suite(local_options, suite[:throws])  # before and after: machine load drifts, so average
+    rows, records = [], []
+    for name in options.strategies:
+        there = over_ros[name]
+        if isinstance(there, RosBenchError):
+            rows.append({"strategy": name, "throws": throws, "error": str(there)})
+            continue
+        records += there
+        rows.append(_row(name, throws, there, [r for r in before if r.strategy == name],
+                         [r for r in after if r.strategy == name]))
+    return {"throws": throws, "records": records, "comparison": rows}
+
+
+def failures(section: dict) -> list:
+    """The rows of strategies whose ROS run failed."""
+    return [c for c in section["comparison"] if c.get("error")]
+
+
+ROS_COLUMNS = (
+    ("strategy", lambda c: c["strategy"]),
+    ("throws", lambda c: f"{c['throws']}"),
+    ("caught over ROS", lambda c: f"{c['caught_over_ros']}/{c['throws']}"),
+    ("moves", lambda c: f"{c['moves']}"),
+    ("in-process ms/move", lambda c: f"{c['in_process_ms_per_move']:.2f}"),
+    ("ROS ms/move", lambda c: f"{c['ros_ms_per_move']:.2f}"),
+    ("ratio", lambda c: f"{c['ratio']:.2f}x"),
+    ("ROS overhead ms/move", lambda c: f"{c['overhead_ms_per_move']:.2f}"),
+    ("same outcome as in-process", lambda c: f"{c['same_outcome']}/{c['throws']}"),
+)
+
+
+def _cells_of(row: dict) -> list:
+    if row.get("error"):
+        return [row["strategy"], f"{row['throws']}", "failed (see below)"] + ["-"] * (len(ROS_COLUMNS) - 3)
+    return [show(row) for _, show in ROS_COLUMNS]
+
+
+def ros_cells(section: dict) -> tuple:
+    """(headings, rows) of the ROS comparison, for text_table / markdown_table."""
+    return [h for h, _ in ROS_COLUMNS], [_cells_of(c) for c in section["comparison"]]

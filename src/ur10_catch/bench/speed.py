@@ -1,0 +1,101 @@
+"""Speed of the in-process simulation, one process: moves, IK solves, collision checks, feedback per second.
+
+Seeded and headless; each figure is a count divided by the wall time (perf_counter) of one loop.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .. import kinematics
+from ..arm import InProcessArm
+from ..bullet import BulletScene
+from ..config import SimConfig
+from ..feedback import measure
+from ..transforms import Pose
+from .worker import fresh_world
+
+
+@dataclass(frozen=True)
+class SpeedOptions:
+    """Loop sizes and the seed of the random joints, poses and moves."""
+
+    seed: int = 0
+    ik_solves: int = 2000
+    collision_checks: int = 3000
+    feedbacks: int = 5000
+    moves: int = 600
+    move_step_m: float = 0.05
+
+
+@dataclass(frozen=True)
+class SpeedFigures:
+    """Per second, one process: relative moves (planned, checked, measured), IK, collision checks, feedback."""
+
+    moves_per_s: float
+    refused_moves: int
+    ik_solves_per_s: float
+    ik_max_error_m: float
+    collision_checks_per_s: float
+    feedbacks_per_s: float
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def _rate(count: int, loop) -> float:
+    start = time.perf_counter()
+    loop()
+    return count / (time.perf_counter() - start)
+
+
+def _random_joints(rng, n: int, model=kinematics.UR10) -> np.ndarray:
+    lower, upper = np.maximum(model.lower, -np.pi), np.minimum(model.upper, np.pi)
+    return rng.uniform(lower, upper, size=(n, 6))
+
+
+def ik_figures(rng, n: int) -> tuple:
+    """(IK solves per s, worst position error m) for the solution nearest a perturbed reference."""
+    qs = _random_joints(rng, n)
+    targets = [kinematics.forward(q) for q in qs]
+    refs = qs + rng.normal(0.0, 0.1, qs.shape)
+    out = []
+    rate = _rate(n, lambda: out.extend(kinematics.nearest_solution(T, r) for T, r in zip(targets, refs)))
+    errors = [np.linalg.norm(kinematics.forward(q)[:3, 3] - T[:3, 3]) for q, T in zip(out, targets) if q is not None]
+    return rate, float(max(errors))
+
+
+def measure_speed(options: SpeedOptions = SpeedOptions(), sim: SimConfig = SimConfig()) -> SpeedFigures:
+    """Run every loop once and return the figures."""
+    rng = np.random.default_rng(options.seed)
+    ik_rate, ik_error = ik_figures(rng, options.ik_solves)
+    scene = BulletScene()
+    try:
+        configs = _random_joints(rng, options.collision_checks)
+        checks = _rate(len(configs), lambda: [scene.is_free(q) for q in configs])
+        world = fresh_world(sim, None, scene=scene)
+        throw, poses = world.throw, [world.pose] * options.feedbacks
+        poses = [Pose(p.position + d, p.orientation) for p, d in zip(poses, rng.normal(0, 0.2, (len(poses), 3)))]
+        feedbacks = _rate(len(poses), lambda: [measure(throw, p, sim.catch) for p in poses])
+        arm = InProcessArm(world)
+        axes = rng.choice(list("xyz"), options.moves)
+        steps = rng.choice([-options.move_step_m, options.move_step_m], options.moves)
+        moves = _rate(options.moves, lambda: [arm.move_relative(a, s) for a, s in zip(axes, steps)])
+        refused = world.refused
+    finally:
+        scene.close()
+    return SpeedFigures(moves, int(refused), ik_rate, ik_error, checks, feedbacks)
+
+
+def speed_lines(figures: SpeedFigures) -> list:
+    """The figures as short human-readable lines."""
+    f = figures
+    return [f"moves/s (relative moves of {SpeedOptions().move_step_m} m: IK, path checks, errors): "
+            f"{f.moves_per_s:.0f} ({f.refused_moves} refused)",
+            f"IK solves/s (all 8 solutions, nearest chosen): {f.ik_solves_per_s:.0f} "
+            f"(worst position error {f.ik_max_error_m:.1e} m)",
+            f"collision checks/s (self and floor, one configuration): {f.collision_checks_per_s:.0f}",
+            f"feedback evaluations/s (exact closest point and angle): {f.feedbacks_per_s:.0f}"]

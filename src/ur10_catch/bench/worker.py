@@ -1,0 +1,88 @@
+"""Running strategies in-process over a suite, one throw per task, in parallel worker processes.
+
+Every run starts from a fresh World at the configured start joints with the suite's throw, and a fresh
+strategy, so a record depends only on (strategy, throw), never on which worker ran it or in what order.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+from dataclasses import dataclass
+
+from tqdm import tqdm
+
+from ..arm import InProcessArm
+from ..bullet import BulletScene
+from ..config import SimConfig, replace
+from ..runner import ThrowRecord, run_throw
+from ..strategies import make_strategy
+from ..world import World
+from .options import BenchOptions
+from .suite import throw_from_list, throw_to_list
+
+_SCENE: BulletScene | None = None  # one PyBullet client per process, reused by every task
+
+
+def quiet(_line: str) -> None:
+    """A strategy log that prints nothing (the bench reports records, not the Figure 8/9 lines)."""
+
+
+@dataclass(frozen=True)
+class Task:
+    """One run: ``strategy`` on throw number ``index`` ([x0, y0, z0, vx, vy, vz]) within ``max_moves``."""
+
+    strategy: str
+    index: int
+    throw: list
+    max_moves: int
+    sim: SimConfig
+
+
+def _scene() -> BulletScene:
+    global _SCENE
+    if _SCENE is None:
+        _SCENE = BulletScene()
+    return _SCENE
+
+
+def fresh_world(sim: SimConfig, throw, scene: BulletScene | None = None, **world_options) -> World:
+    """A World at the start joints holding ``throw`` (a Throw); its own drawn first throw is replaced."""
+    world = World(replace(sim, seed=0), scene=scene or _scene(), **world_options)
+    world.new_throw(throw)
+    return world
+
+
+def run_task(task: Task) -> ThrowRecord:
+    """Run one task and return its record, with the throw's parameters filled in after the fact."""
+    world = fresh_world(task.sim, throw_from_list(task.throw, task.sim.throw.gravity_mps2))
+    record = run_throw(make_strategy(task.strategy, log=quiet), InProcessArm(world), task.max_moves, task.index)
+    record.throw = list(task.throw)
+    return record
+
+
+def tasks_for(options: BenchOptions, suite: list) -> list:
+    """One task per (throw, strategy), throw-major so that progress advances evenly over the strategies."""
+    return [Task(name, i, throw_to_list(throw), options.max_moves, options.sim)
+            for i, throw in enumerate(suite) for name in options.strategies]
+
+
+def check_strategies(names) -> None:
+    """Make each strategy once, so that an unknown name fails (ValueError) before any process starts."""
+    for name in names:
+        make_strategy(name, log=quiet)
+
+
+def run_suite(options: BenchOptions, suite: list) -> list:
+    """Every strategy over every throw of ``suite``; records sorted by strategy (as listed), then throw."""
+    check_strategies(options.strategies)
+    tasks = tasks_for(options, suite)
+    workers = min(options.worker_count, len(tasks))
+    bar = dict(total=len(tasks), disable=not options.progress, desc="bench", unit="throw", smoothing=0.1)
+    if workers == 1:
+        records = [run_task(t) for t in tqdm(tasks, **bar)]
+    else:
+        # spawn, not fork: each worker gets a clean PyBullet client rather than a copy of the parent's state.
+        with multiprocessing.get_context("spawn").Pool(workers) as pool:
+            records = list(tqdm(pool.imap_unordered(run_task, tasks), **bar))
+    order = {name: k for k, name in enumerate(options.strategies)}
+    return sorted(records, key=lambda r: (order[r.strategy], r.index))
