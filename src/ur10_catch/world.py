@@ -28,7 +28,8 @@ class World:
 
     def __init__(self, config: SimConfig = SimConfig(), scene: BulletScene | None = None,
                  model: Ur10Model = kinematics.UR10, animate: bool = False,
-                 sleep: Callable[[float], None] = time.sleep):
+                 sleep: Callable[[float], None] = time.sleep, first_throw: Throw | None = None):
+        """``first_throw``: start with this throw instead of drawing one (the bench replays suites)."""
         self.config = config
         self.model = model
         self.scene = scene or BulletScene()
@@ -45,7 +46,7 @@ class World:
         self.throws = 0
         self._throw: Throw = None
         self.feedback: Feedback = None
-        self.new_throw()
+        self.new_throw(first_throw)
 
     @property
     def pose(self) -> Pose:

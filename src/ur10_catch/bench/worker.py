@@ -46,10 +46,8 @@ def _scene() -> BulletScene:
 
 
 def fresh_world(sim: SimConfig, throw, scene: BulletScene | None = None, **world_options) -> World:
-    """A World at the start joints holding ``throw`` (a Throw); its own drawn first throw is replaced."""
-    world = World(replace(sim, seed=0), scene=scene or _scene(), **world_options)
-    world.new_throw(throw)
-    return world
+    """A World at the start joints holding ``throw`` (a Throw)."""
+    return World(replace(sim, seed=0), scene=scene or _scene(), first_throw=throw, **world_options)
 
 
 def run_task(task: Task) -> ThrowRecord:
