@@ -23,7 +23,8 @@ class CatchControllerNode:
         max 88; simulated time median 95 s", once the throws are done.
     Parameters: ~strategy (greedy | model), ~throws (int, 0 = forever), ~max_moves (per throw, 300),
         ~home_selection (all | fixed, greedy only), ~motion (move_j | move_l, for relative moves),
-        ~wait_timeout (s to wait for the simulation, 30).
+        ~wait_timeout (s to wait for the simulation, 30), ~sim_ns (the simulation's namespace, "/throw_sim":
+        the model strategy reads the throw ranges there, its fit's bounds; a missing one is the default).
     Uses: the services and topics of throw_sim (see ThrowSimNode).
     """
 
@@ -33,7 +34,11 @@ class CatchControllerNode:
 
     def _strategy(self):
         o = self.options
-        extra = {"home_selection": o.home_selection} if o.strategy == "greedy" else {}
+        extra = {}
+        if o.strategy == "greedy":
+            extra = {"home_selection": o.home_selection}
+        elif o.strategy == "model":
+            extra = {"throw": params.throw_config(o.sim_ns.rstrip("/") + "/")}
         return make_strategy(o.strategy, log=_say, **extra)
 
     def run(self) -> int:

@@ -9,14 +9,14 @@ import rospy
 from ..config import CatchConfig, SimConfig, ThrowConfig
 
 
-def _param(name: str, default):
-    return rospy.get_param("~" + name, default)
+def _param(name: str, default, ns: str = "~"):
+    return rospy.get_param(ns + name, default)
 
 
-def _pair(name: str, default: tuple) -> tuple:
-    value = _param(name, list(default))
+def _pair(name: str, default: tuple, ns: str = "~") -> tuple:
+    value = _param(name, list(default), ns)
     if not isinstance(value, (list, tuple)) or len(value) != 2:
-        raise ValueError(f"~{name} must be a list of two numbers [low, high], got {value!r}")
+        raise ValueError(f"{ns}{name} must be a list of two numbers [low, high], got {value!r}")
     return (float(value[0]), float(value[1]))
 
 
@@ -30,19 +30,28 @@ class SimNodeOptions:
     reveal_throw: bool = False
 
 
+def throw_config(ns: str = "~") -> ThrowConfig:
+    """The throw ranges and gravity from ``ns`` + throw_x_range ... gravity; each missing one is the default.
+
+    ``ns`` "~" is the simulation's own; the controller reads the simulation's, e.g. "/throw_sim/".
+    """
+    t = ThrowConfig()
+    return ThrowConfig(
+        x_range_m=_pair("throw_x_range", t.x_range_m, ns),
+        y_range_m=_pair("throw_y_range", t.y_range_m, ns),
+        z_range_m=_pair("throw_z_range", t.z_range_m, ns),
+        speed_range_mps=_pair("speed_range", t.speed_range_mps, ns),
+        down_angle_range_deg=_pair("down_angle_range", t.down_angle_range_deg, ns),
+        lateral_angle_range_deg=_pair("lateral_angle_range", t.lateral_angle_range_deg, ns),
+        gravity_mps2=float(_param("gravity", t.gravity_mps2, ns)),
+    )
+
+
 def sim_config() -> SimConfig:
     """The simulation's SimConfig from ~seed, the throw ranges, thresholds and ~catch_pause."""
-    t, c = ThrowConfig(), CatchConfig()
+    c = CatchConfig()
     seed = int(_param("seed", -1))
-    throw = ThrowConfig(
-        x_range_m=_pair("throw_x_range", t.x_range_m),
-        y_range_m=_pair("throw_y_range", t.y_range_m),
-        z_range_m=_pair("throw_z_range", t.z_range_m),
-        speed_range_mps=_pair("speed_range", t.speed_range_mps),
-        down_angle_range_deg=_pair("down_angle_range", t.down_angle_range_deg),
-        lateral_angle_range_deg=_pair("lateral_angle_range", t.lateral_angle_range_deg),
-        gravity_mps2=float(_param("gravity", t.gravity_mps2)),
-    )
+    throw = throw_config("~")
     catch = CatchConfig(float(_param("distance_threshold", c.distance_threshold_m)),
                         float(_param("angle_threshold", c.angle_threshold_deg)))
     return SimConfig(seed=None if seed < 0 else seed, throw=throw, catch=catch,
@@ -67,12 +76,15 @@ class ControllerOptions:
     home_selection: str = "all"
     motion: str = "move_j"
     wait_timeout_s: float = 30.0
+    sim_ns: str = "/throw_sim"     # where the simulation's params are: the model strategy's throw ranges
 
 
 def controller_options() -> ControllerOptions:
-    """ControllerOptions from ~strategy, ~throws, ~max_moves, ~home_selection, ~motion, ~wait_timeout."""
+    """ControllerOptions from ~strategy, ~throws, ~max_moves, ~home_selection, ~motion, ~wait_timeout,
+    ~sim_ns."""
     d = ControllerOptions()
     return ControllerOptions(str(_param("strategy", d.strategy)), int(_param("throws", d.throws)),
                              int(_param("max_moves", d.max_moves)),
                              str(_param("home_selection", d.home_selection)),
-                             str(_param("motion", d.motion)), float(_param("wait_timeout", d.wait_timeout_s)))
+                             str(_param("motion", d.motion)), float(_param("wait_timeout", d.wait_timeout_s)),
+                             str(_param("sim_ns", d.sim_ns)))

@@ -4,17 +4,23 @@ from __future__ import annotations
 
 from .base import Strategy
 from .greedy import GreedyConfig, GreedyStrategy
+from .model import ModelConfig, ModelStrategy
 
-STRATEGIES = {"greedy": GreedyStrategy}
+STRATEGIES = {"greedy": GreedyStrategy, "model": ModelStrategy}
 
 
 def make_strategy(name: str, log=print, **options) -> Strategy:
-    """The strategy called ``name``; options go to its config (e.g. home_selection='fixed')."""
+    """The strategy called ``name``; options go to its config (e.g. home_selection='fixed', throw=...)."""
     if name not in STRATEGIES:
         raise ValueError(f"unknown strategy {name!r}: choose one of {', '.join(sorted(STRATEGIES))}")
     if name == "greedy":
         return GreedyStrategy(GreedyConfig(**options), log=log)
+    if name == "model":
+        return ModelStrategy(ModelConfig(**options), log=log)
+    if name == "model":
+        return ModelStrategy(ModelConfig(**options), log=log)
     return STRATEGIES[name](log=log, **options)
 
 
-__all__ = ["Strategy", "GreedyStrategy", "GreedyConfig", "STRATEGIES", "make_strategy"]
+__all__ = ["Strategy", "GreedyStrategy", "GreedyConfig", "ModelStrategy", "ModelConfig", "STRATEGIES",
+           "make_strategy"]

@@ -1,0 +1,123 @@
+"""Where to put the hand: reachable, collision-free joint targets, for probe poses and for catch poses.
+
+Uses the robot's own model only: closed-form IK, the strategy's own BulletScene for collision checks of
+the goal and of the straight joint path to it (the simulation refuses colliding moves; checking first
+saves a refused move), and manipulability to keep away from badly conditioned configurations.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import kinematics
+from ..bullet import BulletScene
+from ..kinematics import Ur10Model
+from ..motion import sampled_segment
+from ..reach import manipulability
+from ..throws import Throw
+from ..transforms import frame_with_z
+
+
+@dataclass(frozen=True)
+class AimConfig:
+    """Catch-pose search on a fitted throw.
+
+    ``samples`` flight times from the launch down to ``min_height_m`` above the floor; a candidate's cost
+    is its largest joint change (rad, what a movej's time follows); the cheapest one whose manipulability
+    is at least ``min_manipulability`` (m^3; about 0.3 at the start pose, 0 at a singularity) and whose
+    path is collision-free wins.
+    """
+
+    samples: int = 16
+    min_height_m: float = 0.2
+    min_manipulability: float = 0.1
+    check_step_rad: float = 0.05     # joint step of the path check (the simulation's MotionConfig default)
+    max_checked: int = 12            # candidates collision-checked before giving up
+
+
+@dataclass(frozen=True)
+class Target:
+    """Joints (rad) putting tool0 at ``position`` (m) with the hand along ``hand``; ``t_s``: flight time aimed at."""
+
+    position: np.ndarray
+    hand: np.ndarray
+    joints: np.ndarray
+    t_s: float = float("nan")
+
+
+class Aim:
+    """Finds joint targets that the arm reaches from where it is without collision.
+
+    Only tool0's position and hand vector matter to the feedback, and neither depends on wrist 3 (its
+    axis is the hand vector), so every target keeps wrist 3 where it is: the roll costs no motion.
+    """
+
+    def __init__(self, scene: BulletScene, model: Ur10Model = kinematics.UR10, config: AimConfig = AimConfig()):
+        self.scene = scene
+        self.model = model
+        self.config = config
+        self._lower, self._upper = np.array(model.lower), np.array(model.upper)
+
+    def solutions(self, position, hand, q_now) -> list:
+        """In-limit IK solutions for tool0 at ``position`` with the hand along ``hand``, cheapest move first."""
+        q_now = np.asarray(q_now, dtype=float)
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = frame_with_z(hand), position
+        found = []
+        for q in kinematics.inverse_all(T, self.model):
+            q[5] = q_now[5]
+            q = kinematics.unwrap_near(q, q_now, self._lower, self._upper)
+            if q is not None:
+                found.append(q)
+        return sorted(found, key=lambda q: _travel(q, q_now))
+
+    def path_free(self, q_now, q_goal) -> bool:
+        """Whether the straight joint path q_now -> q_goal (rad) is free of self- and floor collision."""
+        path = sampled_segment(np.asarray(q_now, dtype=float), q_goal, self.config.check_step_rad)
+        return self.scene.first_collision(path) is None
+
+    def reach(self, position, hand, q_now) -> Target | None:
+        """The cheapest collision-free target with tool0 at ``position`` and the hand along ``hand``, or None."""
+        q_now = np.asarray(q_now, dtype=float)
+        candidates = [Target(position, hand, q) for q in self.solutions(position, hand, q_now)]
+        return self._first_good(candidates, q_now, conditioned=False)
+
+    def catch_target(self, throw: Throw, q_now) -> Target | None:
+        """A collision-free, well-conditioned target on ``throw`` with the hand along the flight: short move."""
+        q_now = np.asarray(q_now, dtype=float)
+        times = _times_above(throw, self.config.min_height_m, self.config.samples)
+        shoulder = np.array([0.0, 0.0, self.model.d1])
+        in_reach = np.linalg.norm(throw.position(times) - shoulder, axis=1) <= self.model.max_reach_m
+        candidates = []
+        for t in times[in_reach]:     # points beyond the arm's length need no IK
+            position, hand = throw.position(t), throw.velocity(t)
+            candidates.extend(Target(position, hand, q, float(t)) for q in self.solutions(position, hand, q_now))
+        return self._first_good(candidates, q_now, conditioned=True)
+
+    def _first_good(self, candidates: list, q_now: np.ndarray, conditioned: bool) -> Target | None:
+        """The cheapest candidate that is well conditioned (if asked) and collision-free, checking a few."""
+        checked = 0
+        for target in sorted(candidates, key=lambda c: _travel(c.joints, q_now)):
+            if conditioned and manipulability(target.joints, self.model) < self.config.min_manipulability:
+                continue
+            if self.path_free(q_now, target.joints):
+                return target
+            checked += 1
+            if checked >= self.config.max_checked:
+                break
+        return None
+
+
+def _travel(q, q_now) -> float:
+    """The largest joint change (rad): what a movej's duration follows."""
+    return float(np.max(np.abs(q - q_now)))
+
+
+def _times_above(throw: Throw, height_m: float, n: int) -> np.ndarray:
+    """n flight times (s) from the launch to where the object is ``height_m`` above the floor."""
+    z0, vz, g = throw.launch_point[2], throw.launch_velocity[2], throw.gravity_mps2
+    drop = max(z0 - height_m, 0.0)
+    t_end = (vz + np.sqrt(max(vz * vz + 2 * g * drop, 0.0))) / g
+    return np.linspace(0.0, t_end, n)

@@ -1,0 +1,143 @@
+"""The model strategy's forward model: what feedback a candidate throw would give, exactly and vectorised.
+
+A reading is a tool pose with the feedback measured there. ``predict`` gives what ``feedback.measure``
+reports, for many candidate throws and poses at once (the closest time from the real roots of the same
+cubic in (0, flight time), and both ends), so that a fit costs milliseconds rather than seconds.
+A throw is parametrised by launch point (m), speed (m/s), down angle and lateral angle (deg): the
+simulation draws each uniformly from a range, so the ranges are a box, the fit's bounds and its prior.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..config import ThrowConfig
+from ..feedback import Feedback
+from ..throws import Throw
+from ..transforms import Pose
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One move's evidence: tool0 position (m) and hand vector (unit), both base_link, and its feedback."""
+
+    position: np.ndarray
+    hand: np.ndarray
+    distance_m: float
+    angle_deg: float
+
+    @staticmethod
+    def of(pose: Pose, feedback: Feedback) -> Reading:
+        return Reading(np.array(pose.position, dtype=float), np.array(pose.hand, dtype=float),
+                       float(feedback.distance_error_m), float(feedback.angular_error_deg))
+
+
+# Limits a widened box never crosses: launch above the floor, a positive speed, a heading short of vertical.
+PHYSICAL_LOWER = np.array([-np.inf, -np.inf, 0.01, 0.01, -89.0, -180.0])
+PHYSICAL_UPPER = np.array([np.inf, np.inf, np.inf, np.inf, 89.0, 180.0])
+
+
+class ThrowSpace:
+    """The box of throw parameters (x0, y0, z0 m, speed m/s, down deg, lateral deg) and maps from [0, 1]^6."""
+
+    def __init__(self, config: ThrowConfig):
+        self.gravity_mps2 = config.gravity_mps2
+        ranges = (config.x_range_m, config.y_range_m, config.z_range_m, config.speed_range_mps,
+                  config.down_angle_range_deg, config.lateral_angle_range_deg)
+        self.lower = np.array([r[0] for r in ranges], dtype=float)
+        self.upper = np.array([r[1] for r in ranges], dtype=float)
+        self.free = self.upper > self.lower   # a range of one value is a known parameter, not fitted
+
+    def widened(self, fraction: float) -> ThrowSpace:
+        """This box grown by ``fraction`` of each range's width on both sides, within physical limits."""
+        space = copy.copy(self)
+        width = self.upper - self.lower
+        space.lower = np.maximum(self.lower - fraction * width, PHYSICAL_LOWER)
+        space.upper = np.minimum(self.upper + fraction * width, PHYSICAL_UPPER)
+        return space
+
+    def params(self, u) -> np.ndarray:
+        """Parameters (..., 6) from free coordinates u (..., n_free) in [0, 1]."""
+        u = np.asarray(u, dtype=float)
+        theta = np.broadcast_to(self.lower, u.shape[:-1] + (6,)).copy()
+        theta[..., self.free] += u * (self.upper - self.lower)[self.free]
+        return theta
+
+    def unit(self, theta) -> np.ndarray:
+        """Free coordinates in [0, 1] of parameters theta (..., 6): the inverse of ``params``."""
+        theta = np.asarray(theta, dtype=float)
+        return ((theta - self.lower) / np.where(self.free, self.upper - self.lower, 1.0))[..., self.free]
+
+    def throw(self, theta) -> Throw:
+        """The Throw of one parameter vector."""
+        p0, v0 = launch_state(np.asarray(theta, dtype=float)[None, :])
+        return Throw(p0[0], v0[0], self.gravity_mps2)
+
+    def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """n free-coordinate vectors drawn uniformly, as the simulation draws its throws."""
+        return rng.uniform(0.0, 1.0, size=(n, int(self.free.sum())))
+
+
+def launch_state(theta: np.ndarray) -> tuple:
+    """Launch points (M x 3, m) and velocities (M x 3, m/s) of parameter rows theta (M x 6).
+
+    The same convention as throws.launch_velocity: heading turned about +z from +y, angle below horizontal.
+    """
+    speed, down, lateral = theta[:, 3], np.radians(theta[:, 4]), np.radians(theta[:, 5])
+    v = speed[:, None] * np.stack([-np.sin(lateral) * np.cos(down), np.cos(lateral) * np.cos(down),
+                                   -np.sin(down)], axis=1)
+    return theta[:, :3], v
+
+
+def _cubic_real_roots(a, b, c) -> np.ndarray:
+    """Real roots (3 x ...; NaN where absent) of t^3 + a t^2 + b t + c, in closed form, Newton-polished."""
+    p = b - a * a / 3.0
+    q = (2.0 * a * a / 27.0 - b / 3.0) * a + c
+    disc = q * q / 4.0 + p * p * p / 27.0
+    three = disc < 0.0                                   # implies p < 0: three real roots (trigonometric)
+    sq = np.sqrt(np.abs(disc))
+    one = np.cbrt(-q / 2.0 + sq) + np.cbrt(-q / 2.0 - sq)
+    m = 2.0 * np.sqrt(np.maximum(-p / 3.0, 0.0))
+    phase = np.arccos(np.clip(3.0 * q / np.where(three, p * m, 1.0), -1.0, 1.0)) / 3.0
+    s = np.empty((3,) + np.shape(b))
+    s[0] = np.where(three, m * np.cos(phase), one)
+    s[1] = np.where(three, m * np.cos(phase - 2.0 * np.pi / 3.0), np.nan)
+    s[2] = np.where(three, m * np.cos(phase - 4.0 * np.pi / 3.0), np.nan)
+    t = s - a / 3.0
+    f = ((t + a) * t + b) * t + c
+    df = (3.0 * t + 2.0 * a) * t + b
+    return t - f / np.where(np.abs(df) > 1e-12, df, np.inf)
+
+
+def predict(theta, positions, hands, gravity_mps2: float) -> tuple:
+    """Distance (M x N, m) and angle (M x N, deg) that throws theta (M x 6) give at N tool poses.
+
+    Tool positions (N x 3, m) and hand vectors (N x 3, unit), base_link. Matches feedback.measure: the
+    closest time is the best of both ends and the real roots in (0, T) of d/dt |p(t) - q|^2, a cubic.
+    """
+    theta = np.atleast_2d(theta)
+    g = gravity_mps2
+    v = launch_state(theta)[1]
+    vx, vy, vz = v[:, 0:1], v[:, 1:2], v[:, 2:3]                                     # M x 1, m/s
+    z0 = theta[:, 2:3]
+    q = np.asarray(positions, dtype=float)
+    rx, ry, rz = theta[:, 0:1] - q[:, 0], theta[:, 1:2] - q[:, 1], z0 - q[:, 2]      # M x N, m
+    T = (vz + np.sqrt(np.maximum(vz * vz + 2.0 * g * z0, 0.0))) / g                  # flight time, M x 1
+    # The cubic divided by its leading coefficient g^2 / 2 (G = (0, 0, -g)).
+    times = np.zeros((5,) + rx.shape)
+    times[1] = T
+    roots = _cubic_real_roots(-3.0 * vz / g, 2.0 * (vx * vx + vy * vy + vz * vz - g * rz) / (g * g),
+                              2.0 * (rx * vx + ry * vy + rz * vz) / (g * g))
+    times[2:] = np.where((roots > 0.0) & (roots < T), roots, 0.0)
+    ox, oy = rx + vx * times, ry + vy * times
+    oz = rz + (vz - 0.5 * g * times) * times
+    d2 = ox * ox + oy * oy + oz * oz                                                  # 5 x M x N
+    best = np.argmin(d2, axis=0)
+    t = np.choose(best, times)
+    wz = vz - g * t
+    h = np.asarray(hands, dtype=float)
+    cos = (vx * h[:, 0] + vy * h[:, 1] + wz * h[:, 2]) / np.sqrt(vx * vx + vy * vy + wz * wz)
+    return np.sqrt(np.min(d2, axis=0)), np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))

@@ -1,0 +1,170 @@
+"""Strategy "model": infer the hidden parabola from the readings, then put the hand on it.
+
+Each reading (a tool pose and the distance m and angle deg measured there, the start pose's included)
+constrains the throw's six unknowns. Every move the strategy refits the throw to all readings
+(strategies.fit) and moves to a collision-free pose on the fitted flight with the hand along it
+(strategies.aim): a failed attempt is itself a reading near the flight, which the next fit uses. When the
+fitted flight is out of reach, or a fit is poor, it probes where a reading would shrink the fit's
+uncertainty most (strategies.probes); when fits stay poor it falls back to a local search around the
+best reading (strategies.search). It sees only its own moves and their feedback.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import kinematics
+from ..arm import Arm
+from ..bullet import BulletScene
+from ..config import SimConfig, ThrowConfig
+from ..feedback import MoveResult
+from ..transforms import Pose
+from .aim import Aim, AimConfig, Target
+from .base import Log, Strategy, ThrowCaught
+from .fit import FitConfig, TrajectoryFit
+from .forward import Reading, ThrowSpace
+from .probes import ProbeConfig, Probes
+from .search import LocalSearch, SearchConfig
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    """The model strategy's settings. ``throw`` must be the ranges the simulation draws from (the bounds).
+
+    After ``poor_fits`` poor fits in a row (see FitConfig.poor_rms), or ``max_attempts`` catch attempts,
+    the local search takes over; every ``refit_every`` of its moves a refit gets a catch attempt (while
+    attempts remain). ``max_moves`` bounds the strategy's own loop per throw; the runner's move budget
+    (TrackedArm) may end it sooner.
+    """
+
+    throw: ThrowConfig = field(default_factory=ThrowConfig)
+    fit: FitConfig = field(default_factory=FitConfig)
+    aim: AimConfig = field(default_factory=AimConfig)
+    probes: ProbeConfig = field(default_factory=ProbeConfig)
+    search: SearchConfig = field(default_factory=SearchConfig)
+    poor_fits: int = 3
+    max_attempts: int = 12
+    refit_every: int = 5
+    max_moves: int = 300
+    start_joints_rad: tuple = SimConfig().start_joints_rad   # where the arm is believed to be at first
+    pose_match_m: float = 1e-4            # a reported tool0 position this near the commanded one confirms it
+
+
+class ModelStrategy(Strategy):
+    """Fit, aim, refit; probes where the fit needs them; a local search when fits stay poor."""
+
+    name = "model"
+
+    def __init__(self, config: ModelConfig = ModelConfig(), log: Log = print):
+        super().__init__(log)
+        self.config = config
+        self.scene = BulletScene()     # the robot's own model, for collision checks of planned moves
+        self.aim = Aim(self.scene, config=config.aim)
+        self.fit = TrajectoryFit(ThrowSpace(config.throw), config.fit)
+        self.probes = Probes(config.probes)
+        self.search = LocalSearch(config.search)
+        self.fallbacks = 0             # throws on which the local search was taken, over this instance's life
+        self._joints = np.array(config.start_joints_rad, dtype=float)
+
+    def close(self) -> None:
+        """Release the strategy's own physics client."""
+        self.scene.close()
+
+    def catch(self, arm: Arm) -> None:
+        self._begin(arm)
+        try:
+            for _ in range(self.config.max_moves):
+                target, what = self._next_target()
+                if target is None:
+                    self.log("GIVING UP: nothing reachable left to try")
+                    return
+                if self._move(arm, target, what).caught:
+                    self.log(f"CAUGHT after {self._moves} moves")
+                    return
+        except ThrowCaught:
+            pass
+
+    def _begin(self, arm: Arm) -> None:
+        """A new throw: forget the readings, read the start pose and its feedback."""
+        self.fit.reset()
+        self.probes.reset()
+        self._pose = arm.tool_pose()
+        self._joints = self._joints_at(self._pose)
+        self._moves = self._attempts = self._poor = 0
+        self._searching = False
+        start = arm.feedback()
+        self.fit.add(Reading.of(self._pose, start))
+        self.log(f"START: d={start.distance_error_m:.3f} m a={start.angular_error_deg:.1f} deg")
+
+    def _next_target(self) -> tuple:
+        """(target, log label) of the next move, or (None, '') when nothing reachable is left."""
+        c = self.config
+        if self.probes.taken < c.probes.initial and not self._searching:
+            self.fit.fit()
+            target, what = self._probe()
+            if target is not None:
+                return target, what
+        if self._searching and self.search.moves % c.refit_every:
+            return self.search.next_target(self.aim, self._joints), "SEARCH"
+        solution = self.fit.fit()
+        good = solution.rms <= c.fit.poor_rms
+        self._poor = 0 if good else self._poor + 1
+        self.log(f"FIT: rms {solution.rms:.3g} over {len(self.fit.readings)} readings")
+        if not self._searching and (self._poor >= c.poor_fits or self._attempts >= c.max_attempts):
+            return self._start_search()
+        if self._attempts < c.max_attempts:      # a poor fit is still the best estimate there is
+            target = self.aim.catch_target(solution.throw, self._joints)
+            if target is not None:
+                self._attempts += 1
+                return target, f"CATCH ATTEMPT {self._attempts} (t={target.t_s:.2f} s)"
+            self.log("FIT: no reachable catch pose on the fitted flight")
+        if self._searching:
+            return self.search.next_target(self.aim, self._joints), "SEARCH"
+        target, what = self._probe()
+        return (target, what) if target is not None else self._start_search()
+
+    def _probe(self) -> tuple:
+        target = self.probes.choose(self.fit, self.aim, self._joints)
+        return target, f"PROBE {self.probes.taken}"
+
+    def _start_search(self) -> tuple:
+        self._searching = True
+        self.fallbacks += 1
+        self.search.start(self.fit.readings)
+        self.log("FALLBACK: local search around the best reading")
+        return self.search.next_target(self.aim, self._joints), "SEARCH"
+
+    def _joints_at(self, pose: Pose) -> np.ndarray:
+        """The IK solution for ``pose`` nearest the joints last seen: the arm's configuration now (rad)."""
+        q = kinematics.nearest_solution(pose.matrix(), self._joints, self.aim.model)
+        return self._joints if q is None else q
+
+    def _move(self, arm: Arm, target: Target, what: str) -> MoveResult:
+        """Move to a joint target, record the reading, log one line; a refusal leaves the arm where it was."""
+        result = arm.move_joints(target.joints)
+        self._moves += 1
+        f = result.feedback
+        note = "" if result.success else f" REFUSED ({result.message})"
+        self.log(f"{what}: d={f.distance_error_m:.3f} m a={f.angular_error_deg:.1f} deg{note}")
+        if result.success:
+            self._pose = result.pose
+            self._joints = self._joints_after(result, target.joints)
+            reading = Reading.of(result.pose, f)
+            self.fit.add(reading)
+            if self._searching:
+                self.search.observe(reading)
+        return result
+
+    def _joints_after(self, result: MoveResult, commanded: np.ndarray) -> np.ndarray:
+        """The joints after a successful move: as reported, else (over ROS, which does not report them)
+        the commanded ones if they put tool0 where the result says, else the IK nearest those."""
+        reported = np.asarray(result.joints, dtype=float)
+        if reported.shape == (6,) and np.all(np.isfinite(reported)):
+            return reported
+        reached = kinematics.forward(commanded, self.aim.model)[:3, 3]
+        if np.linalg.norm(reached - result.pose.position) < self.config.pose_match_m:
+            return np.array(commanded, dtype=float)
+        self._joints = np.array(commanded, dtype=float)
+        return self._joints_at(result.pose)

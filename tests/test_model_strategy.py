@@ -1,0 +1,173 @@
+"""Strategy "model": its forward model, the fit, the catch aim, and whole throws over the real simulation."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from ur10_catch import kinematics
+from ur10_catch.arm import InProcessArm
+from ur10_catch.config import CatchConfig, ThrowConfig
+from ur10_catch.feedback import closest_time, measure
+from ur10_catch.runner import run_throw, run_throws
+from ur10_catch.strategies import make_strategy
+from ur10_catch.strategies.aim import Aim
+from ur10_catch.strategies.fit import FitConfig, TrajectoryFit
+from ur10_catch.strategies.forward import Reading, ThrowSpace, predict
+from ur10_catch.strategies.model import ModelConfig, ModelStrategy
+from ur10_catch.strategies.probes import ProbeConfig
+from ur10_catch.throws import Throw, launch_velocity
+from ur10_catch.transforms import Pose, frame_with_z, matrix_to_quat
+
+CATCH = CatchConfig()
+
+
+def pose_at(position, hand) -> Pose:
+    return Pose(np.array(position, dtype=float), matrix_to_quat(frame_with_z(hand)))
+
+
+def reading(throw: Throw, position, hand) -> Reading:
+    """The exact reading the simulation would give with tool0 at ``position``, hand along ``hand``."""
+    pose = pose_at(position, hand)
+    return Reading.of(pose, measure(throw, pose, CATCH))
+
+
+def known_throw(x0, y0, z0, speed, down_deg, lateral_deg) -> Throw:
+    return Throw(np.array([x0, y0, z0]), launch_velocity(speed, down_deg, lateral_deg))
+
+
+def test_forward_model_matches_feedback_measure(rng):
+    space = ThrowSpace(ThrowConfig())
+    theta = space.params(space.sample(rng, 60))
+    # Tool positions from behind the launch box (closest point: the launch) to below the floor (the landing).
+    positions = rng.uniform([-1.0, -0.5, -0.3], [1.0, 1.8, 2.2], size=(30, 3))
+    hands = rng.normal(size=(30, 3))
+    poses = [pose_at(p, h) for p, h in zip(positions, hands)]
+    d, a = predict(theta, positions, np.array([p.hand for p in poses]), 9.81)
+    ends = 0
+    for i, th in enumerate(theta):
+        throw = space.throw(th)
+        for j, pose in enumerate(poses):
+            expected = measure(throw, pose, CATCH)
+            assert d[i, j] == pytest.approx(expected.distance_error_m, abs=1e-9)
+            assert a[i, j] == pytest.approx(expected.angular_error_deg, abs=1e-6)
+            ends += closest_time(throw, pose.position) in (0.0, throw.flight_time_s)
+    assert ends > 100   # both end points were exercised, not only interior closest points
+
+
+@pytest.mark.parametrize("params", [(0.05, 0.45, 1.5, 1.0, 20.0, 5.0), (-0.15, 0.65, 1.35, 0.4, 40.0, -12.0),
+                                    (0.12, 0.32, 1.68, 1.4, 3.0, 10.0)])
+def test_fit_recovers_a_known_throw_from_its_exact_readings(params):
+    throw = known_throw(*params)
+    p0, v0 = throw.launch_point, throw.launch_velocity
+    ahead = v0 / np.linalg.norm(v0)
+    side = np.cross(ahead, [0.0, 0.0, 1.0])
+    side /= np.linalg.norm(side)
+    T = throw.flight_time_s
+    readings = [reading(throw, throw.position(s * T) + 0.08 * side + 0.05 * k * ahead, (k - 1.0, 1.0, -1.0))
+                for k, s in enumerate((0.3, 0.55, 0.8))]
+    # Where every closest point is inside the flight, the feedback depends only on the curve, not on where
+    # along it the flight starts. Readings behind the launch point (against the flight) have the launch
+    # itself as their closest point: their distance and angle pin down the launch point and velocity.
+    behind = [p0 - 0.25 * ahead + 0.1 * side, p0 - 0.2 * ahead - 0.15 * side + [0.0, 0.0, 0.1]]
+    for q in behind:
+        assert closest_time(throw, q) == 0.0
+    readings += [reading(throw, q, h) for q, h in zip(behind, [(0.0, 0.0, -1.0), (1.0, 1.0, 0.0)])]
+    fit = TrajectoryFit(ThrowSpace(ThrowConfig()), FitConfig())
+    for r in readings:
+        fit.add(r)
+    solution = fit.fit()
+    assert np.linalg.norm(solution.throw.launch_point - p0) < 0.01
+    assert np.linalg.norm(solution.throw.launch_velocity - v0) < 0.02 * np.linalg.norm(v0)
+    assert solution.rms < FitConfig().poor_rms
+
+
+def test_fit_of_readings_from_two_different_throws_is_poor():
+    a, b = known_throw(0.0, 0.4, 1.4, 0.5, 10.0, 0.0), known_throw(0.15, 0.65, 1.65, 1.3, 40.0, 12.0)
+    fit = TrajectoryFit(ThrowSpace(ThrowConfig()), FitConfig())
+    for throw in (a, b):
+        for s in (0.4, 0.7, 0.9):
+            fit.add(reading(throw, throw.position(s * throw.flight_time_s) + [0.05, 0.0, 0.0], (0.0, 0.5, -1.0)))
+    assert fit.fit().rms > FitConfig().poor_rms
+
+
+def test_catch_target_puts_the_hand_on_the_flight_along_it(scene):
+    throw = known_throw(0.05, 0.5, 1.5, 0.8, 15.0, -5.0)
+    q_now = np.array((-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.3))
+    target = Aim(scene).catch_target(throw, q_now)
+    assert target is not None
+    T = kinematics.forward(target.joints)
+    assert np.linalg.norm(T[:3, 3] - throw.position(target.t_s)) < 1e-6
+    assert measure(throw, Pose.from_matrix(T), CATCH).caught
+    assert target.joints[5] == pytest.approx(q_now[5])   # the roll about the hand axis costs no motion
+    assert scene.is_free(target.joints)
+
+
+@pytest.fixture(scope="module")
+def strategy():
+    """One model strategy (and its own scene) for the module, reused across throws like a controller's."""
+    s = ModelStrategy(log=lambda line: None)
+    yield s
+    s.close()
+
+
+@pytest.mark.parametrize("seed", [3, 17])
+def test_catches_seeded_throws_within_a_few_moves(make_world, strategy, seed):
+    world = make_world(seed=seed)
+    lines = []
+    records = run_throws(strategy, InProcessArm(world), throws=5, max_moves=300, log=lines.append)
+    assert [r.caught for r in records] == [True] * 5, lines
+    assert max(r.moves for r in records) <= 10
+    assert sum(r.refused for r in records) == 0
+
+
+class JointlessArm(InProcessArm):
+    """The in-process arm, but its results carry no joints, as the ROS arm's (the services do not send them)."""
+
+    def move_joints(self, positions, speed_scale: float = 0.0):
+        result = super().move_joints(positions, speed_scale)
+        return replace(result, joints=np.full(6, np.nan))
+
+
+def test_catches_without_joint_feedback_as_over_ros(make_world):
+    world = make_world(seed=23)
+    lines = []
+    strategy = make_strategy("model", log=lines.append)
+    records = run_throws(strategy, JointlessArm(world), throws=3, max_moves=300, log=lines.append)
+    assert all(r.caught and r.refused == 0 for r in records), lines
+
+
+def test_same_throws_give_the_same_moves(make_world):
+    traces = []
+    for _ in range(2):
+        world = make_world(seed=5)
+        record = run_throw(make_strategy("model", log=lambda line: None), InProcessArm(world), 300)
+        traces.append(record.trace)
+    assert traces[0] == traces[1]
+
+
+def test_falls_back_to_local_search_when_no_throw_in_its_ranges_explains_the_readings(make_world):
+    # The strategy is told the throws come from 2 m to the side, slowly: no throw there passes near the
+    # arm, so every fit is poor, and after ModelConfig.poor_fits of them the local search takes over.
+    wrong = ThrowConfig(x_range_m=(2.0, 2.2), speed_range_mps=(0.1, 0.2))
+    lines = []
+    strategy = ModelStrategy(ModelConfig(throw=wrong), log=lines.append)
+    world = make_world(seed=3)
+    record = run_throw(strategy, InProcessArm(world), max_moves=25)
+    strategy.close()
+    assert strategy.fallbacks == 1
+    assert any(line.startswith("FALLBACK") for line in lines)
+    assert any(line.startswith("SEARCH") for line in lines)
+    assert record.moves <= 25
+
+
+def test_probes_chosen_by_information_gain_come_first_when_asked(make_world):
+    lines = []
+    strategy = ModelStrategy(ModelConfig(probes=ProbeConfig(initial=2)), log=lines.append)
+    records = run_throws(strategy, InProcessArm(make_world(seed=29)), throws=2, max_moves=300, log=lines.append)
+    strategy.close()
+    assert all(r.caught for r in records), lines
+    first = [line.split(":")[0] for line in lines[:4]]
+    assert first == ["START", "PROBE 1", "PROBE 2", "FIT"]
+    gain = strategy.fit.information_gain(strategy.probes.positions, strategy.probes.hands)
+    assert np.all(np.isfinite(gain)) and np.all(gain >= 0.0)   # a reading never adds uncertainty
