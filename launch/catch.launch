@@ -11,6 +11,7 @@
   <arg name="home_selection" default="all" doc="greedy: all (try the four home waypoints) or fixed (home 3, facing +Y)."/>
   <arg name="motion" default="move_j" doc="Relative moves by move_j (move_j_pose, the report's choice) or move_l."/>
   <arg name="wait_timeout" default="30.0" doc="Seconds the controller waits for the simulation before giving up."/>
+  <arg name="sim_ns" default="/throw_sim" doc="model: where the controller reads the simulation's throw ranges (its fit's bounds)."/>
   <arg name="required" default="true" doc="Shut the launch down when the controller exits (false for rostest)."/>
 
   <include file="$(find ur10_catch)/launch/sim.launch">
@@ -29,5 +30,6 @@
     <param name="home_selection" value="$(arg home_selection)"/>
     <param name="motion" value="$(arg motion)"/>
     <param name="wait_timeout" value="$(arg wait_timeout)"/>
+    <param name="sim_ns" value="$(arg sim_ns)"/>
   </node>
 </launch>
