@@ -10,6 +10,7 @@ import numpy as np
 import rospy
 import rostest
 
+from ur10_catch import kinematics
 from ur10_catch.arm import InProcessArm
 from ur10_catch.config import SimConfig
 from ur10_catch.exceptions import SimulationUnavailable
@@ -41,6 +42,8 @@ class RosArmChecks(unittest.TestCase):
         moved = self.ros_arm.move_relative("z", -0.05)
         self.assertTrue(moved.success, moved.message)
         np.testing.assert_allclose(moved.pose.position, start.position + [0, 0, -0.05], atol=1e-6)
+        reached = kinematics.forward(self.ros_arm.joints())[:3, 3]   # /joint_states after the move
+        np.testing.assert_allclose(reached, moved.pose.position, atol=1e-9)
         turned = self.ros_arm.rotate_relative("yaw", 0.1)
         self.assertTrue(turned.success, turned.message)
         np.testing.assert_allclose(turned.pose.position, moved.pose.position, atol=1e-6)

@@ -45,6 +45,10 @@ class Arm(ABC):
         """tool0 in base_link now."""
 
     @abstractmethod
+    def joints(self) -> np.ndarray:
+        """Joint positions now (rad, shoulder_pan ... wrist_3)."""
+
+    @abstractmethod
     def new_throw(self) -> Feedback:
         """Give up on the current throw and have the simulation draw another."""
 
@@ -109,6 +113,9 @@ class InProcessArm(Arm):
 
     def tool_pose(self) -> Pose:
         return self.world.pose
+
+    def joints(self) -> np.ndarray:
+        return self.world.joints.copy()
 
     def new_throw(self) -> Feedback:
         return self.world.new_throw()

@@ -4,13 +4,16 @@ from __future__ import annotations
 
 import threading
 
+import numpy as np
 import rospy
 from geometry_msgs.msg import PoseStamped
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, UInt32
 from std_srvs.srv import Trigger
 
 from ur10_catch.srv import MoveJoints, MovePose
 
+from .. import kinematics
 from ..arm import Arm
 from ..exceptions import SimulationUnavailable
 from ..feedback import Feedback, MoveResult
@@ -53,11 +56,10 @@ class RosArm(Arm):
         self._ns = namespace
         self._latest = _Latest()
         for topic, kind in (("distance_error", Float64), ("angular_error", Float64), ("caught", Bool),
-                            ("throw_id", UInt32), ("ee_pose", PoseStamped)):
+                            ("throw_id", UInt32), ("ee_pose", PoseStamped), ("joint_states", JointState)):
             rospy.Subscriber(self._name(topic), kind, self._latest.callback(topic), queue_size=1)
         self._proxies = {name: self._connect(name) for name in SERVICES}
-        self._latest.wait(lambda s: {"distance_error", "angular_error", "caught", "throw_id", "ee_pose"}
-                          <= set(s.values), timeout_s, "state topics")
+        self._latest.wait(lambda s: len(s.values) == 6, timeout_s, "state topics")
         self._last: MoveResult | None = None
         self._throw = self._throw_id()  # the throw being worked on
 
@@ -104,6 +106,18 @@ class RosArm(Arm):
         if self._last is not None:
             return self._last.pose
         return conversions.pose_from_msg(self._latest.values["ee_pose"].pose)
+
+    def joints(self) -> np.ndarray:
+        """From /joint_states, once they show the last move's outcome (published right after it)."""
+        def current(s) -> bool:
+            if self._last is None:
+                return True
+            q = s.values["joint_states"].position
+            return np.linalg.norm(kinematics.forward(q)[:3, 3] - self._last.pose.position) < 1e-9
+
+        self._latest.wait(current, self.timeout_s, "joint states after the last move")
+        with self._latest.cond:
+            return np.array(self._latest.values["joint_states"].position, dtype=float)
 
     def _throw_id(self) -> int:
         with self._latest.cond:

@@ -6,6 +6,8 @@ from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from ..arm import Arm
 from ..exceptions import Ur10CatchError
 from ..feedback import Feedback, MoveResult
@@ -78,6 +80,9 @@ class TrackedArm(Arm):
 
     def tool_pose(self) -> Pose:
         return self.log.results[-1].pose if self.log.results else self.arm.tool_pose()
+
+    def joints(self) -> np.ndarray:
+        return self.arm.joints()
 
     def new_throw(self) -> Feedback:
         raise Ur10CatchError("a strategy does not choose the throw; the runner does")

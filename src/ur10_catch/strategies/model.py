@@ -91,7 +91,7 @@ class ModelStrategy(Strategy):
         self.fit.reset()
         self.probes.reset()
         self._pose = arm.tool_pose()
-        self._joints = self._joints_at(self._pose)
+        self._joints = np.asarray(arm.joints(), dtype=float)
         self._moves = self._attempts = self._poor = 0
         self._searching = False
         start = arm.feedback()
