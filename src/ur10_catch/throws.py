@@ -51,11 +51,15 @@ class Throw:
         return Throw(v[:3].copy(), v[3:6].copy(), gravity_mps2)
 
 
-def launch_velocity(speed_mps: float, down_angle_deg: float, lateral_angle_deg: float) -> np.ndarray:
-    """Velocity (m/s) from speed, angle below horizontal and heading turned about +z from +y."""
+def launch_velocity(speed_mps, down_angle_deg, lateral_angle_deg) -> np.ndarray:
+    """Velocity (m/s) from speed, angle below horizontal and heading turned about +z from +y.
+
+    Arrays of equal shape broadcast: the result has one more axis, of length 3 (vx, vy, vz).
+    """
     down, lateral = np.radians(down_angle_deg), np.radians(lateral_angle_deg)
-    heading = np.array([-np.sin(lateral), np.cos(lateral), 0.0])
-    return speed_mps * (np.cos(down) * heading + np.array([0.0, 0.0, -np.sin(down)]))
+    direction = np.stack([-np.sin(lateral) * np.cos(down), np.cos(lateral) * np.cos(down), -np.sin(down)],
+                         axis=-1)
+    return np.asarray(speed_mps, dtype=float)[..., None] * direction
 
 
 class ThrowSampler:

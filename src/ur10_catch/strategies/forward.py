@@ -16,7 +16,7 @@ import numpy as np
 
 from ..config import ThrowConfig
 from ..feedback import Feedback
-from ..throws import Throw
+from ..throws import Throw, launch_velocity
 from ..transforms import Pose
 
 
@@ -84,12 +84,9 @@ class ThrowSpace:
 def launch_state(theta: np.ndarray) -> tuple:
     """Launch points (M x 3, m) and velocities (M x 3, m/s) of parameter rows theta (M x 6).
 
-    The same convention as throws.launch_velocity: heading turned about +z from +y, angle below horizontal.
+    The simulation's own convention (throws.launch_velocity): heading about +z from +y, angle below horizontal.
     """
-    speed, down, lateral = theta[:, 3], np.radians(theta[:, 4]), np.radians(theta[:, 5])
-    v = speed[:, None] * np.stack([-np.sin(lateral) * np.cos(down), np.cos(lateral) * np.cos(down),
-                                   -np.sin(down)], axis=1)
-    return theta[:, :3], v
+    return theta[:, :3], launch_velocity(theta[:, 3], theta[:, 4], theta[:, 5])
 
 
 def _cubic_real_roots(a, b, c) -> np.ndarray:
