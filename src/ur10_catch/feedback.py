@@ -36,32 +36,74 @@ class MoveResult:
         return self.feedback.caught
 
 
-def closest_time(throw: Throw, point) -> float:
-    """The time (s) in [0, flight time] at which the object is nearest ``point`` (m), exactly.
+def cubic_real_roots(a, b, c) -> np.ndarray:
+    """Real roots (3 x ...; NaN where absent) of t^3 + a t^2 + b t + c, in closed form, Newton-polished."""
+    p = b - a * a / 3.0
+    q = (2.0 * a * a / 27.0 - b / 3.0) * a + c
+    disc = q * q / 4.0 + p * p * p / 27.0
+    three = disc < 0.0                                   # implies p < 0: three real roots (trigonometric)
+    sq = np.sqrt(np.abs(disc))
+    one = np.cbrt(-q / 2.0 + sq) + np.cbrt(-q / 2.0 - sq)
+    m = 2.0 * np.sqrt(np.maximum(-p / 3.0, 0.0))
+    phase = np.arccos(np.clip(3.0 * q / np.where(three, p * m, 1.0), -1.0, 1.0)) / 3.0
+    s = np.empty((3,) + np.shape(b))
+    s[0] = np.where(three, m * np.cos(phase), one)
+    s[1] = np.where(three, m * np.cos(phase - 2.0 * np.pi / 3.0), np.nan)
+    s[2] = np.where(three, m * np.cos(phase - 4.0 * np.pi / 3.0), np.nan)
+    t = s - a / 3.0
+    f = ((t + a) * t + b) * t + c
+    df = (3.0 * t + 2.0 * a) * t + b
+    return t - f / np.where(np.abs(df) > 1e-12, df, np.inf)
 
-    d/dt |p(t) - q|^2 = 0 is a cubic in t; its real roots in range and both end points are the candidates.
+
+def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> tuple:
+    """For M throws and N points: the closest times (M x N, s) and distances (M x N, m), exactly.
+
+    Launch points (M x 3, m) and velocities (M x 3, m/s) in base_link, points N x 3 (m). d/dt |p(t) - q|^2 = 0
+    is a cubic in t; its real roots in (0, flight time) and both end points are the candidates.
     """
-    r = throw.launch_point - np.asarray(point, dtype=float)
-    v, g = throw.launch_velocity, throw.gravity
-    coeffs = [0.5 * g @ g, 1.5 * v @ g, v @ v + r @ g, r @ v]
-    T = throw.flight_time_s
-    roots = np.roots(coeffs)
-    candidates = [0.0, T] + [z.real for z in roots if abs(z.imag) < 1e-9 and 0.0 < z.real < T]
-    candidates = np.array(candidates)
-    d2 = np.sum((throw.position(candidates) - point) ** 2, axis=1)
-    return float(candidates[np.argmin(d2)])
+    g = gravity_mps2
+    p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
+    vx, vy, vz = v[:, 0:1], v[:, 1:2], v[:, 2:3]                                     # M x 1, m/s
+    q = np.atleast_2d(np.asarray(points, dtype=float))
+    rx, ry, rz = p0[:, 0:1] - q[:, 0], p0[:, 1:2] - q[:, 1], p0[:, 2:3] - q[:, 2]   # M x N, m
+    T = (vz + np.sqrt(np.maximum(vz * vz + 2.0 * g * p0[:, 2:3], 0.0))) / g          # flight time, M x 1
+    times = np.zeros((5,) + rx.shape)
+    times[1] = T
+    # The cubic divided by its leading coefficient g^2 / 2 (gravity (0, 0, -g)).
+    roots = cubic_real_roots(-3.0 * vz / g, 2.0 * (vx * vx + vy * vy + vz * vz - g * rz) / (g * g),
+                             2.0 * (rx * vx + ry * vy + rz * vz) / (g * g))
+    times[2:] = np.where((roots > 0.0) & (roots < T), roots, 0.0)
+    ox, oy = rx + vx * times, ry + vy * times
+    oz = rz + (vz - 0.5 * g * times) * times
+    d2 = ox * ox + oy * oy + oz * oz                                                  # 5 x M x N
+    best = np.argmin(d2, axis=0)
+    return np.choose(best, times), np.sqrt(np.min(d2, axis=0))
 
 
-def angle_deg(a, b) -> float:
-    """Angle (deg) between two vectors."""
-    c = np.dot(a, b) / (np.linalg.norm(a) * np.linalg.norm(b))
-    return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))
+def errors(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
+    """Distance errors (M x N, m) and angular errors (M x N, deg) of M throws at N tool poses.
+
+    Tool positions and hand vectors (unit) are N x 3, base_link; the angle is the hand's to the flight
+    direction at the closest point.
+    """
+    t, distance = closest_approach(launch_points, velocities, gravity_mps2, points)
+    v = np.atleast_2d(velocities)
+    vx, vy, wz = v[:, 0:1], v[:, 1:2], v[:, 2:3] - gravity_mps2 * t
+    h = np.atleast_2d(np.asarray(hands, dtype=float))
+    cos = (vx * h[:, 0] + vy * h[:, 1] + wz * h[:, 2]) / np.sqrt(vx * vx + vy * vy + wz * wz)
+    return distance, np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+
+
+def closest_time(throw: Throw, point) -> float:
+    """The time (s) in [0, flight time] at which the object is nearest ``point`` (m), exactly."""
+    t, _ = closest_approach(throw.launch_point, throw.launch_velocity, throw.gravity_mps2, point)
+    return float(t[0, 0])
 
 
 def measure(throw: Throw, pose: Pose, config: CatchConfig) -> Feedback:
     """The feedback for tool0 at ``pose``: distance to the flight, hand-to-flight angle, caught."""
-    t = closest_time(throw, pose.position)
-    distance = float(np.linalg.norm(throw.position(t) - pose.position))
-    angle = angle_deg(pose.hand, throw.velocity(t))
+    d, a = errors(throw.launch_point, throw.launch_velocity, throw.gravity_mps2, pose.position, pose.hand)
+    distance, angle = float(d[0, 0]), float(a[0, 0])
     caught = distance < config.distance_threshold_m and angle < config.angle_threshold_deg
     return Feedback(distance, angle, caught)

@@ -1,8 +1,8 @@
 """The model strategy's forward model: what feedback a candidate throw would give, exactly and vectorised.
 
 A reading is a tool pose with the feedback measured there. ``predict`` gives what ``feedback.measure``
-reports, for many candidate throws and poses at once (the closest time from the real roots of the same
-cubic in (0, flight time), and both ends), so that a fit costs milliseconds rather than seconds.
+reports, for many candidate throws and poses at once (it is the simulation's own vectorised
+``feedback.errors``), so that a fit costs milliseconds rather than seconds.
 A throw is parametrised by launch point (m), speed (m/s), down angle and lateral angle (deg): the
 simulation draws each uniformly from a range, so the ranges are a box, the fit's bounds and its prior.
 """
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..config import ThrowConfig
-from ..feedback import Feedback
+from ..feedback import Feedback, errors
 from ..throws import Throw, launch_velocity
 from ..transforms import Pose
 
@@ -89,52 +89,11 @@ def launch_state(theta: np.ndarray) -> tuple:
     return theta[:, :3], launch_velocity(theta[:, 3], theta[:, 4], theta[:, 5])
 
 
-def _cubic_real_roots(a, b, c) -> np.ndarray:
-    """Real roots (3 x ...; NaN where absent) of t^3 + a t^2 + b t + c, in closed form, Newton-polished."""
-    p = b - a * a / 3.0
-    q = (2.0 * a * a / 27.0 - b / 3.0) * a + c
-    disc = q * q / 4.0 + p * p * p / 27.0
-    three = disc < 0.0                                   # implies p < 0: three real roots (trigonometric)
-    sq = np.sqrt(np.abs(disc))
-    one = np.cbrt(-q / 2.0 + sq) + np.cbrt(-q / 2.0 - sq)
-    m = 2.0 * np.sqrt(np.maximum(-p / 3.0, 0.0))
-    phase = np.arccos(np.clip(3.0 * q / np.where(three, p * m, 1.0), -1.0, 1.0)) / 3.0
-    s = np.empty((3,) + np.shape(b))
-    s[0] = np.where(three, m * np.cos(phase), one)
-    s[1] = np.where(three, m * np.cos(phase - 2.0 * np.pi / 3.0), np.nan)
-    s[2] = np.where(three, m * np.cos(phase - 4.0 * np.pi / 3.0), np.nan)
-    t = s - a / 3.0
-    f = ((t + a) * t + b) * t + c
-    df = (3.0 * t + 2.0 * a) * t + b
-    return t - f / np.where(np.abs(df) > 1e-12, df, np.inf)
-
-
 def predict(theta, positions, hands, gravity_mps2: float) -> tuple:
     """Distance (M x N, m) and angle (M x N, deg) that throws theta (M x 6) give at N tool poses.
 
-    Tool positions (N x 3, m) and hand vectors (N x 3, unit), base_link. Matches feedback.measure: the
-    closest time is the best of both ends and the real roots in (0, T) of d/dt |p(t) - q|^2, a cubic.
+    Tool positions (N x 3, m) and hand vectors (N x 3, unit), base_link: the simulation's own feedback
+    (feedback.errors), for many candidate throws at once.
     """
-    theta = np.atleast_2d(theta)
-    g = gravity_mps2
-    v = launch_state(theta)[1]
-    vx, vy, vz = v[:, 0:1], v[:, 1:2], v[:, 2:3]                                     # M x 1, m/s
-    z0 = theta[:, 2:3]
-    q = np.asarray(positions, dtype=float)
-    rx, ry, rz = theta[:, 0:1] - q[:, 0], theta[:, 1:2] - q[:, 1], z0 - q[:, 2]      # M x N, m
-    T = (vz + np.sqrt(np.maximum(vz * vz + 2.0 * g * z0, 0.0))) / g                  # flight time, M x 1
-    # The cubic divided by its leading coefficient g^2 / 2 (G = (0, 0, -g)).
-    times = np.zeros((5,) + rx.shape)
-    times[1] = T
-    roots = _cubic_real_roots(-3.0 * vz / g, 2.0 * (vx * vx + vy * vy + vz * vz - g * rz) / (g * g),
-                              2.0 * (rx * vx + ry * vy + rz * vz) / (g * g))
-    times[2:] = np.where((roots > 0.0) & (roots < T), roots, 0.0)
-    ox, oy = rx + vx * times, ry + vy * times
-    oz = rz + (vz - 0.5 * g * times) * times
-    d2 = ox * ox + oy * oy + oz * oz                                                  # 5 x M x N
-    best = np.argmin(d2, axis=0)
-    t = np.choose(best, times)
-    wz = vz - g * t
-    h = np.asarray(hands, dtype=float)
-    cos = (vx * h[:, 0] + vy * h[:, 1] + wz * h[:, 2]) / np.sqrt(vx * vx + vy * vy + wz * wz)
-    return np.sqrt(np.min(d2, axis=0)), np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+    p0, v0 = launch_state(np.atleast_2d(theta))
+    return errors(p0, v0, gravity_mps2, positions, hands)
