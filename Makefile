@@ -74,11 +74,12 @@ rostest: setup
 	  || { tail -60 $(BUILD)/rostest-$$(basename $$t .test).log; exit 1; }; \
 	  sed -n '/^SUMMARY/,$$p' $(BUILD)/rostest-$$(basename $$t .test).log; done
 
-# The default suite (200 throws, seed 2026) for every strategy, the report with its plots and a recording,
-# the first 10 throws again through the real nodes (--ros), every record in build/bench.json.
+# The default suite (200 throws, seed 2026) for every strategy and a second suite (seed 7), the report
+# with its plots and a recording, the first 10 throws again through the real nodes (--ros), every record
+# in build/bench.json.
 BENCH_ARGS ?=
 bench: setup
-	$(PY) -m ur10_catch.bench --report docs/ --record docs/img/throw.gif --ros --json build/bench.json $(BENCH_ARGS)
+	$(PY) -m ur10_catch.bench --also-seed 7 --report docs/ --record docs/img/throw.gif --ros --json build/bench.json $(BENCH_ARGS)
 
 clean:
 	rm -rf $(BUILD)

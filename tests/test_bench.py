@@ -70,6 +70,17 @@ def test_same_seed_same_records_other_seed_other_records(tmp_path, seed_11):
     assert without_wall_times(other) != without_wall_times(seed_11)
 
 
+def test_also_seed_runs_a_second_suite_reported_beside_the_first(tmp_path, seed_11):
+    doc = run_bench(tmp_path, "--seed", "11", "--also-seed", "12")
+    assert without_wall_times(doc) == without_wall_times(seed_11)
+    (other,) = doc["other_suites"]
+    assert other["seed"] == 12 and other["throws"] == 3
+    twelve = run_bench(tmp_path, "--seed", "12", name="twelve.json")
+    assert [{k: v for k, v in r.items() if k != "wall_time_s"} for r in other["records"]] == \
+        without_wall_times(twelve)
+    assert other["summary"][0]["caught"] == sum(r["caught"] for r in other["records"])
+
+
 def test_records_do_not_depend_on_the_worker_count(tmp_path, seed_11):
     doc = run_bench(tmp_path, "--seed", "11", "--workers", "2")
     assert doc["workers"] == 2

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import shlex
 import sys
 import time
@@ -24,6 +25,9 @@ def parser() -> argparse.ArgumentParser:
                    help=f"comma-separated strategy names (default: all, {','.join(d.strategies)})")
     p.add_argument("--throws", type=int, default=d.throws, help=f"throws in the suite (default {d.throws})")
     p.add_argument("--seed", type=int, default=d.seed, help=f"seed of the suite (default {d.seed})")
+    p.add_argument("--also-seed", type=int, action="append", default=[], metavar="SEED",
+                   help="also run every strategy on a suite of the same size with this seed (repeatable); "
+                        "reported as a table of its own")
     p.add_argument("--max-moves", type=int, default=d.max_moves,
                    help=f"move budget per throw (default {d.max_moves})")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
@@ -93,6 +97,18 @@ def _in_process(options: BenchOptions) -> tuple:
     return suite, records, wall
 
 
+def _other_suites(args, options: BenchOptions) -> list:
+    """The --also-seed suites: per seed, its JSON section and its summaries (tables printed)."""
+    suites = []
+    for seed in args.also_seed:
+        other = dataclasses.replace(options, seed=seed)
+        _say("")
+        _, records, wall = _in_process(other)
+        summaries = summarise(records, other.strategies)
+        suites.append(results.other_suite(other, wall, records, summaries))
+    return suites
+
+
 def _over_ros(args, options: BenchOptions, suite: list) -> tuple:
     """(the JSON ros section, its table cells, failed rows) of the --ros comparison, printed."""
     from .ros_bench import RosOptions, compare, failures, ros_cells
@@ -117,8 +133,9 @@ def run(args, command: str) -> int:
     options = options_from(args)
     suite, records, wall = _in_process(options)
     summaries = summarise(records, options.strategies)
+    others = _other_suites(args, options)
     ros_section, ros_text, failed = _over_ros(args, options, suite) if args.ros else (None, None, [])
-    doc = results.document(command, options, options.worker_count, wall, records, summaries, ros_section)
+    doc = results.document(command, options, options.worker_count, wall, records, summaries, ros_section, others)
     if args.json:
         _say(f"records: {results.write(args.json, doc)}")
     speed = _speed(options) if args.speed or args.report else None

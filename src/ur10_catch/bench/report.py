@@ -51,6 +51,20 @@ def _field_table(fields) -> list:
     return lines
 
 
+def _other_suite_lines(doc: dict) -> list:
+    """A table per --also-seed suite, the same strategies on other throws."""
+    from dataclasses import fields
+
+    from .table import StrategySummary
+    names = [f.name for f in fields(StrategySummary)]
+    out = []
+    for other in doc.get("other_suites", []):
+        summaries = [StrategySummary(**{k: s[k] for k in names}) for s in other["summary"]]
+        out += [f"Again on a second suite: {other['throws']} throws drawn with seed {other['seed']} "
+                f"({other['wall_time_s']:.1f} s wall time):", "", markdown_table(summaries), ""]
+    return out
+
+
 def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list | None = None,
            ros_table: str | None = None, recording=None) -> str:
     """The Markdown text of the report."""
@@ -64,6 +78,7 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
            f"start joints; move budget {s['max_moves']} per throw (a refused move counts). In-process (no ROS), "
            f"{doc['workers']} worker processes, {doc['wall_time_s']:.1f} s wall time in all.", "",
            markdown_table(summaries), "",
+           *_other_suite_lines(doc),
            "Wall time per move is the strategy's thinking plus the simulation's planning, path checks and "
            "feedback, in one process; simulated time is what a UR controller would take for the moves.", ""]
     if speed:

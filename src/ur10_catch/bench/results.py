@@ -23,6 +23,8 @@ TOP_FIELDS = (
                                 "moves_max, sim_time_median_s, wall_ms_per_move, wall_ms_per_throw_median, "
                                 "refused, moves_per_s, ...)"),
     ("records", "list[object]", "one per strategy and throw, sorted by strategy then index (fields below)"),
+    ("other_suites", "list[object]", "with --also-seed: per extra suite, seed, throws, wall_time_s, summary and "
+                                     "records (as above)"),
     ("ros", "object or null", "with --ros: throws, records (same fields, plus from_start) and comparison "
                               "(per strategy: in_process_ms_per_move, ros_ms_per_move, ratio, "
                               "overhead_ms_per_move, same_outcome)"),
@@ -59,8 +61,14 @@ def _plain(value):
     return value
 
 
+def other_suite(options, wall_time_s: float, records: list, summaries: list) -> dict:
+    """An --also-seed suite's section of the document."""
+    return {"seed": options.seed, "throws": options.throws, "wall_time_s": wall_time_s,
+            "summary": [s.as_dict() for s in summaries], "records": [record_dict(r) for r in records]}
+
+
 def document(command: str, options, workers: int, wall_time_s: float, records: list, summaries: list,
-             ros: dict | None = None) -> dict:
+             ros: dict | None = None, other_suites: list = ()) -> dict:
     """The whole JSON document of one run."""
     return {
         "schema": SCHEMA,
@@ -73,6 +81,7 @@ def document(command: str, options, workers: int, wall_time_s: float, records: l
         "strategies": list(options.strategies),
         "summary": [s.as_dict() for s in summaries],
         "records": [record_dict(r) for r in records],
+        "other_suites": list(other_suites),
         "ros": ros,
     }
 
