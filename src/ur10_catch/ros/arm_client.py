@@ -61,6 +61,7 @@ class RosArm(Arm):
         self._proxies = {name: self._connect(name) for name in SERVICES}
         self._latest.wait(lambda s: len(s.values) == 6, timeout_s, "state topics")
         self._last: MoveResult | None = None
+        self._commanded = None   # the joints of the last successful move_joints, while no other move followed
         self._throw = self._throw_id()  # the throw being worked on
 
     def _name(self, name: str) -> str:
@@ -85,6 +86,7 @@ class RosArm(Arm):
 
     def _move(self, name: str, *args) -> MoveResult:
         self._last = conversions.result_from_response(self._call(name, *args))
+        self._commanded = None if self._last.success else self._commanded
         return self._last
 
     def move_j_pose(self, pose: Pose, speed_scale: float = 0.0) -> MoveResult:
@@ -94,7 +96,10 @@ class RosArm(Arm):
         return self._move("move_l", conversions.pose_to_msg(pose), speed_scale)
 
     def move_joints(self, positions, speed_scale: float = 0.0) -> MoveResult:
-        return self._move("move_joints", [float(q) for q in positions], speed_scale)
+        commanded = [float(q) for q in positions]
+        result = self._move("move_joints", commanded, speed_scale)
+        self._commanded = np.array(commanded) if result.success else self._commanded
+        return result
 
     def feedback(self) -> Feedback:
         if self._last is not None:
@@ -108,7 +113,11 @@ class RosArm(Arm):
         return conversions.pose_from_msg(self._latest.values["ee_pose"].pose)
 
     def joints(self) -> np.ndarray:
-        """From /joint_states, once they show the last move's outcome (published right after it)."""
+        """The joints a successful move_joints was given, else from /joint_states once they show the last
+        move's outcome (they are published right after it; the responses do not carry joints)."""
+        if self._commanded is not None:
+            return self._commanded.copy()
+
         def current(s) -> bool:
             if self._last is None:
                 return True

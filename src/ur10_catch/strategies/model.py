@@ -15,12 +15,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import kinematics
 from ..arm import Arm
 from ..bullet import BulletScene
-from ..config import SimConfig, ThrowConfig
+from ..config import ThrowConfig
 from ..feedback import MoveResult
-from ..transforms import Pose
 from .aim import Aim, AimConfig, Target
 from .base import Log, Strategy, ThrowCaught
 from .fit import FitConfig, TrajectoryFit
@@ -48,8 +46,6 @@ class ModelConfig:
     max_attempts: int = 12
     refit_every: int = 5
     max_moves: int = 300
-    start_joints_rad: tuple = SimConfig().start_joints_rad   # where the arm is believed to be at first
-    pose_match_m: float = 1e-4            # a reported tool0 position this near the commanded one confirms it
 
 
 class ModelStrategy(Strategy):
@@ -66,7 +62,7 @@ class ModelStrategy(Strategy):
         self.probes = Probes(config.probes)
         self.search = LocalSearch(config.search)
         self.fallbacks = 0             # throws on which the local search was taken, over this instance's life
-        self._joints = np.array(config.start_joints_rad, dtype=float)
+        self._joints = np.zeros(6)     # the arm's joints (rad), read from the arm at each throw's start
 
     def close(self) -> None:
         """Release the strategy's own physics client."""
@@ -136,11 +132,6 @@ class ModelStrategy(Strategy):
         self.log("FALLBACK: local search around the best reading")
         return self.search.next_target(self.aim, self._joints), "SEARCH"
 
-    def _joints_at(self, pose: Pose) -> np.ndarray:
-        """The IK solution for ``pose`` nearest the joints last seen: the arm's configuration now (rad)."""
-        q = kinematics.nearest_solution(pose.matrix(), self._joints, self.aim.model)
-        return self._joints if q is None else q
-
     def _move(self, arm: Arm, target: Target, what: str) -> MoveResult:
         """Move to a joint target, record the reading, log one line; a refusal leaves the arm where it was."""
         result = arm.move_joints(target.joints)
@@ -150,21 +141,9 @@ class ModelStrategy(Strategy):
         self.log(f"{what}: d={f.distance_error_m:.3f} m a={f.angular_error_deg:.1f} deg{note}")
         if result.success:
             self._pose = result.pose
-            self._joints = self._joints_after(result, target.joints)
+            self._joints = np.asarray(arm.joints(), dtype=float)
             reading = Reading.of(result.pose, f)
             self.fit.add(reading)
             if self._searching:
                 self.search.observe(reading)
         return result
-
-    def _joints_after(self, result: MoveResult, commanded: np.ndarray) -> np.ndarray:
-        """The joints after a successful move: as reported, else (over ROS, which does not report them)
-        the commanded ones if they put tool0 where the result says, else the IK nearest those."""
-        reported = np.asarray(result.joints, dtype=float)
-        if reported.shape == (6,) and np.all(np.isfinite(reported)):
-            return reported
-        reached = kinematics.forward(commanded, self.aim.model)[:3, 3]
-        if np.linalg.norm(reached - result.pose.position) < self.config.pose_match_m:
-            return np.array(commanded, dtype=float)
-        self._joints = np.array(commanded, dtype=float)
-        return self._joints_at(result.pose)
