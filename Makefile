@@ -67,12 +67,9 @@ lint: $(BUILD)/.venv.stamp
 unit: $(BUILD)/.venv.stamp
 	$(PY) -m pytest -q tests
 
-# Without --text rostest's exit code says whether the tests passed; node output goes to build/ros_home.
+# Without --text rostest's exit code says whether the tests passed; the logs go to build/.
 rostest: setup
-	@set -e; for t in tests/*.test; do echo "== rostest $$t"; \
-	  ( $(ROSENV) rostest ur10_catch $$(basename $$t) > $(BUILD)/rostest-$$(basename $$t .test).log 2>&1 ) \
-	  || { tail -60 $(BUILD)/rostest-$$(basename $$t .test).log; exit 1; }; \
-	  sed -n '/^SUMMARY/,$$p' $(BUILD)/rostest-$$(basename $$t .test).log; done
+	$(ROSENV) tests/rostest_all.sh $(BUILD)
 
 # The default suite (200 throws, seed 2026) for every strategy and a second suite (seed 7), the report
 # with its plots and a recording, the first 10 throws again through the real nodes (--ros), every record
