@@ -49,6 +49,15 @@ class Ur10Model:
 UR10 = Ur10Model()
 
 
+def in_reach(points, model: Ur10Model = UR10) -> np.ndarray:
+    """Per point (n x 3, m, base_link): whether it lies within the arm's length of the shoulder point.
+
+    A cheap necessary condition for tool0 to get there, which spares IK on points too far away.
+    """
+    shoulder = np.array([0.0, 0.0, model.d1])
+    return np.linalg.norm(np.atleast_2d(points) - shoulder, axis=1) <= model.max_reach_m
+
+
 def _dh_matrix(theta: float, d: float, a: float, alpha: float) -> np.ndarray:
     ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
     return np.array([[ct, -st * ca, st * sa, a * ct],

@@ -67,10 +67,8 @@ class Reach:
     def options(self, throw: Throw, q_ref=None, first_only: bool = False) -> list:
         """Catch options along the flight (sampled evenly in time, launch to just above the floor)."""
         times = np.linspace(0.0, throw.flight_time_s, self.config.samples_along_flight)
-        shoulder = np.array([0.0, 0.0, self.model.d1])
-        in_reach = np.linalg.norm(throw.position(times) - shoulder, axis=1) <= self.model.max_reach_m
         found = []
-        for t in times[in_reach]:  # points beyond the arm's length need no IK
+        for t in times[kinematics.in_reach(throw.position(times), self.model)]:
             for pose in self.catch_poses(throw, t):
                 for q in self.free_solutions(pose, q_ref):
                     found.append(CatchOption(float(t), pose, q))

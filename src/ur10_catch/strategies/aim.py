@@ -88,10 +88,8 @@ class Aim:
         """A collision-free, well-conditioned target on ``throw`` with the hand along the flight: short move."""
         q_now = np.asarray(q_now, dtype=float)
         times = _times_above(throw, self.config.min_height_m, self.config.samples)
-        shoulder = np.array([0.0, 0.0, self.model.d1])
-        in_reach = np.linalg.norm(throw.position(times) - shoulder, axis=1) <= self.model.max_reach_m
         candidates = []
-        for t in times[in_reach]:     # points beyond the arm's length need no IK
+        for t in times[kinematics.in_reach(throw.position(times), self.model)]:
             position, hand = throw.position(t), throw.velocity(t)
             candidates.extend(Target(position, hand, q, float(t)) for q in self.solutions(position, hand, q_now))
         return self._first_good(candidates, q_now, conditioned=True)
