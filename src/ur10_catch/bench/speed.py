@@ -1,6 +1,7 @@
 """Speed of the in-process simulation, one process: moves, IK solves, collision checks, feedback per second.
 
-Seeded and headless; each figure is a count divided by the wall time (perf_counter) of one loop.
+Seeded and headless; each figure is a count divided by the wall time (perf_counter) of one loop. Part of
+every ``--report``; on its own: ``python -m ur10_catch.bench.speed``.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from ..arm import InProcessArm
 from ..bullet import BulletScene
 from ..config import SimConfig
 from ..feedback import measure
-from ..transforms import Pose
+from ..transforms import Pose, rotation_angle
 from .worker import fresh_world
 
 
@@ -38,7 +39,9 @@ class SpeedFigures:
     moves_per_s: float
     refused_moves: int
     ik_solves_per_s: float
+    ik_success_rate: float
     ik_max_error_m: float
+    ik_max_error_deg: float
     collision_checks_per_s: float
     feedbacks_per_s: float
 
@@ -58,20 +61,23 @@ def _random_joints(rng, n: int, model=kinematics.UR10) -> np.ndarray:
 
 
 def ik_figures(rng, n: int) -> tuple:
-    """(IK solves per s, worst position error m) for the solution nearest a perturbed reference."""
+    """(IK solves per s, success rate, worst position error m, worst orientation error deg) on poses of
+    random in-limit joints, each solved for the solution nearest a perturbed reference."""
     qs = _random_joints(rng, n)
     targets = [kinematics.forward(q) for q in qs]
     refs = qs + rng.normal(0.0, 0.1, qs.shape)
     out = []
     rate = _rate(n, lambda: out.extend(kinematics.nearest_solution(T, r) for T, r in zip(targets, refs)))
-    errors = [np.linalg.norm(kinematics.forward(q)[:3, 3] - T[:3, 3]) for q, T in zip(out, targets) if q is not None]
-    return rate, float(max(errors))
+    solved = [(kinematics.forward(q), T) for q, T in zip(out, targets) if q is not None]
+    position = max(np.linalg.norm(F[:3, 3] - T[:3, 3]) for F, T in solved)
+    turn = max(rotation_angle(F[:3, :3], T[:3, :3]) for F, T in solved)
+    return rate, len(solved) / n, float(position), float(np.degrees(turn))
 
 
 def measure_speed(options: SpeedOptions = SpeedOptions(), sim: SimConfig = SimConfig()) -> SpeedFigures:
     """Run every loop once and return the figures."""
     rng = np.random.default_rng(options.seed)
-    ik_rate, ik_error = ik_figures(rng, options.ik_solves)
+    ik_rate, ik_success, ik_error_m, ik_error_deg = ik_figures(rng, options.ik_solves)
     scene = BulletScene()
     try:
         configs = _random_joints(rng, options.collision_checks)
@@ -87,7 +93,7 @@ def measure_speed(options: SpeedOptions = SpeedOptions(), sim: SimConfig = SimCo
         refused = world.refused
     finally:
         scene.close()
-    return SpeedFigures(moves, int(refused), ik_rate, ik_error, checks, feedbacks)
+    return SpeedFigures(moves, int(refused), ik_rate, ik_success, ik_error_m, ik_error_deg, checks, feedbacks)
 
 
 def speed_lines(figures: SpeedFigures) -> list:
@@ -96,6 +102,11 @@ def speed_lines(figures: SpeedFigures) -> list:
     return [f"moves/s (relative moves of {SpeedOptions().move_step_m} m: IK, path checks, errors): "
             f"{f.moves_per_s:.0f} ({f.refused_moves} refused)",
             f"IK solves/s (all 8 solutions, nearest chosen): {f.ik_solves_per_s:.0f} "
-            f"(worst position error {f.ik_max_error_m:.1e} m)",
+            f"({100 * f.ik_success_rate:.1f}% solved; worst error {f.ik_max_error_m:.1e} m, "
+            f"{f.ik_max_error_deg:.1e} deg)",
             f"collision checks/s (self and floor, one configuration): {f.collision_checks_per_s:.0f}",
             f"feedback evaluations/s (exact closest point and angle): {f.feedbacks_per_s:.0f}"]
+
+
+if __name__ == "__main__":
+    print("speed of the simulation, one process:\n  " + "\n  ".join(speed_lines(measure_speed())))
