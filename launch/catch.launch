@@ -1,26 +1,32 @@
 <launch>
-  <!-- The simulation plus the controller: catches throw after throw. Every sim.launch arg is accepted too. -->
+  <!-- The simulation plus the controller: catches throw after throw. The simulation's args are those of
+       sim.launch (same names, same defaults), passed on with pass_all_args; the controller's follow. -->
   <arg name="gui" default="false" doc="Open PyBullet's GUI (needs a DISPLAY; headless otherwise)."/>
   <arg name="real_time" default="false" doc="Animate each move at its real duration in the GUI."/>
   <arg name="seed" default="-1" doc="Seed of the throws; the same seed gives the same throws. -1: random."/>
+  <arg name="publish_rate" default="10.0" doc="Rate (Hz) at which the latched state topics are republished."/>
   <arg name="catch_pause" default="1.0" doc="Pause (s) after a catch before the next throw is drawn."/>
   <arg name="reveal_throw" default="false" doc="Publish the hidden throw on /debug/throw (teaching and tests only)."/>
+  <arg name="distance_threshold" default="0.05" doc="Caught when the distance error (m) is below this ..."/>
+  <arg name="angle_threshold" default="5.0" doc="... and the angular error (deg) is below this, at once."/>
+  <arg name="throw_x_range" default="[-0.2, 0.2]" doc="Launch point x range (m, base_link)."/>
+  <arg name="throw_y_range" default="[0.3, 0.7]" doc="Launch point y range (m, forward)."/>
+  <arg name="throw_z_range" default="[1.3, 1.7]" doc="Launch point z range (m, up)."/>
+  <arg name="speed_range" default="[0.1, 1.5]" doc="Launch speed range (m/s)."/>
+  <arg name="down_angle_range" default="[0.0, 45.0]" doc="Launch angle below horizontal (deg)."/>
+  <arg name="lateral_angle_range" default="[-15.0, 15.0]" doc="Heading about +z from +y (deg)."/>
+  <arg name="gravity" default="9.81" doc="Gravity (m/s^2); no drag."/>
+
   <arg name="strategy" default="greedy" doc="Catch strategy: greedy (the coursework's) or model."/>
   <arg name="throws" default="0" doc="Throws to catch before the controller prints its summary and exits; 0: forever."/>
   <arg name="max_moves" default="300" doc="Move budget per throw; when spent the throw is a miss and a new one is asked for."/>
   <arg name="home_selection" default="all" doc="greedy: all (try the four home waypoints) or fixed (home 3, facing +Y)."/>
   <arg name="motion" default="move_j" doc="Relative moves by move_j (move_j_pose, the report's choice) or move_l."/>
   <arg name="wait_timeout" default="30.0" doc="Seconds the controller waits for the simulation before giving up."/>
-  <arg name="sim_ns" default="/throw_sim" doc="model: where the controller reads the simulation's throw ranges (its fit's bounds)."/>
+  <arg name="sim_ns" default="/throw_sim" doc="Where the controller reads the simulation's throw ranges, catch thresholds and catch pause."/>
   <arg name="required" default="true" doc="Shut the launch down when the controller exits (false for rostest)."/>
 
-  <include file="$(find ur10_catch)/launch/sim.launch">
-    <arg name="gui" value="$(arg gui)"/>
-    <arg name="real_time" value="$(arg real_time)"/>
-    <arg name="seed" value="$(arg seed)"/>
-    <arg name="catch_pause" value="$(arg catch_pause)"/>
-    <arg name="reveal_throw" value="$(arg reveal_throw)"/>
-  </include>
+  <include file="$(find ur10_catch)/launch/sim.launch" pass_all_args="true"/>
 
   <node name="catch_controller" pkg="ur10_catch" type="catch_controller.py" output="screen"
         required="$(arg required)">

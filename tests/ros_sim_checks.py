@@ -12,6 +12,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, UInt32
 from ur10_catch.srv import MoveJoints, MovePose
 
+from ur10_catch import kinematics
 from ur10_catch.bullet import BulletScene
 from ur10_catch.reach import Reach
 from ur10_catch.ros import conversions
@@ -93,6 +94,43 @@ class SimServices(unittest.TestCase):
         self.assertIn("collision", folded.message)
         after = self.topics.next("joint_states").position
         np.testing.assert_allclose(after, before, atol=1e-12)
+
+    def test_extreme_requests_are_refused_and_the_node_keeps_serving(self):
+        far = PoseMsg()
+        far.position.x, far.orientation.w = 1e300, 1.0
+        for service in (self.move_j_pose, rospy.ServiceProxy("move_l", MovePose)):
+            response = service(far, 0.0)
+            self.assertFalse(response.success)
+            self.assertIn("unreachable", response.message)
+        self.assertFalse(self.move_joints([0.0] * 6, 1e-300).success)
+        self.assertFalse(self.move_joints([0.0] * 6, 1e9).success)
+        self.assertFalse(self.move_joints([1e308] * 6, 0.0).success)
+        here = list(self.topics.latest("joint_states").position)
+        self.assertTrue(self.move_joints(here, 0.0).success)   # still serving
+
+    def test_concurrent_requests_are_served_one_at_a_time(self):
+        """Clients in four threads alternate two targets; each response shows its own target reached."""
+        start = np.array(self.topics.latest("joint_states").position)
+        targets = [start + [0.1, 0.0, 0.0, 0.0, 0.0, 0.0], start + [-0.1, 0.05, 0.0, 0.0, 0.0, 0.0]]
+        mismatches, lock = [], threading.Lock()
+
+        def client(k):
+            proxy = rospy.ServiceProxy("move_joints", MoveJoints)
+            for i in range(5):
+                target = targets[(k + i) % 2]
+                response = proxy(list(target), 0.0)
+                reached = kinematics.forward(target)[:3, 3]
+                got = conversions.pose_from_msg(response.pose).position
+                if not response.success or np.linalg.norm(reached - got) > 1e-9:
+                    with lock:
+                        mismatches.append((k, i, response.message))
+
+        threads = [threading.Thread(target=client, args=(k,)) for k in range(4)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join(timeout=TIMEOUT_S)
+        self.assertEqual(mismatches, [])
 
     def test_move_onto_revealed_throw_is_caught_and_a_new_throw_follows(self):
         throw_id = self.topics.latest("throw_id").data

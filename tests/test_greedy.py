@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ur10_catch.arm import InProcessArm
-from ur10_catch.config import SimConfig
+from ur10_catch.config import CatchConfig, SimConfig
 from ur10_catch.runner import run_throw, run_throws, summary_line
 from ur10_catch.strategies import make_strategy
 from ur10_catch.strategies.greedy import HOME_3, HOMES, TABLE_1, GreedyConfig, GreedyStrategy
@@ -190,3 +190,18 @@ def test_a_refused_move_counts_and_is_treated_as_the_error_grew():
 def test_invalid_home_selection_is_refused_clearly():
     with pytest.raises(ValueError, match="home_selection"):
         GreedyConfig(home_selection="best")
+
+
+def test_tighter_simulation_thresholds_are_worked_to_and_never_hang():
+    """With the simulation's thresholds at 0.03 m / 3 deg the loops run down to those (given them), and
+    without them the strategy ends the throw instead of looping forever once its own are met."""
+    world = World(SimConfig(seed=7, catch=CatchConfig(distance_threshold_m=0.03, angle_threshold_deg=3.0)))
+    told = make_strategy("greedy", log=lambda line: None, distance_threshold_m=0.03, rotation_threshold_deg=3.0)
+    record = run_throw(told, InProcessArm(world), max_moves=300)
+    assert record.caught or record.moves == 300
+    lines = []
+    untold = make_strategy("greedy", log=lines.append)
+    world = World(SimConfig(seed=7, catch=CatchConfig(distance_threshold_m=0.001, angle_threshold_deg=0.01)))
+    record = run_throw(untold, InProcessArm(world), max_moves=300)
+    assert not record.caught
+    assert record.moves < 300 and lines[-1].startswith("STUCK")

@@ -75,10 +75,10 @@ def test_speed_scale_zero_means_the_default():
     default = plan_joint_move(START, q1, MotionConfig(), UR10, speed_scale=0.0)
     one = plan_joint_move(START, q1, MotionConfig(), UR10, speed_scale=1.0)
     assert default.duration_s == one.duration_s > 0.0
-    assert check_speed_scale(0.0) == 1.0
+    assert check_speed_scale(0.0, MotionConfig()) == 1.0
 
 
-@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -0.5, -1e-12])
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -0.5, -1e-12, 1e-300, 0.009, 10.5, 1e6])
 def test_bad_speed_scale_is_refused(bad):
     with pytest.raises(MoveRefused, match="speed_scale"):
         plan_joint_move(START, START + 0.1, MotionConfig(), UR10, speed_scale=bad)
@@ -109,7 +109,7 @@ def test_joint_limit_time_adds_up_each_segments_slowest_joint():
 def test_move_l_duration_respects_the_joint_velocity_limits_per_segment():
     start = Pose.from_matrix(kinematics.forward(START))
     target = Pose(start.position + np.array([0.5, -0.3, 0.2]), start.orientation)
-    for scale in (1.0, 4.0, 20.0):   # at 20 the joints, not the tool's 5 m/s, set the pace
+    for scale in (1.0, 4.0, 10.0):   # at the top of speed_scale_range the joints may set the pace
         plan = plan_linear_move(START, start, target, MotionConfig(), UR10, speed_scale=scale)
         steps = np.abs(np.diff(plan.path, axis=0)) / np.array(UR10.max_velocity)
         assert plan.duration_s >= np.sum(np.max(steps, axis=1)) - 1e-12
@@ -153,10 +153,14 @@ def test_move_l_through_a_wrist_flip_is_refused():
     assert plan_joint_move(qa, qb, MotionConfig(), UR10).duration_s > 0.0
 
 
-@pytest.mark.parametrize("target_position", [(3.0, 0.5, 0.5), (0.0, 0.5, 2.5)])
-def test_move_l_out_of_the_workspace_is_refused(target_position):
+@pytest.mark.parametrize("target_position, reason", [
+    ((3.0, 0.5, 0.5), "beyond the arm's length"), ((0.0, 0.5, 2.5), "beyond the arm's length"),
+    ((1e12, 0.0, 0.5), "beyond the arm's length"),      # refused at once, not after 1e14 IK samples
+    ((0.0, 0.6, 1.45), "leaves the workspace"),         # within the links' length, past the real reach
+])
+def test_move_l_out_of_the_workspace_is_refused(target_position, reason):
     start = Pose.from_matrix(kinematics.forward(START))
-    with pytest.raises(MoveRefused, match="leaves the workspace"):
+    with pytest.raises(MoveRefused, match=reason):
         plan_linear_move(START, start, Pose(np.array(target_position), start.orientation), MotionConfig(), UR10)
 
 

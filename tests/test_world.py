@@ -72,7 +72,7 @@ REFUSALS = {
     "elbow past pi": (lambda w: w.move_joints(SOMEWHERE + [0, 0, 3.5 - SOMEWHERE[2], 0, 0, 0]), "joint limits"),
     "pan past 2 pi": (lambda w: w.move_joints([6.4, *SOMEWHERE[1:]]), "joint limits"),
     "unreachable pose": (lambda w: w.move_j_pose(far_pose(w)), "unreachable"),
-    "unreachable line": (lambda w: w.move_l(far_pose(w)), "leaves the workspace"),
+    "unreachable line": (lambda w: w.move_l(far_pose(w)), "unreachable"),
     "self-collision": (lambda w: w.move_joints(FOLDED), "collision"),
     "floor": (lambda w: w.move_j_pose(Pose(np.array([0.0, 0.7, -0.05]), HAND_DOWN)), "with floor"),
     "nan speed_scale": (lambda w: w.move_joints(SOMEWHERE + 0.1, speed_scale=np.nan), "speed_scale"),
@@ -209,3 +209,6 @@ def test_moving_onto_the_trajectory_is_caught(world):
     assert result.success, result.message
     assert result.caught and result.message == "caught" and world.catches == 1
     assert result.feedback.distance_error_m < 1e-6 and result.feedback.angular_error_deg < 1e-4
+    # Touching the same throw again is not a second catch.
+    again = world.move_j_pose(Pose(option.pose.position + [0.0, 0.0, 0.001], option.pose.orientation))
+    assert again.success and again.caught and world.catches == 1

@@ -84,6 +84,13 @@ class Arm(ABC):
         return self.move_j_pose(pose)
 
 
+def checked_motion(motion: str) -> str:
+    """``motion`` if it names a way to make relative moves (MOTIONS), else ValueError."""
+    if motion not in MOTIONS:
+        raise ValueError(f"relative_motion must be one of {MOTIONS}, got {motion!r}")
+    return motion
+
+
 def _lookup(table: dict, key: str) -> int:
     if key not in table:
         raise ValueError(f"unknown axis {key!r}: expected one of {', '.join(table)}")
@@ -94,10 +101,8 @@ class InProcessArm(Arm):
     """The arm interface straight over a core World (no ROS): for tests, benchmarks and notebooks."""
 
     def __init__(self, world: World, relative_motion: str = "move_j"):
-        if relative_motion not in MOTIONS:
-            raise ValueError(f"relative_motion must be one of {MOTIONS}, got {relative_motion!r}")
         self.world = world
-        self.relative_motion = relative_motion
+        self.relative_motion = checked_motion(relative_motion)
 
     def move_j_pose(self, pose: Pose, speed_scale: float = 0.0) -> MoveResult:
         return self.world.move_j_pose(pose, speed_scale)

@@ -33,7 +33,8 @@ class Contact(NamedTuple):
 
 @dataclass(frozen=True)
 class CameraView:
-    """A camera for headless rendering: target (m, base_link), distance (m), yaw and pitch (deg), size (px)."""
+    """A camera for headless rendering: target (m, base_link), distance (m), yaw and pitch (deg), size (px),
+    vertical field of view (deg) and near and far clipping planes (m)."""
 
     target: tuple = (0.0, 0.4, 0.6)
     distance: float = 2.8
@@ -41,6 +42,9 @@ class CameraView:
     pitch_deg: float = -25.0
     width: int = 480
     height: int = 360
+    fov_deg: float = 60.0
+    near_m: float = 0.05
+    far_m: float = 10.0
 
 
 class BulletScene:
@@ -132,7 +136,7 @@ class BulletScene:
         """An RGB image (height x width x 3, uint8) from PyBullet's software renderer (no display needed)."""
         vm = self._p.computeViewMatrixFromYawPitchRoll(list(view.target), view.distance, view.yaw_deg,
                                                        view.pitch_deg, 0.0, 2)
-        pm = self._p.computeProjectionMatrixFOV(60.0, view.width / view.height, 0.05, 10.0)
+        pm = self._p.computeProjectionMatrixFOV(view.fov_deg, view.width / view.height, view.near_m, view.far_m)
         _, _, rgba, _, _ = self._p.getCameraImage(view.width, view.height, vm, pm,
                                                   renderer=pybullet.ER_TINY_RENDERER)
         return np.asarray(rgba, dtype=np.uint8).reshape(view.height, view.width, 4)[:, :, :3]

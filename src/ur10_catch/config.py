@@ -59,6 +59,8 @@ class MotionConfig:
     line_step_m: float = 0.01                # move_l interpolation: translation per IK sample
     line_step_rad: float = 0.035             # move_l interpolation: rotation per IK sample
     max_line_joint_step_rad: float = 0.25    # a larger jump between move_l samples is a wrist flip
+    speed_scale_range: tuple = (0.01, 10.0)  # accepted speed_scale values (0 also: the default); speeds
+                                             # above the joint velocity limits are capped at them anyway
 
 
 @dataclass(frozen=True)

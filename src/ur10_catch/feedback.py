@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import CatchConfig
-from .throws import Throw
+from .throws import Throw, fall_time
 from .transforms import Pose
 
 
@@ -67,7 +67,7 @@ def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> 
     vx, vy, vz = v[:, 0:1], v[:, 1:2], v[:, 2:3]                                     # M x 1, m/s
     q = np.atleast_2d(np.asarray(points, dtype=float))
     rx, ry, rz = p0[:, 0:1] - q[:, 0], p0[:, 1:2] - q[:, 1], p0[:, 2:3] - q[:, 2]   # M x N, m
-    T = (vz + np.sqrt(np.maximum(vz * vz + 2.0 * g * p0[:, 2:3], 0.0))) / g          # flight time, M x 1
+    T = fall_time(p0[:, 2:3], vz, g)                                                 # flight time, M x 1
     times = np.zeros((5,) + rx.shape)
     times[1] = T
     # The cubic divided by its leading coefficient g^2 / 2 (gravity (0, 0, -g)).

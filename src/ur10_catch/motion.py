@@ -53,11 +53,14 @@ def lead_speed_cap(delta: np.ndarray, model: Ur10Model) -> float:
     return float(np.min(np.array(model.max_velocity)[moving] * np.max(delta) / delta[moving]))
 
 
-def check_speed_scale(speed_scale: float) -> float:
-    """0 means the default, 1.0; refuses NaN, inf and negative values."""
-    if not np.isfinite(speed_scale) or speed_scale < 0.0:
-        raise MoveRefused(f"speed_scale must be a finite number >= 0, got {speed_scale}")
-    return 1.0 if speed_scale == 0.0 else float(speed_scale)
+def check_speed_scale(speed_scale: float, config: MotionConfig) -> float:
+    """0 means the default, 1.0; refuses NaN, inf and values outside config.speed_scale_range."""
+    low, high = config.speed_scale_range
+    if speed_scale == 0.0:
+        return 1.0
+    if not np.isfinite(speed_scale) or not low <= speed_scale <= high:
+        raise MoveRefused(f"speed_scale must be 0 (the default) or within [{low}, {high}], got {speed_scale}")
+    return float(speed_scale)
 
 
 def sampled_segment(q0: np.ndarray, q1: np.ndarray, step_rad: float) -> np.ndarray:
@@ -78,7 +81,7 @@ def plan_joint_move(q0, q1, config: MotionConfig, model: Ur10Model, speed_scale:
     q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
     if not model.within_limits(q1):
         raise MoveRefused("the target is outside the joint limits")
-    scale = check_speed_scale(speed_scale)
+    scale = check_speed_scale(speed_scale, config)
     path = sampled_segment(q0, q1, config.check_step_rad)
     lead = float(np.max(np.abs(q1 - q0)))
     speed = min(config.joint_speed_radps * scale, lead_speed_cap(q1 - q0, model))
@@ -101,7 +104,9 @@ def plan_linear_move(q0, start: Pose, target: Pose, config: MotionConfig, model:
     Refused where a sample has no IK solution (the line leaves the workspace) or the joints jump between
     samples (a wrist flip or a change of arm configuration).
     """
-    scale = check_speed_scale(speed_scale)
+    scale = check_speed_scale(speed_scale, config)
+    if not kinematics.in_reach(target.position, model)[0]:
+        raise MoveRefused("the pose is unreachable: beyond the arm's length")
     length = float(np.linalg.norm(target.position - start.position))
     turn = rotation_angle(start.matrix()[:3, :3], target.matrix()[:3, :3])
     n = max(1, int(np.ceil(max(length / config.line_step_m, turn / config.line_step_rad))))

@@ -27,8 +27,7 @@ class Throw:
     @property
     def flight_time_s(self) -> float:
         """Time (s) at which the object reaches the floor."""
-        z0, vz, g = self.launch_point[2], self.launch_velocity[2], self.gravity_mps2
-        return float((vz + np.sqrt(vz * vz + 2 * g * z0)) / g)
+        return float(fall_time(self.launch_point[2], self.launch_velocity[2], self.gravity_mps2))
 
     def position(self, t):
         """Position (m) at time(s) t (s); t may be an array, giving n x 3."""
@@ -49,6 +48,13 @@ class Throw:
         """The inverse of as_array."""
         v = np.asarray(values, dtype=float)
         return Throw(v[:3].copy(), v[3:6].copy(), gravity_mps2)
+
+
+def fall_time(z0_m, vz_mps, gravity_mps2: float, to_height_m: float = 0.0):
+    """Time (s) for an object launched at height z0 (m) with vertical speed vz (m/s, up positive) to come
+    down to ``to_height_m``; 0 if it starts below. Arrays broadcast."""
+    drop = np.maximum(np.asarray(z0_m, dtype=float) - to_height_m, 0.0)
+    return (vz_mps + np.sqrt(np.maximum(vz_mps * vz_mps + 2.0 * gravity_mps2 * drop, 0.0))) / gravity_mps2
 
 
 def launch_velocity(speed_mps, down_angle_deg, lateral_angle_deg) -> np.ndarray:

@@ -61,6 +61,7 @@ class World:
     def new_throw(self, throw: Throw | None = None) -> Feedback:
         """Start a new throw (drawn, or the one given) and return the feedback for it."""
         self._throw = throw if throw is not None else self.sampler.sample()
+        self._throw_caught = False
         self.throws += 1
         self.feedback = measure(self._throw, self.pose, self.config.catch)
         return self.feedback
@@ -94,14 +95,19 @@ class World:
         except MoveRefused as refusal:
             self.refused += 1
             return self._result(False, f"refused: {refusal.reason}", 0.0)
+        except (ArithmeticError, ValueError, MemoryError, OverflowError) as error:
+            # Planning touches nothing, so even input that trips numpy leaves the world as it was.
+            self.refused += 1
+            return self._result(False, f"refused: the request could not be planned ({error})", 0.0)
         if self.animate:
             self._play(chosen)
         self.joints = chosen.path[-1].copy()
         self.scene.set_joints(self.joints)
         self.sim_time_s += chosen.duration_s
         self.feedback = measure(self._throw, self.pose, self.config.catch)
-        if self.feedback.caught:
+        if self.feedback.caught and not self._throw_caught:   # a throw is caught once, however often touched
             self.catches += 1
+            self._throw_caught = True
         return self._result(True, "caught" if self.feedback.caught else "moved", chosen.duration_s)
 
     def _check_path(self, path: np.ndarray) -> None:

@@ -14,7 +14,7 @@ from std_srvs.srv import Trigger
 from ur10_catch.srv import MoveJoints, MovePose
 
 from .. import kinematics
-from ..arm import Arm
+from ..arm import Arm, checked_motion
 from ..exceptions import SimulationUnavailable
 from ..feedback import Feedback, MoveResult
 from ..transforms import Pose
@@ -48,10 +48,13 @@ class _Latest:
 class RosArm(Arm):
     """Moves through /move_j_pose, /move_l, /move_joints; reads /distance_error, /angular_error, /caught."""
 
-    def __init__(self, timeout_s: float = 30.0, relative_motion: str = "move_j", namespace: str = ""):
+    def __init__(self, timeout_s: float = 30.0, relative_motion: str = "move_j", namespace: str = "",
+                 catch_pause_s: float = 0.0):
         """Connect to the simulation's services and topics (in ``namespace``, default the node's own);
-        raises SimulationUnavailable after ``timeout_s`` (s) if they are not there."""
-        self.relative_motion = relative_motion
+        raises SimulationUnavailable after ``timeout_s`` (s) if they are not there. After a catch the
+        next throw is awaited for ``catch_pause_s`` (the simulation's ~catch_pause) plus ``timeout_s``."""
+        self.relative_motion = checked_motion(relative_motion)
+        self.catch_pause_s = catch_pause_s
         self.timeout_s = timeout_s
         self._ns = namespace
         self._latest = _Latest()
@@ -77,12 +80,19 @@ class RosArm(Arm):
         return rospy.ServiceProxy(self._name(name), SERVICES[name], persistent=True)
 
     def _call(self, name: str, *args):
+        """Call a service; a broken persistent link is reconnected and a move retried once (moves name
+        absolute targets, so a retry cannot move twice; /new_throw is never retried)."""
         try:
             return self._proxies[name](*args)
-        except (rospy.ServiceException, rospy.ROSSerializationException):
-            self._proxies[name].close()              # a persistent link that broke: reconnect once
+        except (rospy.ServiceException, rospy.ROSSerializationException) as error:
+            if name == "new_throw" or "responded with an error" in str(error):
+                raise SimulationUnavailable(f"{self._name(name)} failed: {error}") from None
+            self._proxies[name].close()
             self._proxies[name] = self._connect(name)
-            return self._proxies[name](*args)
+            try:
+                return self._proxies[name](*args)
+            except (rospy.ServiceException, rospy.ROSSerializationException) as again:
+                raise SimulationUnavailable(f"{self._name(name)} failed twice: {again}") from None
 
     def _move(self, name: str, *args) -> MoveResult:
         self._last = conversions.result_from_response(self._call(name, *args))
@@ -142,7 +152,8 @@ class RosArm(Arm):
     def _await_next_throw(self) -> Feedback:
         """Wait for /throw_id to pass the throw worked on, then for fresh errors of the new throw."""
         latest = self._latest
-        latest.wait(lambda s: s.values["throw_id"].data > self._throw, self.timeout_s, "new throw")
+        latest.wait(lambda s: s.values["throw_id"].data > self._throw, self.catch_pause_s + self.timeout_s,
+                    "new throw")
         self._throw = self._throw_id()
         with latest.cond:
             seen = dict(latest.stamps)

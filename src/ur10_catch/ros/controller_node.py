@@ -11,6 +11,8 @@ from ..strategies import make_strategy
 from . import params
 from .arm_client import RosArm
 
+SUMMARY_LINGER_S = 0.5   # s the node stays up after publishing its summary, so that subscribers get it
+
 
 def _say(line: str) -> None:
     print(line, flush=True)
@@ -24,7 +26,8 @@ class CatchControllerNode:
     Parameters: ~strategy (greedy | model), ~throws (int, 0 = forever), ~max_moves (per throw, 300),
         ~home_selection (all | fixed, greedy only), ~motion (move_j | move_l, for relative moves),
         ~wait_timeout (s to wait for the simulation, 30), ~sim_ns (the simulation's namespace, "/throw_sim":
-        the model strategy reads the throw ranges there, its fit's bounds; a missing one is the default).
+        its throw ranges bound the model strategy's fit, its catch thresholds end greedy's loops, and its
+        catch pause is added to the wait for the next throw; a missing one is the default).
     Uses: the services and topics of throw_sim (see ThrowSimNode).
     """
 
@@ -36,9 +39,11 @@ class CatchControllerNode:
         o = self.options
         extra = {}
         if o.strategy == "greedy":
-            extra = {"home_selection": o.home_selection}
+            catch = params.catch_config(o.sim_prefix)
+            extra = {"home_selection": o.home_selection, "distance_threshold_m": catch.distance_threshold_m,
+                     "rotation_threshold_deg": catch.angle_threshold_deg}
         elif o.strategy == "model":
-            extra = {"throw": params.throw_config(o.sim_ns.rstrip("/") + "/")}
+            extra = {"throw": params.throw_config(o.sim_prefix)}
         return make_strategy(o.strategy, log=_say, **extra)
 
     def run(self) -> int:
@@ -46,7 +51,8 @@ class CatchControllerNode:
         o = self.options
         try:
             strategy = self._strategy()
-            arm = RosArm(timeout_s=o.wait_timeout_s, relative_motion=o.motion)
+            arm = RosArm(timeout_s=o.wait_timeout_s, relative_motion=o.motion,
+                         catch_pause_s=params.catch_pause_s(o.sim_prefix))
         except (SimulationUnavailable, ValueError) as error:
             rospy.logfatal("catch_controller: %s", error)
             return 1
@@ -59,5 +65,5 @@ class CatchControllerNode:
         line = summary_line(records)
         _say(line)
         self._summary.publish(String(line))
-        rospy.sleep(0.5)  # let the latched summary reach late subscribers before the node exits
+        rospy.sleep(SUMMARY_LINGER_S)
         return 0

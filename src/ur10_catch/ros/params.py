@@ -47,15 +47,23 @@ def throw_config(ns: str = "~") -> ThrowConfig:
     )
 
 
+def catch_config(ns: str = "~") -> CatchConfig:
+    """The catch thresholds from ``ns`` + distance_threshold (m) and angle_threshold (deg)."""
+    c = CatchConfig()
+    return CatchConfig(float(_param("distance_threshold", c.distance_threshold_m, ns)),
+                       float(_param("angle_threshold", c.angle_threshold_deg, ns)))
+
+
+def catch_pause_s(ns: str = "~") -> float:
+    """The pause (s) between a catch and the next throw, from ``ns`` + catch_pause."""
+    return float(_param("catch_pause", SimConfig().catch_pause_s, ns))
+
+
 def sim_config() -> SimConfig:
     """The simulation's SimConfig from ~seed, the throw ranges, thresholds and ~catch_pause."""
-    c = CatchConfig()
     seed = int(_param("seed", -1))
-    throw = throw_config("~")
-    catch = CatchConfig(float(_param("distance_threshold", c.distance_threshold_m)),
-                        float(_param("angle_threshold", c.angle_threshold_deg)))
-    return SimConfig(seed=None if seed < 0 else seed, throw=throw, catch=catch,
-                     catch_pause_s=float(_param("catch_pause", SimConfig().catch_pause_s)))
+    return SimConfig(seed=None if seed < 0 else seed, throw=throw_config("~"), catch=catch_config("~"),
+                     catch_pause_s=catch_pause_s("~"))
 
 
 def sim_options() -> SimNodeOptions:
@@ -76,7 +84,12 @@ class ControllerOptions:
     home_selection: str = "all"
     motion: str = "move_j"
     wait_timeout_s: float = 30.0
-    sim_ns: str = "/throw_sim"     # where the simulation's params are: the model strategy's throw ranges
+    sim_ns: str = "/throw_sim"     # where the simulation's params are: throw ranges, thresholds, catch pause
+
+    @property
+    def sim_prefix(self) -> str:
+        """``sim_ns`` as a parameter-name prefix, e.g. "/throw_sim/"."""
+        return self.sim_ns.rstrip("/") + "/"
 
 
 def controller_options() -> ControllerOptions:

@@ -21,6 +21,8 @@ from ..transforms import Pose
 from ..world import World
 from . import conversions, params
 
+MIN_TIMER_S = 1e-3   # s: rospy timers need a positive period, so a zero ~catch_pause waits this long
+
 
 @dataclass(frozen=True)
 class _State:
@@ -90,11 +92,12 @@ class ThrowSimNode:
 
     def _serve(self, move) -> MoveResult:
         with self._lock:
+            catches = self.world.catches
             result = move()
             self._changed()
             if not result.success:
                 rospy.loginfo("move %d %s", self.world.moves, result.message)
-            elif result.caught:
+            elif self.world.catches > catches:   # this move made the catch (not a touch of a caught throw)
                 self._on_catch()
         return result
 
@@ -102,7 +105,7 @@ class ThrowSimNode:
         rospy.loginfo("CAUGHT throw %d (%d caught so far); next throw in %.1f s",
                       self.world.throws, self.world.catches, self.world.config.catch_pause_s)
         caught_throw = self.world.throws
-        rospy.Timer(rospy.Duration(max(self.world.config.catch_pause_s, 1e-3)),
+        rospy.Timer(rospy.Duration(max(self.world.config.catch_pause_s, MIN_TIMER_S)),
                     lambda _: self._throw_after_catch(caught_throw), oneshot=True)
 
     def _throw_after_catch(self, caught_throw: int) -> None:

@@ -17,8 +17,6 @@ def make_strategy(name: str, log=print, **options) -> Strategy:
         return GreedyStrategy(GreedyConfig(**options), log=log)
     if name == "model":
         return ModelStrategy(ModelConfig(**options), log=log)
-    if name == "model":
-        return ModelStrategy(ModelConfig(**options), log=log)
     return STRATEGIES[name](log=log, **options)
 
 

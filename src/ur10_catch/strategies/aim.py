@@ -13,10 +13,11 @@ import numpy as np
 
 from .. import kinematics
 from ..bullet import BulletScene
+from ..config import MotionConfig
 from ..kinematics import Ur10Model
 from ..motion import sampled_segment
 from ..reach import manipulability
-from ..throws import Throw
+from ..throws import Throw, fall_time
 from ..transforms import frame_with_z
 
 
@@ -33,7 +34,7 @@ class AimConfig:
     samples: int = 16
     min_height_m: float = 0.2
     min_manipulability: float = 0.1
-    check_step_rad: float = 0.05     # joint step of the path check (the simulation's MotionConfig default)
+    check_step_rad: float = MotionConfig().check_step_rad   # joint step of the path check, as the simulation's
     max_checked: int = 12            # candidates collision-checked before giving up
 
 
@@ -115,7 +116,5 @@ def _travel(q, q_now) -> float:
 
 def _times_above(throw: Throw, height_m: float, n: int) -> np.ndarray:
     """n flight times (s) from the launch to where the object is ``height_m`` above the floor."""
-    z0, vz, g = throw.launch_point[2], throw.launch_velocity[2], throw.gravity_mps2
-    drop = max(z0 - height_m, 0.0)
-    t_end = (vz + np.sqrt(max(vz * vz + 2 * g * drop, 0.0))) / g
-    return np.linspace(0.0, t_end, n)
+    t_end = fall_time(throw.launch_point[2], throw.launch_velocity[2], throw.gravity_mps2, height_m)
+    return np.linspace(0.0, float(t_end), n)

@@ -38,10 +38,15 @@ HOME_3 = 2  # facing +Y: the report's final choice
 
 @dataclass(frozen=True)
 class GreedyConfig:
-    """``home_selection``: 'all' (try four homes, keep the best) or 'fixed' (home 3 only)."""
+    """``home_selection``: 'all' (try four homes, keep the best) or 'fixed' (home 3 only).
+
+    The last tier of Table 1 and the rotation loop run down to the simulation's catch thresholds
+    (``distance_threshold_m``, ``rotation_threshold_deg``; the report's 0.05 m and 5 deg by default).
+    """
 
     home_selection: str = "all"
     tiers: tuple = TABLE_1
+    distance_threshold_m: float = 0.05
     rotation_threshold_deg: float = 5.0
     rotation_step_rad: float = 0.1
     rotation_back_rad: float = -0.2
@@ -59,15 +64,21 @@ class GreedyStrategy(Strategy):
     def __init__(self, config: GreedyConfig = GreedyConfig(), log: Log = print):
         super().__init__(log)
         self.config = config
+        self._moves = 0   # moves asked for on the current throw
 
     def catch(self, arm: Arm) -> None:
+        self._moves = 0
         try:
             self.go_home(arm)
             while True:
+                before = self._moves
                 self.reduce_distance(arm)
                 self.reduce_rotation(arm)
                 if arm.caught():
                     break
+                if self._moves == before:   # both loops content, yet not caught: nothing left to try
+                    self.log("STUCK: both thresholds met but the throw is not caught; giving up on it")
+                    return
         except ThrowCaught:
             pass
         self.log("THE BALL HAS BEEN CAUGHT")
@@ -77,15 +88,18 @@ class GreedyStrategy(Strategy):
         homes = HOMES if self.config.home_selection == "all" else (HOMES[HOME_3],)
         errors = []
         for pose in homes:
+            self._moves += 1
             result = arm.move_j_pose(pose)
             errors.append(result.feedback.distance_error_m if result.success else np.inf)
         best = int(np.argmin(errors))
         if len(homes) > 1 and best != len(homes) - 1 and np.isfinite(errors[best]):
+            self._moves += 1
             arm.move_j_pose(homes[best])
 
     def reduce_distance(self, arm: Arm) -> None:
         """Table 1: per tier, step along x, y, z; step back where the error grew."""
-        for threshold, forward, back in self.config.tiers:
+        *coarse, (_, fine_forward, fine_back) = self.config.tiers
+        for threshold, forward, back in (*coarse, (self.config.distance_threshold_m, fine_forward, fine_back)):
             while arm.errors()[0] > threshold:
                 for axis in "xyz":
                     before = arm.errors()[0]
@@ -109,6 +123,7 @@ class GreedyStrategy(Strategy):
         return result.success and after <= before
 
     def _translate(self, arm: Arm, axis: str, distance: float) -> MoveResult:
+        self._moves += 1
         self.log(f"MOVE:\tAxis: {axis}\tDistance: {distance}")
         result = arm.move_relative(axis, distance)
         self._report_refusal(result)
@@ -116,6 +131,7 @@ class GreedyStrategy(Strategy):
         return self._stop_if_caught(result)
 
     def _rotate(self, arm: Arm, dimension: str, angle: float) -> MoveResult:
+        self._moves += 1
         self.log(f"MOVE:\tDimension: {dimension}\tDeviation: {angle}")
         result = arm.rotate_relative(dimension, angle)
         self._report_refusal(result)

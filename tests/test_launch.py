@@ -1,0 +1,31 @@
+"""The launch files: every simulation arg reaches throw_sim from catch.launch too, documented, same default."""
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+LAUNCH = Path(__file__).resolve().parents[1] / "launch"
+
+
+def args(name: str) -> dict:
+    return {a.get("name"): a for a in ET.parse(LAUNCH / name).getroot().findall("arg")}
+
+
+def test_every_arg_is_documented():
+    for name in ("sim.launch", "catch.launch"):
+        for arg, element in args(name).items():
+            assert element.get("doc"), f"{name}: arg {arg} has no doc="
+
+
+def test_catch_launch_declares_every_sim_arg_with_the_same_default_and_passes_them_all():
+    sim, catch = args("sim.launch"), args("catch.launch")
+    for arg, element in sim.items():
+        assert arg in catch, f"catch.launch does not take sim.launch's {arg}"
+        assert catch[arg].get("default") == element.get("default"), arg
+    include = ET.parse(LAUNCH / "catch.launch").getroot().find("include")
+    assert include.get("pass_all_args") == "true"
+
+
+def test_every_sim_arg_becomes_a_node_param():
+    node = ET.parse(LAUNCH / "sim.launch").getroot().find("node")
+    params = {p.get("name") for p in node.findall("param")} | {p.get("param") for p in node.findall("rosparam")}
+    assert set(args("sim.launch")) == params
