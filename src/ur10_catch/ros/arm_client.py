@@ -29,11 +29,14 @@ class _Latest:
     def __init__(self):
         self.cond = threading.Condition()
         self.values = {}
-        self.stamps = {}  # topic -> count of messages received
+        self.stamps = {}        # topic -> count of messages received
+        self.at_new_throw = {}  # the counts when /throw_id last changed: later messages are the new throw's
 
     def callback(self, key):
         def store(msg):
             with self.cond:
+                if key == "throw_id" and (key not in self.values or msg.data != self.values[key].data):
+                    self.at_new_throw = dict(self.stamps)
                 self.values[key] = msg
                 self.stamps[key] = self.stamps.get(key, 0) + 1
                 self.cond.notify_all()
@@ -155,10 +158,9 @@ class RosArm(Arm):
         latest.wait(lambda s: s.values["throw_id"].data > self._throw, self.catch_pause_s + self.timeout_s,
                     "new throw")
         self._throw = self._throw_id()
-        with latest.cond:
-            seen = dict(latest.stamps)
-        latest.wait(lambda s: all(s.stamps[k] > seen[k] for k in ("distance_error", "angular_error", "caught",
-                                                                   "ee_pose")),
+        # The simulation publishes /throw_id before the rest, so what arrives after the change is new.
+        latest.wait(lambda s: all(s.stamps[k] > s.at_new_throw.get(k, 0)
+                                  for k in ("distance_error", "angular_error", "caught", "ee_pose")),
                     self.timeout_s, "errors for the new throw")
         self._last = None
         return self.feedback()

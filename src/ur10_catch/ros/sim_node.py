@@ -141,6 +141,8 @@ class ThrowSimNode:
 
     def _publish(self, state: _State, reveal: bool) -> None:
         f, now = state.feedback, rospy.Time.now()
+        # /throw_id first: whatever a client receives on the other topics after a new id is of the new throw.
+        self._pubs["throw_id"].publish(UInt32(state.throw_id))
         self._pubs["distance"].publish(Float64(f.distance_error_m))
         self._pubs["angle"].publish(Float64(f.angular_error_deg))
         self._pubs["caught"].publish(Bool(f.caught))
@@ -148,7 +150,6 @@ class ThrowSimNode:
         self._pubs["pose"].publish(conversions.pose_stamped(state.pose, now))
         if reveal and "throw" in self._pubs:
             self._pubs["throw"].publish(conversions.throw_msg(state.throw))
-        self._pubs["throw_id"].publish(UInt32(state.throw_id))  # last: a new id means the rest is new
 
     def spin(self) -> None:
         rospy.spin()
