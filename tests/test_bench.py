@@ -28,8 +28,11 @@ def run_bench(tmp_path: Path, *extra: str, name: str = "bench.json") -> dict:
     return results.read(path)
 
 
+WALL_TIMES = ("wall_time_s", "move_wall_time_s")
+
+
 def without_wall_times(doc: dict) -> list:
-    return [{k: v for k, v in r.items() if k != "wall_time_s"} for r in doc["records"]]
+    return [{k: v for k, v in r.items() if k not in WALL_TIMES} for r in doc["records"]]
 
 
 @pytest.fixture(scope="module")
@@ -76,8 +79,7 @@ def test_also_seed_runs_a_second_suite_reported_beside_the_first(tmp_path, seed_
     (other,) = doc["other_suites"]
     assert other["seed"] == 12 and other["throws"] == 3
     twelve = run_bench(tmp_path, "--seed", "12", name="twelve.json")
-    assert [{k: v for k, v in r.items() if k != "wall_time_s"} for r in other["records"]] == \
-        without_wall_times(twelve)
+    assert without_wall_times(other) == without_wall_times(twelve)
     assert other["summary"][0]["caught"] == sum(r["caught"] for r in other["records"])
 
 

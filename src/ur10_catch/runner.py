@@ -23,6 +23,7 @@ class ThrowRecord:
     refused: int
     sim_time_s: float
     wall_time_s: float
+    move_wall_time_s: float   # of wall_time_s, inside the arm's move calls: the rest is the strategy's thinking
     distance_error_m: float
     angular_error_deg: float
     trace: list = field(default_factory=list)
@@ -45,7 +46,8 @@ def run_throw(strategy: Strategy, arm: Arm, max_moves: int, index: int = 0) -> T
     trace = [[r.feedback.distance_error_m, r.feedback.angular_error_deg, *map(float, r.pose.position)]
              for r in tracked.log.results]
     return ThrowRecord(index, strategy.name, tracked.caught_throw, tracked.log.moves, tracked.log.refused,
-                       tracked.log.sim_time_s, wall, last.distance_error_m, last.angular_error_deg, trace)
+                       tracked.log.sim_time_s, wall, tracked.log.move_wall_s, last.distance_error_m,
+                       last.angular_error_deg, trace)
 
 
 def run_throws(strategy: Strategy, arm: Arm, throws: int, max_moves: int, log: Log = print,

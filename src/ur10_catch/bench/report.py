@@ -91,8 +91,11 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
         out += ["## The same over ROS", "",
                 f"The first {doc['ros']['throws']} throws of the suite through the real nodes (own roscore, "
                 "`throw_sim`, the strategy on `RosArm` with persistent service connections), against in-process "
-                "runs of the same throws just before and just after (averaged). ROS overhead = ROS wall ms/move minus "
-                "in-process wall ms/move (target: at most 1.5 ms).", "", ros_table, ""]
+                "runs of the same throws just before and just after (averaged). A move call is the arm's move "
+                "as the strategy sees it (in-process: the simulation's planning, path checks and feedback; over "
+                "ROS: the same in the node, plus the service round trip); ROS overhead = move call ms over ROS "
+                "minus in-process, the strategy's own thinking left out (target: at most 1.5 ms). The whole-run "
+                "ms/move columns include the thinking, which varies from run to run.", "", ros_table, ""]
         for row in (c for c in doc["ros"]["comparison"] if c.get("error")):
             out += [f"{row['strategy']} failed over ROS:", "", "```", row["error"], "```", ""]
     out += ["## Plots", ""]

@@ -27,7 +27,8 @@ TOP_FIELDS = (
                                      "records (as above)"),
     ("ros", "object or null", "with --ros: throws, records (same fields, plus from_start) and comparison "
                               "(per strategy: in_process_ms_per_move, ros_ms_per_move, ratio, "
-                              "overhead_ms_per_move, same_outcome)"),
+                              "move_call_ms_in_process, move_call_ms_over_ros, overhead_ms_per_move, "
+                              "same_outcome)"),
 )
 
 # (field, JSON type, meaning): one per-throw record.
@@ -39,6 +40,8 @@ RECORD_FIELDS = (
     ("refused", "int", "moves the simulation refused (collision, unreachable, joint limits); the arm stayed"),
     ("sim_time_s", "float", "simulated time of the moves (s), as a UR controller would take them"),
     ("wall_time_s", "float", "wall-clock time of the throw (s): the strategy's thinking and the simulation"),
+    ("move_wall_time_s", "float", "of wall_time_s, the time inside the arm's move calls (s): the simulation's "
+                                  "work, and over ROS the round trips"),
     ("distance_error_m", "float", "distance error after the last move (m)"),
     ("angular_error_deg", "float", "angular error after the last move (deg)"),
     ("throw", "list[6]", "the throw, revealed after the fact: [x0, y0, z0] m and [vx, vy, vz] m/s, base_link"),

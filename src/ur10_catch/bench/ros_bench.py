@@ -1,7 +1,7 @@
 """The --ros mode: the same strategies and throws through the real nodes, and what ROS costs per move.
 
 It starts its own roscore on a free port, then per strategy a fresh ``throw_sim`` (``~seed`` = the suite's
-seed, ``~catch_pause`` 0) and the client ``ur10_catch.ros.bench_client`` (RosArm, persistent service
+seed, a short ``~catch_pause``) and the client ``ur10_catch.ros.bench_client`` (RosArm, persistent service
 connections) in the ROS environment sourced from the workspace. Each of these runs in its own process
 group, and every one is stopped in a ``finally``. The in-process reference runs the same throws in this
 process just before and just after (averaged, as the machine's load drifts), so ROS cost per move =
@@ -44,6 +44,10 @@ class RosOptions:
     timeout_s: float = 30.0
     stop_timeout_s: float = 5.0
     seconds_per_move: float = 0.05   # a generous bound on one move over ROS, for the client's time limit
+    # The simulation's ~catch_pause (s). Not 0: the next throw is drawn (about 15 ms of Python) in a timer
+    # thread, and with no pause that work shares the interpreter with sending the catching move's response,
+    # which then measured about 3 ms slower; the pause itself is spent outside any measured move.
+    catch_pause_s: float = 0.05
     setup_bash: Path = REPO / "build" / "ws" / "devel" / "setup.bash"
 
 
@@ -121,7 +125,7 @@ def wait_for_master(uri: str, core: subprocess.Popen, timeout_s: float) -> None:
 
 def _client(procs: Processes, strategy: str, options: BenchOptions, ros: RosOptions, out: Path) -> list:
     sim = procs.start(f"throw_sim_{strategy}", ["rosrun", "ur10_catch", "throw_sim.py", f"_seed:={options.seed}",
-                                                 "_catch_pause:=0.0"])
+                                                 f"_catch_pause:={ros.catch_pause_s}"])
     try:
         command = [sys.executable, "-m", "ur10_catch.ros.bench_client", "--strategy", strategy,
                    "--throws", str(ros.throws), "--max-moves", str(options.max_moves),
@@ -172,12 +176,26 @@ def _same(a: dict, b) -> bool:
     return bool(a["caught"]) == bool(b.caught) and a["moves"] == b.moves and a["refused"] == b.refused
 
 
+def move_call_ms(records: list) -> float:
+    """Mean wall time (ms) inside the arm's move calls per move: the strategy's thinking left out."""
+    moves = sum(_get(r, "moves") for r in records)
+    return 1000.0 * sum(_get(r, "move_wall_time_s") for r in records) / max(1, moves)
+
+
+def _get(record, key):
+    return record[key] if isinstance(record, dict) else getattr(record, key)
+
+
 def _row(name: str, throws: int, there: list, before: list, after: list) -> dict:
+    """The comparison of one strategy; ROS overhead = move-call time over ROS minus in-process."""
     b = summarise_one(name, there)
     local_ms = (summarise_one(name, before).wall_ms_per_move + summarise_one(name, after).wall_ms_per_move) / 2
+    local_call_ms = (move_call_ms(before) + move_call_ms(after)) / 2
+    ros_call_ms = move_call_ms(there)
     return {"strategy": name, "throws": throws, "error": None, "moves": b.moves_total,
             "in_process_ms_per_move": local_ms, "ros_ms_per_move": b.wall_ms_per_move,
-            "ratio": b.wall_ms_per_move / local_ms, "overhead_ms_per_move": b.wall_ms_per_move - local_ms,
+            "ratio": b.wall_ms_per_move / local_ms, "move_call_ms_in_process": local_call_ms,
+            "move_call_ms_over_ros": ros_call_ms, "overhead_ms_per_move": ros_call_ms - local_call_ms,
             "same_outcome": sum(_same(x, y) for x, y in zip(there, before)), "caught_over_ros": b.caught}
 
 
@@ -217,6 +235,8 @@ ROS_COLUMNS = (
     ("in-process ms/move", lambda c: f"{c['in_process_ms_per_move']:.2f}"),
     ("ROS ms/move", lambda c: f"{c['ros_ms_per_move']:.2f}"),
     ("ratio", lambda c: f"{c['ratio']:.2f}x"),
+    ("move call ms in-process", lambda c: f"{c['move_call_ms_in_process']:.2f}"),
+    ("move call ms over ROS", lambda c: f"{c['move_call_ms_over_ros']:.2f}"),
     ("ROS overhead ms/move", lambda c: f"{c['overhead_ms_per_move']:.2f}"),
     ("same outcome as in-process", lambda c: f"{c['same_outcome']}/{c['throws']}"),
 )

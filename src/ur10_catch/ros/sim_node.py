@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import threading
+import time
 from dataclasses import dataclass
 
 import rospy
@@ -20,8 +21,6 @@ from ..throws import Throw
 from ..transforms import Pose
 from ..world import World
 from . import conversions, params
-
-MIN_TIMER_S = 1e-3   # s: rospy timers need a positive period, so a zero ~catch_pause waits this long
 
 
 @dataclass(frozen=True)
@@ -65,6 +64,8 @@ class ThrowSimNode:
         rospy.Service("move_joints", MoveJoints, self._move_joints)
         rospy.Service("new_throw", Trigger, self._new_throw)
         self._wake = threading.Event()
+        self._rethrow = None          # (due monotonic s, caught throw id, catches) after a catch
+        self._rethrow_logged = False
         with self._lock:
             self._changed()
         threading.Thread(target=self._publish_loop, name="state_publisher", daemon=True).start()
@@ -102,17 +103,29 @@ class ThrowSimNode:
         return result
 
     def _on_catch(self) -> None:
-        rospy.loginfo("CAUGHT throw %d (%d caught so far); next throw in %.1f s",
-                      self.world.throws, self.world.catches, self.world.config.catch_pause_s)
-        caught_throw = self.world.throws
-        rospy.Timer(rospy.Duration(max(self.world.config.catch_pause_s, MIN_TIMER_S)),
-                    lambda _: self._throw_after_catch(caught_throw), oneshot=True)
+        """Note the catch for the housekeeping thread, which logs it and draws the next throw on time:
+        nothing of it delays the catching move's response (call with the lock held)."""
+        w = self.world
+        self._rethrow = (time.monotonic() + w.config.catch_pause_s, w.throws, w.catches)
+        self._rethrow_logged = False
+        self._wake.set()
 
-    def _throw_after_catch(self, caught_throw: int) -> None:
+    def _rethrow_if_due(self) -> None:
+        """Log a noted catch once, and draw the next throw when its pause is over."""
+        if self._rethrow is None:
+            return
+        due, caught_throw, catches = self._rethrow
+        if not self._rethrow_logged:
+            rospy.loginfo("CAUGHT throw %d (%d caught so far); next throw in %.1f s", caught_throw, catches,
+                          self.world.config.catch_pause_s)
+            self._rethrow_logged = True
+        if time.monotonic() < due:
+            return
         with self._lock:
             if self.world.throws == caught_throw:  # /new_throw may have been called meanwhile
                 self.world.new_throw()
                 self._changed()
+            self._rethrow, self._rethrow_logged = None, False
 
     def _new_throw(self, _request) -> TriggerResponse:
         with self._lock:
@@ -129,11 +142,15 @@ class ThrowSimNode:
         self._wake.set()
 
     def _publish_loop(self) -> None:
-        """Publish at once after every change, and at ~publish_rate otherwise; services never wait on it."""
+        """The housekeeping thread: publish at once after every change and at ~publish_rate otherwise,
+        and draw the next throw after a catch's pause; services never wait on it."""
         period, published_throw = 1.0 / self.options.publish_rate_hz, None
         while not rospy.is_shutdown():
-            self._wake.wait(timeout=period)
+            pending = self._rethrow
+            wait = period if pending is None else min(period, max(pending[0] - time.monotonic(), 0.0))
+            self._wake.wait(timeout=wait)
             self._wake.clear()
+            self._rethrow_if_due()
             with self._lock:
                 state = self._state
             self._publish(state, reveal=state.throw_id != published_throw)

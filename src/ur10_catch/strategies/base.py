@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -35,6 +36,7 @@ class MoveLog:
     results: list = field(default_factory=list)
     refused: int = 0
     sim_time_s: float = 0.0
+    move_wall_s: float = 0.0   # wall time inside the arm's move calls (the simulation's work, and ROS's)
 
     @property
     def moves(self) -> int:
@@ -60,7 +62,9 @@ class TrackedArm(Arm):
             raise ThrowCaught("the throw is caught")
         if self.log.moves >= self.max_moves:
             raise BudgetExhausted(f"move budget of {self.max_moves} spent")
+        start = time.perf_counter()
         result = move()
+        self.log.move_wall_s += time.perf_counter() - start
         self.log.results.append(result)
         self.log.refused += not result.success
         self.log.sim_time_s += result.duration_s
