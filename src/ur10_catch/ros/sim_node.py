@@ -112,9 +112,10 @@ class ThrowSimNode:
 
     def _rethrow_if_due(self) -> None:
         """Log a noted catch once, and draw the next throw when its pause is over."""
-        if self._rethrow is None:
+        pending = self._rethrow
+        if pending is None:
             return
-        due, caught_throw, catches = self._rethrow
+        due, caught_throw, catches = pending
         if not self._rethrow_logged:
             rospy.loginfo("CAUGHT throw %d (%d caught so far); next throw in %.1f s", caught_throw, catches,
                           self.world.config.catch_pause_s)
@@ -122,6 +123,8 @@ class ThrowSimNode:
         if time.monotonic() < due:
             return
         with self._lock:
+            if self._rethrow is not pending:       # a later catch (after a /new_throw) replaced it
+                return
             if self.world.throws == caught_throw:  # /new_throw may have been called meanwhile
                 self.world.new_throw()
                 self._changed()
