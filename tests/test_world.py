@@ -201,8 +201,9 @@ def test_non_unit_quaternion_is_normalised_and_accepted(world):
 
 
 def test_moving_onto_the_trajectory_is_caught(world):
-    option = world.reach.best_option(world.throw, world.joints)
-    assert option is not None
+    options = world.reach.options(world.throw, world.joints)
+    assert options
+    option = options[0]
     result = world.move_j_pose(option.pose)
     if not result.success:   # the straight joint path from the start may collide: go through a free pose
         result = world.move_joints(option.joints)

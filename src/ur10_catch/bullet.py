@@ -123,10 +123,6 @@ class BulletScene:
         """Whether joint vector q (rad) is free of self- and floor collision."""
         return self.first_collision(np.asarray([q], dtype=float)) is None
 
-    def add_line(self, start, end, rgb=(1.0, 0.3, 0.1), width: float = 2.0) -> None:
-        """Draw a debug line (m, base_link) for the GUI and renders."""
-        self._p.addUserDebugLine(list(start), list(end), list(rgb), lineWidth=width)
-
     def add_marker(self, position, radius: float = 0.03, rgba=(1.0, 0.5, 0.0, 1.0)) -> None:
         """A small visual-only sphere at ``position`` (m), e.g. a revealed catch point."""
         shape = self._p.createVisualShape(pybullet.GEOM_SPHERE, radius=radius, rgbaColor=list(rgba))

@@ -1,6 +1,7 @@
 """Where the arm can catch: configurations that put tool0 on a trajectory with the hand along the flight.
 
-Used by the simulation to hand out only catchable throws, and by strategies that aim at a fitted throw.
+Used by the simulation to hand out only catchable throws; the model strategy's aim reuses its conditioning
+measure (manipulability).
 """
 
 from __future__ import annotations
@@ -79,18 +80,6 @@ class Reach:
     def is_catchable(self, throw: Throw) -> bool:
         """Whether some point of the throw can be reached with the hand along the flight."""
         return bool(self.options(throw, first_only=True))
-
-    def best_option(self, throw: Throw, q_ref) -> CatchOption | None:
-        """The option nearest ``q_ref`` in joint space, among the better-conditioned half."""
-        found = self.options(throw, q_ref)
-        if not found:
-            return None
-        q_ref = np.asarray(q_ref, dtype=float)
-        conditioning = np.array([manipulability(o.joints, self.model) for o in found])
-        keep = conditioning >= np.median(conditioning)
-        travel = np.array([np.max(np.abs(o.joints - q_ref)) for o in found])
-        travel[~keep] = np.inf
-        return found[int(np.argmin(travel))]
 
 
 def _transform(R: np.ndarray, p: np.ndarray) -> np.ndarray:
