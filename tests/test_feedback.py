@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from ur10_catch.config import CatchConfig, ThrowConfig
-from ur10_catch.feedback import closest_time, measure
+from ur10_catch.config import CatchConfig
+from ur10_catch.feedback import closest_time
+from ur10_catch.profiles import EXACT
 from ur10_catch.throws import Throw, ThrowSampler
 from ur10_catch.transforms import Pose
 
@@ -37,7 +38,7 @@ def pose_with_hand(position, hand, roll: float = 0.3) -> Pose:
 
 def random_cases(seed: int, n: int):
     rng = np.random.default_rng(seed)
-    sampler = ThrowSampler(ThrowConfig(), rng)
+    sampler = ThrowSampler(EXACT, rng)
     for _ in range(n):
         throw = sampler.draw_any()
         position = rng.uniform([-1.0, -0.5, -0.2], [1.0, 1.5, 2.0])
@@ -52,7 +53,7 @@ def test_errors_match_dense_sampling(seed):
     for throw, pose in random_cases(seed, 25):
         hand = Rotation.from_quat(pose.orientation).as_matrix()[:, 2]
         t_s, d_s, angle_s = brute_force(throw, pose.position, hand)
-        f = measure(throw, pose, CatchConfig())
+        f = EXACT.measure(throw, pose, CatchConfig())
         assert f.distance_error_m <= d_s + 1e-9
         assert f.distance_error_m == pytest.approx(d_s, abs=1e-5)
         assert abs(closest_time(throw, pose.position) - t_s) < 1e-3
@@ -67,7 +68,7 @@ def test_distance_is_exact_between_samples():
     side /= np.linalg.norm(side)
     point = throw.position(t) + 0.001 * side
     assert closest_time(throw, point) == pytest.approx(t, abs=1e-9)
-    f = measure(throw, pose_with_hand(point, throw.velocity(t)), CatchConfig())
+    f = EXACT.measure(throw, pose_with_hand(point, throw.velocity(t)), CatchConfig())
     assert f.distance_error_m == pytest.approx(0.001, abs=1e-12)
     assert f.angular_error_deg == pytest.approx(0.0, abs=1e-5)
 
@@ -78,7 +79,7 @@ def test_closest_point_at_launch():
     behind = throw.launch_point - 0.3 * v0
     hand = np.array([0.0, 0.0, 1.0])
     assert closest_time(throw, behind) == 0.0
-    f = measure(throw, pose_with_hand(behind, hand), CatchConfig())
+    f = EXACT.measure(throw, pose_with_hand(behind, hand), CatchConfig())
     t_s, d_s, angle_s = brute_force(throw, behind, hand)
     assert t_s == 0.0
     assert f.distance_error_m == pytest.approx(0.3, abs=1e-12) == d_s
@@ -91,7 +92,7 @@ def test_closest_point_at_the_floor():
     below = throw.position(T) + np.array([0.0, 0.1, -0.2])
     hand = np.array([1.0, 0.0, 0.0])
     assert closest_time(throw, below) == pytest.approx(T, abs=1e-12)
-    f = measure(throw, pose_with_hand(below, hand), CatchConfig())
+    f = EXACT.measure(throw, pose_with_hand(below, hand), CatchConfig())
     t_s, d_s, angle_s = brute_force(throw, below, hand)
     assert t_s == pytest.approx(T)
     assert f.distance_error_m == pytest.approx(np.hypot(0.1, 0.2), abs=1e-12)
@@ -107,7 +108,7 @@ def test_nearer_of_two_local_minima_is_chosen():
     point = throw.position(apex_t) + np.array([0.0, 0.02, -0.15])
     hand = np.array([0.0, 1.0, 0.0])
     t_s, d_s, angle_s = brute_force(throw, point, hand)
-    f = measure(throw, pose_with_hand(point, hand), CatchConfig())
+    f = EXACT.measure(throw, pose_with_hand(point, hand), CatchConfig())
     assert abs(closest_time(throw, point) - t_s) < 1e-4
     assert f.distance_error_m == pytest.approx(d_s, abs=1e-6)
     assert f.angular_error_deg == pytest.approx(angle_s, abs=0.01)
@@ -139,7 +140,7 @@ THROW = Throw(np.array([0.05, 0.45, 1.55]), np.array([-0.2, 1.1, -0.5]))
 ])
 def test_caught_iff_both_errors_are_below_their_thresholds(distance, angle, config, caught):
     t = 0.4 * THROW.flight_time_s
-    f = measure(THROW, offset_pose(THROW, t, distance, angle), config)
+    f = EXACT.measure(THROW, offset_pose(THROW, t, distance, angle), config)
     assert f.distance_error_m == pytest.approx(distance, abs=1e-9)
     assert f.angular_error_deg == pytest.approx(angle, abs=1e-6)
     assert f.caught is caught

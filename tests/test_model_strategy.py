@@ -8,7 +8,8 @@ import pytest
 from ur10_catch import kinematics
 from ur10_catch.arm import InProcessArm
 from ur10_catch.config import CatchConfig, ThrowConfig
-from ur10_catch.feedback import closest_time, measure
+from ur10_catch.feedback import closest_time
+from ur10_catch.profiles import EXACT
 from ur10_catch.runner import run_throw, run_throws
 from ur10_catch.strategies import make_strategy
 from ur10_catch.strategies.aim import Aim
@@ -29,7 +30,7 @@ def pose_at(position, hand) -> Pose:
 def reading(throw: Throw, position, hand) -> Reading:
     """The exact reading the simulation would give with tool0 at ``position``, hand along ``hand``."""
     pose = pose_at(position, hand)
-    return Reading.of(pose, measure(throw, pose, CATCH))
+    return Reading.of(pose, EXACT.measure(throw, pose, CATCH))
 
 
 def known_throw(x0, y0, z0, speed, down_deg, lateral_deg) -> Throw:
@@ -48,7 +49,7 @@ def test_forward_model_matches_feedback_measure(rng):
     for i, th in enumerate(theta):
         throw = space.throw(th)
         for j, pose in enumerate(poses):
-            expected = measure(throw, pose, CATCH)
+            expected = EXACT.measure(throw, pose, CATCH)
             assert d[i, j] == pytest.approx(expected.distance_error_m, abs=1e-9)
             assert a[i, j] == pytest.approx(expected.angular_error_deg, abs=1e-6)
             ends += closest_time(throw, pose.position) in (0.0, throw.flight_time_s)
@@ -98,7 +99,7 @@ def test_catch_target_puts_the_hand_on_the_flight_along_it(scene):
     assert target is not None
     T = kinematics.forward(target.joints)
     assert np.linalg.norm(T[:3, 3] - throw.position(target.t_s)) < 1e-6
-    assert measure(throw, Pose.from_matrix(T), CATCH).caught
+    assert EXACT.measure(throw, Pose.from_matrix(T), CATCH).caught
     assert target.joints[5] == pytest.approx(q_now[5])   # the roll about the hand axis costs no motion
     assert scene.is_free(target.joints)
 

@@ -9,7 +9,7 @@ from scipy.spatial.transform import Rotation
 
 from ur10_catch.config import CatchConfig, ReachConfig, ThrowConfig
 from ur10_catch.exceptions import ConfigError, Ur10CatchError
-from ur10_catch.feedback import measure
+from ur10_catch.profiles import EXACT, ExactProfile
 from ur10_catch.reach import Reach
 from ur10_catch.throws import Throw, ThrowSampler
 
@@ -34,7 +34,7 @@ def throw_parameters(throw: Throw) -> dict:
 
 @pytest.mark.parametrize("config", CONFIGS, ids=["defaults", "custom"])
 def test_draws_respect_every_range_and_fill_it(config):
-    sampler = ThrowSampler(config, np.random.default_rng(4))
+    sampler = ThrowSampler(ExactProfile(config), np.random.default_rng(4))
     draws = [throw_parameters(sampler.draw_any()) for _ in range(3000)]
     for name in draws[0]:
         values = np.array([d[name] for d in draws])
@@ -46,7 +46,7 @@ def test_draws_respect_every_range_and_fill_it(config):
 
 @pytest.mark.parametrize("config", CONFIGS, ids=["defaults", "custom"])
 def test_flight_ends_on_the_floor_at_flight_time(config):
-    sampler = ThrowSampler(config, np.random.default_rng(5))
+    sampler = ThrowSampler(ExactProfile(config), np.random.default_rng(5))
     for _ in range(200):
         throw = sampler.draw_any()
         assert throw.gravity_mps2 == config.gravity_mps2
@@ -84,7 +84,7 @@ def assert_catch_option_is_real(scene, throw: Throw, option) -> None:
     hand = Rotation.from_quat(tool.orientation).as_matrix()[:, 2]
     cos = hand @ velocity / np.linalg.norm(velocity)
     assert np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))) < 0.01
-    assert measure(throw, tool, CatchConfig()).caught
+    assert EXACT.measure(throw, tool, CatchConfig()).caught
 
 
 def test_every_throw_the_world_hands_out_is_catchable(make_world, scene):
@@ -116,7 +116,7 @@ def test_sampler_draws_again_until_catchable(scene):
         asked.append(reach.is_catchable(throw))
         return asked[-1]
 
-    sampler = ThrowSampler(ThrowConfig(x_range_m=(-0.2, 3.0)), np.random.default_rng(8), is_catchable)
+    sampler = ThrowSampler(ExactProfile(ThrowConfig(x_range_m=(-0.2, 3.0))), np.random.default_rng(8), is_catchable)
     throws = [sampler.sample() for _ in range(8)]
     assert asked.count(False) > 0 and asked.count(True) == len(throws)
     for throw in throws:
@@ -129,12 +129,12 @@ def test_impossible_throw_range_raises_a_clear_error(make_world):
     # end quickly (points beyond the arm's length are skipped without IK).
     far = ThrowConfig(x_range_m=(5.0, 5.5))
     with pytest.raises(Ur10CatchError, match="no catchable throw in 1000 draws"):
-        make_world(seed=1, throw=far)
+        make_world(seed=1, profile=ExactProfile(throw=far))
 
 
 def test_sampler_gives_up_after_max_draws():
     calls = []
-    sampler = ThrowSampler(ThrowConfig(), np.random.default_rng(0), lambda t: calls.append(t) and False,
+    sampler = ThrowSampler(EXACT, np.random.default_rng(0), lambda t: calls.append(t) and False,
                            max_draws=37)
     with pytest.raises(Ur10CatchError, match="37 draws"):
         sampler.sample()

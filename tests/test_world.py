@@ -10,7 +10,6 @@ from scipy.spatial.transform import Rotation
 
 from ur10_catch import kinematics
 from ur10_catch.config import SimConfig
-from ur10_catch.feedback import measure
 from ur10_catch.motion import trapezoid_time
 from ur10_catch.transforms import Pose
 
@@ -173,7 +172,7 @@ def test_successful_joint_move_reports_its_duration_and_advances_the_clock(world
     np.testing.assert_allclose(world.joints, target)
     np.testing.assert_allclose(result.pose.matrix(), kinematics.forward(target), atol=1e-12)
     np.testing.assert_allclose(world.scene.link_pose("tool0").position, result.pose.position, atol=1e-6)
-    assert result.feedback == world.feedback == measure(world.throw, world.pose, world.config.catch)
+    assert result.feedback == world.feedback == world.measure(world.pose)
 
 
 def test_successful_pose_moves_advance_the_clock(world):

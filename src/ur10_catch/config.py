@@ -43,6 +43,7 @@ class CatchConfig:
 
     distance_threshold_m: float = 0.05
     angle_threshold_deg: float = 5.0
+    distance_only: bool = False     # the course's distance-only mode: the angle is reported, not required
 
 
 @dataclass(frozen=True)
@@ -71,17 +72,28 @@ class ReachConfig:
     rolls: int = 8
 
 
+def _exact_profile():
+    from .profiles import EXACT  # profiles build on this module's records
+    return EXACT
+
+
 @dataclass(frozen=True)
 class SimConfig:
-    """Everything the simulation needs; ``seed`` None draws a fresh seed."""
+    """Everything the simulation needs; ``seed`` None draws a fresh seed. ``profile`` is the throw model
+    and its errors (``profiles.EXACT`` or ``profiles.COURSEWORK``), holding the throw ranges."""
 
     seed: int | None = None
-    throw: ThrowConfig = field(default_factory=ThrowConfig)
+    profile: object = field(default_factory=_exact_profile)
     catch: CatchConfig = field(default_factory=CatchConfig)
     motion: MotionConfig = field(default_factory=MotionConfig)
     reach: ReachConfig = field(default_factory=ReachConfig)
     catch_pause_s: float = 1.0
     start_joints_rad: tuple = (-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0)  # hand down, in front
+
+    @property
+    def throw(self) -> ThrowConfig:
+        """The throw ranges (the profile's)."""
+        return self.profile.throw
 
 
 __all__ = ["ThrowConfig", "CatchConfig", "MotionConfig", "ReachConfig", "SimConfig", "replace"]

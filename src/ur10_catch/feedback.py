@@ -6,7 +6,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import CatchConfig
 from .throws import Throw, fall_time
 from .transforms import Pose
 
@@ -99,11 +98,3 @@ def closest_time(throw: Throw, point) -> float:
     """The time (s) in [0, flight time] at which the object is nearest ``point`` (m), exactly."""
     t, _ = closest_approach(throw.launch_point, throw.launch_velocity, throw.gravity_mps2, point)
     return float(t[0, 0])
-
-
-def measure(throw: Throw, pose: Pose, config: CatchConfig) -> Feedback:
-    """The feedback for tool0 at ``pose``: distance to the flight, hand-to-flight angle, caught."""
-    d, a = errors(throw.launch_point, throw.launch_velocity, throw.gravity_mps2, pose.position, pose.hand)
-    distance, angle = float(d[0, 0]), float(a[0, 0])
-    caught = distance < config.distance_threshold_m and angle < config.angle_threshold_deg
-    return Feedback(distance, angle, caught)

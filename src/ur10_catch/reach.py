@@ -12,10 +12,11 @@ import numpy as np
 
 from . import kinematics
 from .bullet import BulletScene
-from .config import ReachConfig
+from .config import CatchConfig, ReachConfig
 from .kinematics import Ur10Model
+from .profiles import EXACT, Profile
 from .throws import Throw
-from .transforms import Pose, frame_with_z
+from .transforms import Pose
 
 
 @dataclass(frozen=True)
@@ -40,13 +41,15 @@ def manipulability(q, model: Ur10Model) -> float:
 
 
 class Reach:
-    """Finds collision-free, in-limit joint solutions for catch poses along a throw."""
+    """Finds collision-free, in-limit joint solutions for catch poses along a throw, as ``profile`` measures
+    the errors (its flight directions and hand vector)."""
 
     def __init__(self, scene: BulletScene, model: Ur10Model = kinematics.UR10,
-                 config: ReachConfig = ReachConfig()):
+                 config: ReachConfig = ReachConfig(), profile: Profile = EXACT):
         self.scene = scene
         self.model = model
         self.config = config
+        self.profile = profile
 
     def free_solutions(self, pose: Pose, q_ref=None) -> list:
         """Every in-limit, collision-free IK solution for ``pose``, each unwrapped nearest ``q_ref``."""
@@ -59,23 +62,29 @@ class Reach:
                 found.append(q)
         return found
 
-    def catch_poses(self, throw: Throw, t_s: float) -> list:
-        """Poses at flight time t with the hand along the flight, one per roll about the hand axis."""
-        point, direction = throw.position(t_s), throw.velocity(t_s)
+    def catch_poses(self, point, direction) -> list:
+        """Poses at ``point`` (m) with the hand along ``direction``, one per roll about the hand axis."""
         rolls = np.linspace(0.0, 2 * np.pi, self.config.rolls, endpoint=False)
-        return [Pose.from_matrix(_transform(frame_with_z(direction, r), point)) for r in rolls]
+        return [Pose.from_matrix(_transform(self.profile.catch_rotation(direction, r), point)) for r in rolls]
 
     def options(self, throw: Throw, q_ref=None, first_only: bool = False) -> list:
-        """Catch options along the flight (sampled evenly in time, launch to just above the floor)."""
-        times = np.linspace(0.0, throw.flight_time_s, self.config.samples_along_flight)
+        """Catch options along the flight (evenly spread, launch to the floor), each checked with the
+        profile's own errors at the joints' forward kinematics."""
+        targets = self.profile.flight_targets(throw, self.config.samples_along_flight)
+        near = kinematics.in_reach(targets[1], self.model)
         found = []
-        for t in times[kinematics.in_reach(throw.position(times), self.model)]:
-            for pose in self.catch_poses(throw, t):
+        for t, point, direction in zip(*(a[near] for a in targets)):
+            for pose in self.catch_poses(point, direction):
                 for q in self.free_solutions(pose, q_ref):
+                    if not self._catches(throw, q):
+                        continue
                     found.append(CatchOption(float(t), pose, q))
                     if first_only:
                         return found
         return found
+
+    def _catches(self, throw: Throw, q) -> bool:
+        return self.profile.measure(throw, Pose.from_matrix(kinematics.forward(q, self.model)), CatchConfig()).caught
 
     def is_catchable(self, throw: Throw) -> bool:
         """Whether some point of the throw can be reached with the hand along the flight."""

@@ -7,7 +7,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import ThrowConfig
 from .exceptions import Ur10CatchError
 
 
@@ -69,27 +68,24 @@ def launch_velocity(speed_mps, down_angle_deg, lateral_angle_deg) -> np.ndarray:
 
 
 class ThrowSampler:
-    """Draws throws uniformly from the configured ranges, keeping only those ``is_catchable`` accepts."""
+    """Draws throws from a profile's ranges (uniformly), keeping only those ``is_acceptable`` accepts."""
 
-    def __init__(self, config: ThrowConfig, rng: np.random.Generator,
-                 is_catchable: Callable[[Throw], bool] = lambda throw: True, max_draws: int = 1000):
-        self.config = config
+    def __init__(self, profile, rng: np.random.Generator,
+                 is_acceptable: Callable[[Throw], bool] = lambda throw: True, max_draws: int = 1000):
+        """``profile``: a ``profiles.Profile`` (its ``draw`` and ranges)."""
+        self.profile = profile
         self.rng = rng
-        self.is_catchable = is_catchable
+        self.is_acceptable = is_acceptable
         self.max_draws = max_draws
 
     def draw_any(self) -> Throw:
         """One throw from the ranges, catchable or not."""
-        c, u = self.config, self.rng.uniform
-        point = np.array([u(*c.x_range_m), u(*c.y_range_m), u(*c.z_range_m)])
-        velocity = launch_velocity(u(*c.speed_range_mps), u(*c.down_angle_range_deg),
-                                   u(*c.lateral_angle_range_deg))
-        return Throw(point, velocity, c.gravity_mps2)
+        return self.profile.draw(self.rng)
 
     def sample(self) -> Throw:
-        """A catchable throw; raises if none is found in ``max_draws`` draws (ranges out of reach)."""
+        """An acceptable throw; raises if none is found in ``max_draws`` draws (ranges out of reach)."""
         for _ in range(self.max_draws):
             throw = self.draw_any()
-            if self.is_catchable(throw):
+            if self.is_acceptable(throw):
                 return throw
         raise Ur10CatchError(f"no catchable throw in {self.max_draws} draws: are the throw ranges reachable?")

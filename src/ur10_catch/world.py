@@ -15,7 +15,7 @@ from . import kinematics
 from .bullet import BulletScene
 from .config import SimConfig
 from .exceptions import MoveRefused
-from .feedback import Feedback, MoveResult, measure
+from .feedback import Feedback, MoveResult
 from .kinematics import JOINT_NAMES, Ur10Model
 from .motion import Plan, plan_joint_move, plan_linear_move, plan_pose_move
 from .reach import Reach
@@ -33,8 +33,9 @@ class World:
         self.config = config
         self.model = model
         self.scene = scene or BulletScene()
-        self.reach = Reach(self.scene, model, config.reach)
-        self.sampler = ThrowSampler(config.throw, np.random.default_rng(config.seed), self.reach.is_catchable)
+        self.profile = config.profile
+        self.reach = Reach(self.scene, model, config.reach, self.profile)
+        self.sampler = ThrowSampler(self.profile, np.random.default_rng(config.seed), self._acceptable)
         self.animate = animate
         self._sleep = sleep
         self.joints = np.array(config.start_joints_rad, dtype=float)
@@ -63,8 +64,17 @@ class World:
         self._throw = throw if throw is not None else self.sampler.sample()
         self._throw_caught = False
         self.throws += 1
-        self.feedback = measure(self._throw, self.pose, self.config.catch)
+        self.feedback = self.measure(self.pose)
         return self.feedback
+
+    def measure(self, pose: Pose) -> Feedback:
+        """The current throw's feedback for tool0 at ``pose`` (the profile's errors and the catch rule)."""
+        return self.profile.measure(self._throw, pose, self.config.catch)
+
+    def _acceptable(self, throw: Throw) -> bool:
+        """A throw worth handing out: not already caught where the arm stands, and catchable."""
+        return (not self.profile.measure(throw, self.pose, self.config.catch).caught
+                and self.reach.is_catchable(throw))
 
     def move_joints(self, positions, speed_scale: float = 0.0) -> MoveResult:
         """Joint-space move to ``positions`` (rad, URDF joint order)."""
@@ -104,7 +114,7 @@ class World:
         self.joints = chosen.path[-1].copy()
         self.scene.set_joints(self.joints)
         self.sim_time_s += chosen.duration_s
-        self.feedback = measure(self._throw, self.pose, self.config.catch)
+        self.feedback = self.measure(self.pose)
         if self.feedback.caught and not self._throw_caught:   # a throw is caught once, however often touched
             self.catches += 1
             self._throw_caught = True

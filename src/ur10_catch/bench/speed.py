@@ -15,7 +15,6 @@ from .. import kinematics
 from ..arm import InProcessArm
 from ..bullet import BulletScene
 from ..config import SimConfig
-from ..feedback import measure
 from ..transforms import Pose, rotation_angle
 from .worker import fresh_world
 
@@ -85,7 +84,7 @@ def measure_speed(options: SpeedOptions = SpeedOptions(), sim: SimConfig = SimCo
         world = fresh_world(sim, None, scene=scene)
         throw, poses = world.throw, [world.pose] * options.feedbacks
         poses = [Pose(p.position + d, p.orientation) for p, d in zip(poses, rng.normal(0, 0.2, (len(poses), 3)))]
-        feedbacks = _rate(len(poses), lambda: [measure(throw, p, sim.catch) for p in poses])
+        feedbacks = _rate(len(poses), lambda: [sim.profile.measure(throw, p, sim.catch) for p in poses])
         arm = InProcessArm(world)
         axes = rng.choice(list("xyz"), options.moves)
         steps = rng.choice([-options.move_step_m, options.move_step_m], options.moves)

@@ -1,0 +1,190 @@
+"""Profiles: a throw model and its errors, as one object each.
+
+``exact`` is this package's analytic model: a launch box, the exact closest point of the continuous flight,
+and tool0's +z as the hand vector. ``coursework`` is the course staff's ``ball_traj`` model, quirks
+included: a fixed launch point, the flight sampled every 10 ms, the distance to the nearest *sample*, the
+flight direction as the chord to the next sample, and the hand vector -R^T z. The world takes a profile;
+nothing else asks which one it is.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field, replace
+from typing import ClassVar
+
+import numpy as np
+
+from .config import CatchConfig, ThrowConfig
+from .feedback import Feedback
+from .feedback import errors as exact_errors
+from .throws import Throw, fall_time, launch_velocity
+from .transforms import Pose, axis_rotation, frame_with_z, quat_to_matrix
+
+
+@dataclass(frozen=True)
+class Profile(ABC):
+    """A throw model: how a throw is drawn from ``throw``'s ranges, and the errors a tool pose gets."""
+
+    name: ClassVar[str] = "profile"
+    throw: ThrowConfig = field(default_factory=ThrowConfig)
+
+    @abstractmethod
+    def launch_velocity(self, speed_mps, down_angle_deg, lateral_angle_deg) -> np.ndarray:
+        """Velocity (..., 3, m/s) from the drawn speed, angle below horizontal and lateral angle."""
+
+    @abstractmethod
+    def hands(self, rotations: np.ndarray) -> np.ndarray:
+        """Hand vectors (N x 3, unit) of tool rotations (N x 3 x 3, tool0 in base)."""
+
+    @abstractmethod
+    def errors(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
+        """Distance errors (M x N, m) and angular errors (M x N, deg) of M throws at N tool poses."""
+
+    @abstractmethod
+    def flight_targets(self, throw: Throw, count: int) -> tuple:
+        """About ``count`` flight times (n, s), points on the flight there (n x 3, m) and the direction this
+        profile measures there (n x 3): where a hand along that direction has both errors zero."""
+
+    @abstractmethod
+    def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
+        """A tool rotation (3 x 3) whose hand vector is ``direction``; ``roll_rad`` turns it about the hand."""
+
+    def hand(self, pose: Pose) -> np.ndarray:
+        """The hand vector (unit, base) of one tool pose."""
+        return self.hands(quat_to_matrix(pose.orientation)[None])[0]
+
+    def draw(self, rng: np.random.Generator) -> Throw:
+        """One throw drawn uniformly from the ranges (catchable or not)."""
+        c, u = self.throw, rng.uniform
+        point = np.array([u(*c.x_range_m), u(*c.y_range_m), u(*c.z_range_m)])
+        velocity = self.launch_velocity(u(*c.speed_range_mps), u(*c.down_angle_range_deg),
+                                        u(*c.lateral_angle_range_deg))
+        return Throw(point, velocity, c.gravity_mps2)
+
+    def measure(self, throw: Throw, pose: Pose, catch: CatchConfig) -> Feedback:
+        """The feedback for tool0 at ``pose``: distance error, angular error and caught."""
+        d, a = self.errors(throw.launch_point, throw.launch_velocity, throw.gravity_mps2, pose.position,
+                           self.hand(pose)[None])
+        return feedback_of(float(d[0, 0]), float(a[0, 0]), catch)
+
+
+def feedback_of(distance_m: float, angle_deg: float, catch: CatchConfig) -> Feedback:
+    """Feedback with the catch rule applied: both errors strictly under their thresholds (or the distance
+    alone, in the course's distance-only mode). NaN errors are never a catch."""
+    caught = distance_m < catch.distance_threshold_m and (catch.distance_only or angle_deg < catch.angle_threshold_deg)
+    return Feedback(distance_m, angle_deg, bool(caught))
+
+
+@dataclass(frozen=True)
+class ExactProfile(Profile):
+    """This package's model: exact closest point of the continuous flight; the hand is tool0's +z."""
+
+    name: ClassVar[str] = "exact"
+    throw: ThrowConfig = field(default_factory=ThrowConfig)
+
+    def launch_velocity(self, speed_mps, down_angle_deg, lateral_angle_deg) -> np.ndarray:
+        return launch_velocity(speed_mps, down_angle_deg, lateral_angle_deg)
+
+    def hands(self, rotations: np.ndarray) -> np.ndarray:
+        return np.asarray(rotations)[:, :, 2]
+
+    def errors(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
+        return exact_errors(launch_points, velocities, gravity_mps2, points, hands)
+
+    def flight_targets(self, throw: Throw, count: int) -> tuple:
+        times = np.linspace(0.0, throw.flight_time_s, count)
+        return times, throw.position(times), throw.velocity(times)
+
+    def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
+        return frame_with_z(direction, roll_rad)
+
+
+def coursework_throw() -> ThrowConfig:
+    """The staff node's draw: launch at (0, 0, 2.0) m, v0 0.5-1.5 m/s, 0-45 deg down, +-15 deg lateral."""
+    return ThrowConfig(x_range_m=(0.0, 0.0), y_range_m=(0.0, 0.0), z_range_m=(2.0, 2.0),
+                       speed_range_mps=(0.5, 1.5), down_angle_range_deg=(0.0, 45.0),
+                       lateral_angle_range_deg=(-15.0, 15.0), gravity_mps2=9.81)
+
+
+@dataclass(frozen=True)
+class CourseworkProfile(Profile):
+    """The course staff's ``ball_traj`` model, quirks kept (see the module docstring and the README).
+
+    Samples k = 0, 1, ... every ``sample_dt_s`` while the last one is above the floor (the first at or
+    below z = 0 is kept). The direction at the nearest sample i is sample i+1 minus sample i; at the last
+    sample (where the staff node crashed) it is the last segment.
+    """
+
+    name: ClassVar[str] = "coursework"
+    throw: ThrowConfig = field(default_factory=coursework_throw)
+    sample_dt_s: float = 0.01
+
+    def launch_velocity(self, speed_mps, down_angle_deg, lateral_angle_deg) -> np.ndarray:
+        """v0 (sin phi, cos theta, sin theta) with theta = -down: no cos phi on y, as the staff node had it."""
+        theta, phi = -np.radians(down_angle_deg), np.radians(lateral_angle_deg)
+        direction = np.stack(np.broadcast_arrays(np.sin(phi), np.cos(theta), np.sin(theta)), axis=-1)
+        return np.asarray(speed_mps, dtype=float)[..., None] * direction
+
+    def hands(self, rotations: np.ndarray) -> np.ndarray:
+        """-R^T z: minus the third row of R (the staff node's hand vector, not tool0's +z)."""
+        return -np.asarray(rotations)[:, 2, :]
+
+    def samples(self, launch_points, velocities, gravity_mps2: float) -> tuple:
+        """Sample positions (M x K x 3, m), each throw padded with its last sample, and counts (M,)."""
+        p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
+        flight = fall_time(p0[:, 2], v[:, 2], gravity_mps2)
+        k_max = int(np.ceil(np.max(flight) / self.sample_dt_s)) + 2
+        t = np.arange(k_max) * self.sample_dt_s                                       # K
+        s = p0[:, None, :] + v[:, None, :] * t[None, :, None]
+        s[:, :, 2] -= 0.5 * gravity_mps2 * t * t
+        below = s[:, :, 2] <= 0.0
+        counts = np.where(below.any(axis=1), np.argmax(below, axis=1) + 1, k_max)    # first at/below the floor kept
+        last = s[np.arange(len(s)), counts - 1]
+        s = np.where((np.arange(k_max)[None, :] < counts[:, None])[..., None], s, last[:, None, :])
+        return s, counts
+
+    def chords(self, samples: np.ndarray, counts: np.ndarray) -> np.ndarray:
+        """The flight direction at every sample (M x K x 3): the chord to the next sample, the last segment
+        at the last sample (the same as the one before it)."""
+        step = np.diff(samples, axis=1)                                               # M x (K-1) x 3
+        if step.shape[1] == 0:
+            return np.zeros_like(samples)
+        index = np.minimum(np.arange(samples.shape[1])[None, :], np.maximum(counts[:, None] - 2, 0))
+        return np.take_along_axis(step, np.minimum(index, step.shape[1] - 1)[..., None], axis=1)
+
+    def errors(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
+        s, counts = self.samples(launch_points, velocities, gravity_mps2)
+        q = np.atleast_2d(np.asarray(points, dtype=float))                             # N x 3
+        h = np.atleast_2d(np.asarray(hands, dtype=float))
+        d2 = np.sum((s[:, None, :, :] - q[None, :, None, :]) ** 2, axis=-1)            # M x N x K
+        nearest = np.argmin(d2, axis=2)                                                # first nearest sample
+        distance = np.sqrt(np.take_along_axis(d2, nearest[..., None], axis=2)[..., 0])
+        chord = np.take_along_axis(self.chords(s, counts)[:, None, :, :], nearest[..., None, None], axis=2)[:, :, 0]
+        dot = np.sum(chord * h[None, :, :], axis=-1)
+        norms = np.linalg.norm(chord, axis=-1) * np.linalg.norm(h, axis=-1)[None, :]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
+        return distance, angle
+
+    def flight_targets(self, throw: Throw, count: int) -> tuple:
+        s, counts = self.samples(throw.launch_point, throw.launch_velocity, throw.gravity_mps2)
+        pick = np.unique(np.linspace(0, counts[0] - 1, count).round().astype(int))
+        return pick * self.sample_dt_s, s[0, pick], self.chords(s, counts)[0, pick]
+
+    def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
+        """R with -R^T z = direction: the transpose of a frame whose +z is -direction."""
+        return (frame_with_z(-np.asarray(direction, dtype=float)) @ axis_rotation(2, roll_rad)).T
+
+
+EXACT = ExactProfile()
+COURSEWORK = CourseworkProfile()
+PROFILES = {p.name: p for p in (EXACT, COURSEWORK)}
+
+
+def profile_named(name: str, throw: ThrowConfig | None = None) -> Profile:
+    """The profile called ``name`` (exact | coursework), with its throw ranges replaced by ``throw`` if given."""
+    if name not in PROFILES:
+        raise ValueError(f"unknown profile {name!r}: choose one of {', '.join(PROFILES)}")
+    base = PROFILES[name]
+    return base if throw is None else replace(base, throw=throw)
