@@ -19,7 +19,7 @@ APT_PACKAGES := ros-core catkin cmake g++ python3-dev python3-venv \
 	python3-rosnode python3-rosmsg python3-std-msgs python3-geometry-msgs python3-sensor-msgs \
 	python3-std-srvs python3-genmsg python3-genpy python3-catkin-pkg rospack-tools \
 	libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libstd-srvs-dev ros-std-msgs ros-geometry-msgs \
-	rosbash ros-robot-state-publisher python3-tf python3-tf2-ros python3-tf2-msgs
+	rosbash ros-robot-state-publisher tf-tools python3-tf python3-tf2-ros python3-tf2-msgs
 # The ROS environment for a command: the workspace overlay (whose env hook adds the venv).
 ROSENV := source $(WS)/devel/setup.bash && export ROS_HOME=$(BUILD)/ros_home &&
 
@@ -47,12 +47,15 @@ $(BUILD)/.venv.stamp: requirements.txt $(BUILD)/.apt.stamp
 	@touch $@
 
 workspace: $(BUILD)/.ws.stamp
-$(BUILD)/.ws.stamp: $(BUILD)/.venv.stamp CMakeLists.txt package.xml setup.py $(wildcard srv/*.srv env-hooks/*)
+$(BUILD)/.ws.stamp: $(BUILD)/.venv.stamp CMakeLists.txt package.xml setup.py $(wildcard srv/*.srv env-hooks/*) \
+		$(wildcard compat/*/package.xml compat/*/CMakeLists.txt compat/*/srv/*.srv)
 	@# The package in the workspace links to each top-level entry of the repository but build/ itself
-	@# (a link to the whole root would make roslaunch's file search walk build/ws/... forever).
+	@# (a link to the whole root would make roslaunch's file search walk build/ws/... forever); each
+	@# package under compat/ (the course's robot_control_simulation) is linked beside it.
 	[ ! -L $(WS)/src/ur10_catch ] || rm $(WS)/src/ur10_catch
 	mkdir -p $(WS)/src/ur10_catch
-	for f in $(filter-out build,$(wildcard *)); do ln -sfn $(CURDIR)/$$f $(WS)/src/ur10_catch/$$f; done
+	for f in $(filter-out build compat,$(wildcard *)); do ln -sfn $(CURDIR)/$$f $(WS)/src/ur10_catch/$$f; done
+	for p in compat/*/; do ln -sfn $(CURDIR)/$$p $(WS)/src/$$(basename $$p); done
 	cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DUR10_CATCH_VENV=$(VENV) > $(BUILD)/catkin_make.log 2>&1 \
 	  || { tail -40 $(BUILD)/catkin_make.log; exit 1; }
 	@touch $@

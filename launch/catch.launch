@@ -1,21 +1,24 @@
 <launch>
   <!-- The simulation plus the controller: catches throw after throw. The simulation's args are those of
        sim.launch (same names, same defaults), passed on with pass_all_args; the controller's follow. -->
+  <arg name="profile" default="coursework" doc="Throw and error model: coursework (the course staff's ball_traj model, quirks included) or exact (a launch box, the exact closest point, tool0 +z as the hand)."/>
   <arg name="gui" default="false" doc="Open PyBullet's GUI (needs a DISPLAY; headless otherwise)."/>
-  <arg name="real_time" default="false" doc="Animate each move at its real duration in the GUI."/>
+  <arg name="real_time" default="false" doc="Play each move (and URScript sleeps) at wall speed, shown in the GUI if it is open."/>
   <arg name="seed" default="-1" doc="Seed of the throws; the same seed gives the same throws. -1: random."/>
   <arg name="publish_rate" default="10.0" doc="Rate (Hz) at which the latched state topics are republished."/>
+  <arg name="joint_state_rate" default="125.0" doc="Rate (Hz) of /joint_states (and so of /tf): the UR driver's 125 Hz."/>
   <arg name="catch_pause" default="1.0" doc="Pause (s) after a catch before the next throw is drawn."/>
   <arg name="reveal_throw" default="false" doc="Publish the hidden throw on /debug/throw (teaching and tests only)."/>
   <arg name="distance_threshold" default="0.05" doc="Caught when the distance error (m) is below this ..."/>
   <arg name="angle_threshold" default="5.0" doc="... and the angular error (deg) is below this, at once."/>
-  <arg name="throw_x_range" default="[-0.2, 0.2]" doc="Launch point x range (m, base_link)."/>
-  <arg name="throw_y_range" default="[0.3, 0.7]" doc="Launch point y range (m, forward)."/>
-  <arg name="throw_z_range" default="[1.3, 1.7]" doc="Launch point z range (m, up)."/>
-  <arg name="speed_range" default="[0.1, 1.5]" doc="Launch speed range (m/s)."/>
-  <arg name="down_angle_range" default="[0.0, 45.0]" doc="Launch angle below horizontal (deg)."/>
-  <arg name="lateral_angle_range" default="[-15.0, 15.0]" doc="Heading about +z from +y (deg)."/>
-  <arg name="gravity" default="9.81" doc="Gravity (m/s^2); no drag."/>
+  <arg name="distance_only" default="false" doc="The course's distance-only mode: caught on the distance alone (the angle is still reported)."/>
+  <arg name="throw_x_range" default="" doc="Launch point x range [low, high] (m, base); empty: the profile's."/>
+  <arg name="throw_y_range" default="" doc="Launch point y range (m, forward); empty: the profile's."/>
+  <arg name="throw_z_range" default="" doc="Launch point z range (m, up); empty: the profile's."/>
+  <arg name="speed_range" default="" doc="Launch speed range (m/s); empty: the profile's (exact 0.1-1.5, coursework 0.5-1.5)."/>
+  <arg name="down_angle_range" default="" doc="Launch angle below horizontal (deg); empty: the profile's (0-45)."/>
+  <arg name="lateral_angle_range" default="" doc="Lateral heading angle (deg); empty: the profile's (-15 to 15)."/>
+  <arg name="gravity" default="" doc="Gravity (m/s^2), no drag; empty: the profile's (9.81)."/>
 
   <arg name="strategy" default="greedy" doc="Catch strategy: greedy (the coursework's) or model."/>
   <arg name="throws" default="0" doc="Throws to catch before the controller prints its summary and exits; 0: forever."/>

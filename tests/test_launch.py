@@ -26,6 +26,6 @@ def test_catch_launch_declares_every_sim_arg_with_the_same_default_and_passes_th
 
 
 def test_every_sim_arg_becomes_a_node_param():
-    node = ET.parse(LAUNCH / "sim.launch").getroot().find("node")
+    node = ET.parse(LAUNCH / "sim.launch").getroot().find("node[@name='throw_sim']")
     params = {p.get("name") for p in node.findall("param")} | {p.get("param") for p in node.findall("rosparam")}
     assert set(args("sim.launch")) == params

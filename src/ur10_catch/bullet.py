@@ -20,7 +20,10 @@ from .transforms import Pose
 
 URDF_PATH = Path(__file__).resolve().parents[2] / "urdf" / "ur10.urdf"
 
-BASE = "base_link"
+# The URDF's root is base_link (REP-103); it is loaded turned pi about z, so that PyBullet's world frame is
+# base (kinematics.BASE_FRAME), the frame of every pose in this package.
+ROOT = "base_link"
+ROOT_IN_BASE = (0.0, 0.0, 1.0, 0.0)   # base_link's orientation in base, quaternion (x, y, z, w)
 
 
 class Contact(NamedTuple):
@@ -33,7 +36,7 @@ class Contact(NamedTuple):
 
 @dataclass(frozen=True)
 class CameraView:
-    """A camera for headless rendering: target (m, base_link), distance (m), yaw and pitch (deg), size (px),
+    """A camera for headless rendering: target (m, base), distance (m), yaw and pitch (deg), size (px),
     vertical field of view (deg) and near and far clipping planes (m)."""
 
     target: tuple = (0.0, 0.4, 0.6)
@@ -55,9 +58,9 @@ class BulletScene:
         self._p = BulletClient(connection_mode=mode)
         plane = self._p.createCollisionShape(pybullet.GEOM_PLANE)
         self.floor = self._p.createMultiBody(baseMass=0, baseCollisionShapeIndex=plane)
-        self.robot = self._p.loadURDF(str(urdf_path), useFixedBase=True,
+        self.robot = self._p.loadURDF(str(urdf_path), useFixedBase=True, baseOrientation=ROOT_IN_BASE,
                                       flags=pybullet.URDF_USE_SELF_COLLISION)
-        self._link_index = {BASE: -1}
+        self._link_index = {ROOT: -1}
         self._joint_index = {}
         for j in range(self._p.getNumJoints(self.robot)):
             info = self._p.getJointInfo(self.robot, j)
@@ -66,8 +69,10 @@ class BulletScene:
         self._link_name = {i: n for n, i in self._link_index.items()}
         self._arm_joints = [self._joint_index[n] for n in JOINT_NAMES]
         self._shown = np.zeros(len(JOINT_NAMES))
-        # Parent-child link pairs are excluded by PyBullet's self-collision default; the base rests on
-        # the floor, so that pair is filtered too.
+        # Parent-child link pairs are excluded by PyBullet's self-collision default; base_link and the
+        # shoulder are joined through the fixed, shapeless base frame, so that pair is excluded by hand;
+        # the base rests on the floor, so that pair is filtered too.
+        self._p.setCollisionFilterPair(self.robot, self.robot, -1, self._link_index["shoulder_link"], 0)
         self._p.setCollisionFilterPair(self.robot, self.floor, -1, -1, 0)
 
     def close(self) -> None:
@@ -81,12 +86,17 @@ class BulletScene:
         self._shown = np.array(q, dtype=float)
         self._place(q)
 
+    @property
+    def shown_joints(self) -> np.ndarray:
+        """The joints (rad) the arm is shown at: mid-move while a move is played at wall speed."""
+        return self._shown
+
     def _place(self, q: Sequence[float]) -> None:
         for index, angle in zip(self._arm_joints, q):
             self._p.resetJointState(self.robot, index, float(angle))
 
     def link_pose(self, link: str) -> Pose:
-        """The URDF frame of ``link`` in base_link (the world frame here) at the current joints."""
+        """The URDF frame of ``link`` in base (the world frame here) at the current joints."""
         if self._link_index[link] == -1:
             pos, orn = self._p.getBasePositionAndOrientation(self.robot)
         else:

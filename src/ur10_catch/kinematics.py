@@ -10,6 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+BASE_FRAME = "base"     # the UR controller's frame: z up, y forward, x lateral; every pose here is in it
+TOOL_FRAME = "tool0"    # the flange
+ROOT_FRAME = "base_link"  # REP-103, the URDF's root: base turned pi about z
+
 JOINT_NAMES = (
     "shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
     "wrist_1_joint", "wrist_2_joint", "wrist_3_joint",

@@ -71,6 +71,16 @@ class World:
         """The current throw's feedback for tool0 at ``pose`` (the profile's errors and the catch rule)."""
         return self.profile.measure(self._throw, pose, self.config.catch)
 
+    def evaluate_pose(self, position, orientation) -> Feedback:
+        """The course's ``ball_traj`` rule: the errors at the pose *asked about* (the arm does not move);
+        a catch there is counted and a new throw drawn at once, the answer carrying the errors just computed.
+        Raises MoveRefused for a pose that is not one (NaN, infinite, zero quaternion)."""
+        feedback = self.measure(checked_pose(position, orientation))
+        if feedback.caught:
+            self.catches += 1
+            self.new_throw()
+        return feedback
+
     def _acceptable(self, throw: Throw) -> bool:
         """A throw worth handing out: not already caught where the arm stands, and catchable."""
         return (not self.profile.measure(throw, self.pose, self.config.catch).caught

@@ -9,11 +9,11 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Header
 
 from ..feedback import Feedback, MoveResult
-from ..kinematics import JOINT_NAMES
+from ..kinematics import BASE_FRAME, JOINT_NAMES
 from ..throws import Throw
 from ..transforms import Pose
 
-FRAME = "base_link"
+FRAME = BASE_FRAME
 
 
 def pose_from_msg(msg: PoseMsg) -> Pose:
@@ -30,7 +30,7 @@ def pose_to_msg(pose: Pose) -> PoseMsg:
 
 
 def pose_stamped(pose: Pose, stamp) -> PoseStamped:
-    """tool0's pose as geometry_msgs/PoseStamped in base_link."""
+    """tool0's pose as geometry_msgs/PoseStamped in base."""
     return PoseStamped(header=Header(stamp=stamp, frame_id=FRAME), pose=pose_to_msg(pose))
 
 
@@ -60,5 +60,5 @@ def result_from_response(response) -> MoveResult:
 
 
 def throw_msg(throw: Throw) -> Float64MultiArray:
-    """/debug/throw: [x0, y0, z0, vx, vy, vz], launch point in m and velocity in m/s, base_link."""
+    """/debug/throw: [x0, y0, z0, vx, vy, vz], launch point in m and velocity in m/s, base."""
     return Float64MultiArray(data=[float(v) for v in throw.as_array()])

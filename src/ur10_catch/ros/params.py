@@ -7,6 +7,9 @@ from dataclasses import dataclass
 import rospy
 
 from ..config import CatchConfig, SimConfig, ThrowConfig
+from ..profiles import Profile, profile_named
+
+DEFAULT_PROFILE = "coursework"   # what the node mirrors when ~profile is not set (the launch files' default too)
 
 
 def _param(name: str, default, ns: str = "~"):
@@ -22,20 +25,26 @@ def _pair(name: str, default: tuple, ns: str = "~") -> tuple:
 
 @dataclass(frozen=True)
 class SimNodeOptions:
-    """Node-level settings: GUI, animation, publishing rate (Hz), throw reveal."""
+    """Node-level settings: GUI, animation, publishing rates (Hz), throw reveal."""
 
     gui: bool = False
     real_time: bool = False
     publish_rate_hz: float = 10.0
     reveal_throw: bool = False
+    joint_state_rate_hz: float = 125.0     # the UR driver's rate on a CB3; tf follows /joint_states
 
 
-def throw_config(ns: str = "~") -> ThrowConfig:
-    """The throw ranges and gravity from ``ns`` + throw_x_range ... gravity; each missing one is the default.
+def profile(ns: str = "~") -> Profile:
+    """The profile named by ``ns`` + profile (exact | coursework), with the throw ranges given there.
 
     ``ns`` "~" is the simulation's own; the controller reads the simulation's, e.g. "/throw_sim/".
     """
-    t = ThrowConfig()
+    base = profile_named(str(_param("profile", DEFAULT_PROFILE, ns)))
+    return profile_named(base.name, throw_config(ns, base.throw))
+
+
+def throw_config(ns: str = "~", t: ThrowConfig = ThrowConfig()) -> ThrowConfig:
+    """The throw ranges and gravity from ``ns`` + throw_x_range ... gravity; each missing one is ``t``'s."""
     return ThrowConfig(
         x_range_m=_pair("throw_x_range", t.x_range_m, ns),
         y_range_m=_pair("throw_y_range", t.y_range_m, ns),
@@ -51,7 +60,8 @@ def catch_config(ns: str = "~") -> CatchConfig:
     """The catch thresholds from ``ns`` + distance_threshold (m) and angle_threshold (deg)."""
     c = CatchConfig()
     return CatchConfig(float(_param("distance_threshold", c.distance_threshold_m, ns)),
-                       float(_param("angle_threshold", c.angle_threshold_deg, ns)))
+                       float(_param("angle_threshold", c.angle_threshold_deg, ns)),
+                       bool(_param("distance_only", c.distance_only, ns)))
 
 
 def catch_pause_s(ns: str = "~") -> float:
@@ -60,18 +70,19 @@ def catch_pause_s(ns: str = "~") -> float:
 
 
 def sim_config() -> SimConfig:
-    """The simulation's SimConfig from ~seed, the throw ranges, thresholds and ~catch_pause."""
+    """The simulation's SimConfig from ~seed, ~profile, the throw ranges, thresholds and ~catch_pause."""
     seed = int(_param("seed", -1))
-    return SimConfig(seed=None if seed < 0 else seed, throw=throw_config("~"), catch=catch_config("~"),
+    return SimConfig(seed=None if seed < 0 else seed, profile=profile("~"), catch=catch_config("~"),
                      catch_pause_s=catch_pause_s("~"))
 
 
 def sim_options() -> SimNodeOptions:
-    """The node-level options from ~gui, ~real_time, ~publish_rate and ~reveal_throw."""
+    """The node-level options from ~gui, ~real_time, ~publish_rate, ~reveal_throw and ~joint_state_rate."""
     d = SimNodeOptions()
     return SimNodeOptions(bool(_param("gui", d.gui)), bool(_param("real_time", d.real_time)),
                           float(_param("publish_rate", d.publish_rate_hz)),
-                          bool(_param("reveal_throw", d.reveal_throw)))
+                          bool(_param("reveal_throw", d.reveal_throw)),
+                          float(_param("joint_state_rate", d.joint_state_rate_hz)))
 
 
 @dataclass(frozen=True)

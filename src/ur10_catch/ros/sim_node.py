@@ -7,8 +7,10 @@ import threading
 import time
 from dataclasses import dataclass
 
+import numpy as np
 import rospy
 from geometry_msgs.msg import PoseStamped
+from robot_control_simulation.srv import ball_traj, ball_trajResponse
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, UInt32
 from std_srvs.srv import Trigger, TriggerResponse
@@ -16,6 +18,7 @@ from std_srvs.srv import Trigger, TriggerResponse
 from ur10_catch.srv import MoveJoints, MoveJointsResponse, MovePose, MovePoseResponse
 
 from ..bullet import BulletScene
+from ..exceptions import MoveRefused
 from ..feedback import Feedback, MoveResult
 from ..throws import Throw
 from ..transforms import Pose
@@ -28,7 +31,6 @@ class _State:
     """What the topics carry, captured under the lock and published outside it."""
 
     feedback: Feedback
-    joints: tuple
     pose: Pose
     throw_id: int
     throw: Throw
@@ -40,15 +42,17 @@ class ThrowSimNode:
     Publishers (latched; published after every change and republished at ~publish_rate):
         /distance_error (std_msgs/Float64, m), /angular_error (std_msgs/Float64, deg),
         /caught (std_msgs/Bool), /throw_id (std_msgs/UInt32: throws drawn so far),
-        /joint_states (sensor_msgs/JointState, rad), /ee_pose (geometry_msgs/PoseStamped, base_link),
-        /debug/throw (std_msgs/Float64MultiArray [x0, y0, z0, vx, vy, vz]; only with ~reveal_throw).
+        /ee_pose (geometry_msgs/PoseStamped, base),
+        /debug/throw (std_msgs/Float64MultiArray [x0, y0, z0, vx, vy, vz]; only with ~reveal_throw);
+        and /joint_states (sensor_msgs/JointState, rad, stamped) at ~joint_state_rate, from which
+        robot_state_publisher makes /tf.
     Services:
         /move_j_pose, /move_l (ur10_catch/MovePose), /move_joints (ur10_catch/MoveJoints),
-        /new_throw (std_srvs/Trigger).
-    Parameters: ~seed (int, -1 random), ~gui, ~real_time, ~publish_rate (Hz), ~catch_pause (s),
-        ~reveal_throw, ~throw_x_range, ~throw_y_range, ~throw_z_range (m), ~speed_range (m/s),
-        ~down_angle_range, ~lateral_angle_range (deg), ~gravity (m/s^2), ~distance_threshold (m),
-        ~angle_threshold (deg).
+        /new_throw (std_srvs/Trigger), /ball_traj (robot_control_simulation/ball_traj: the course's).
+    Parameters: ~profile (coursework | exact), ~seed (int, -1 random), ~gui, ~real_time, ~publish_rate
+        (Hz), ~joint_state_rate (Hz), ~catch_pause (s), ~reveal_throw, ~throw_x_range, ~throw_y_range,
+        ~throw_z_range (m), ~speed_range (m/s), ~down_angle_range, ~lateral_angle_range (deg), ~gravity
+        (m/s^2), ~distance_threshold (m), ~angle_threshold (deg), ~distance_only.
     """
 
     def __init__(self):
@@ -56,21 +60,22 @@ class ThrowSimNode:
         gui = self.options.gui and bool(os.environ.get("DISPLAY"))
         if self.options.gui and not gui:
             rospy.logwarn("~gui is set but there is no DISPLAY: running headless")
-        self.world = World(params.sim_config(), BulletScene(gui=gui), animate=gui and self.options.real_time)
+        self.world = World(params.sim_config(), BulletScene(gui=gui), animate=self.options.real_time)
         self._lock = threading.Lock()
         self._pubs = self._advertise()
         rospy.Service("move_j_pose", MovePose, lambda req: self._move_pose(req, self.world.move_j_pose))
         rospy.Service("move_l", MovePose, lambda req: self._move_pose(req, self.world.move_l))
         rospy.Service("move_joints", MoveJoints, self._move_joints)
         rospy.Service("new_throw", Trigger, self._new_throw)
+        rospy.Service("ball_traj", ball_traj, self._ball_traj)
         self._wake = threading.Event()
         self._rethrow = None          # (due monotonic s, caught throw id, catches) after a catch
         self._rethrow_logged = False
         with self._lock:
             self._changed()
         threading.Thread(target=self._publish_loop, name="state_publisher", daemon=True).start()
-        rospy.loginfo("throw_sim ready: throw %d, distance error %.3f m, angular error %.1f deg",
-                      self.world.throws, self.world.feedback.distance_error_m,
+        rospy.loginfo("throw_sim ready: profile %s, throw %d, distance error %.3f m, angular error %.1f deg",
+                      self.world.profile.name, self.world.throws, self.world.feedback.distance_error_m,
                       self.world.feedback.angular_error_deg)
 
     def _advertise(self) -> dict:
@@ -130,6 +135,22 @@ class ThrowSimNode:
                 self._changed()
             self._rethrow, self._rethrow_logged = None, False
 
+    def _ball_traj(self, request) -> ball_trajResponse:
+        """The course's service: the errors at the pose asked about, the staff node's catch rule and
+        re-throw; a pose that is not one gets NaN errors and ball_caught False, and a log line."""
+        p, q = request.Message.position, request.Message.orientation
+        with self._lock:
+            try:
+                f = self.world.evaluate_pose((p.x, p.y, p.z), (q.x, q.y, q.z, q.w))
+            except MoveRefused as refusal:
+                rospy.logwarn("ball_traj: %s; answering NaN errors", refusal.reason)
+                return ball_trajResponse(float("nan"), float("nan"), False)
+            if f.caught:
+                rospy.loginfo("CAUGHT throw %d through ball_traj (%d caught so far); throw %d drawn",
+                              self.world.throws - 1, self.world.catches, self.world.throws)
+                self._changed()
+        return ball_trajResponse(f.distance_error_m, f.angular_error_deg, f.caught)
+
     def _new_throw(self, _request) -> TriggerResponse:
         with self._lock:
             self.world.new_throw()
@@ -141,23 +162,29 @@ class ThrowSimNode:
     def _changed(self) -> None:
         """Capture the state for the topics and wake the publisher (call with the lock held)."""
         w = self.world
-        self._state = _State(w.feedback, tuple(w.joints), w.pose, w.throws, w.throw)
+        self._state = _State(w.feedback, w.pose, w.throws, w.throw)
         self._wake.set()
 
     def _publish_loop(self) -> None:
-        """The housekeeping thread: publish at once after every change and at ~publish_rate otherwise,
-        and draw the next throw after a catch's pause; services never wait on it."""
-        period, published_throw = 1.0 / self.options.publish_rate_hz, None
+        """The housekeeping thread: the state topics at once after every change and at ~publish_rate
+        otherwise, /joint_states at ~joint_state_rate, and the next throw after a catch's pause; services
+        never wait on it (it reads the last captured state without the lock)."""
+        state_period, joint_period = 1.0 / self.options.publish_rate_hz, 1.0 / self.options.joint_state_rate_hz
+        next_state = next_joints = time.monotonic()
+        published_throw = None
         while not rospy.is_shutdown():
             pending = self._rethrow
-            wait = period if pending is None else min(period, max(pending[0] - time.monotonic(), 0.0))
-            self._wake.wait(timeout=wait)
+            due = min(next_state, next_joints, pending[0] if pending is not None else np.inf)
+            changed = self._wake.wait(timeout=max(due - time.monotonic(), 0.0))
             self._wake.clear()
             self._rethrow_if_due()
-            with self._lock:
-                state = self._state
-            self._publish(state, reveal=state.throw_id != published_throw)
-            published_throw = state.throw_id
+            state, now = self._state, time.monotonic()
+            if changed or now >= next_state:
+                self._publish(state, reveal=state.throw_id != published_throw)
+                published_throw, next_state = state.throw_id, now + state_period
+            if changed or now >= next_joints:
+                self._pubs["joints"].publish(conversions.joint_state(self.world.scene.shown_joints, rospy.Time.now()))
+                next_joints = max(next_joints + joint_period, now)
 
     def _publish(self, state: _State, reveal: bool) -> None:
         f, now = state.feedback, rospy.Time.now()
@@ -166,7 +193,6 @@ class ThrowSimNode:
         self._pubs["distance"].publish(Float64(f.distance_error_m))
         self._pubs["angle"].publish(Float64(f.angular_error_deg))
         self._pubs["caught"].publish(Bool(f.caught))
-        self._pubs["joints"].publish(conversions.joint_state(state.joints, now))
         self._pubs["pose"].publish(conversions.pose_stamped(state.pose, now))
         if reveal and "throw" in self._pubs:
             self._pubs["throw"].publish(conversions.throw_msg(state.throw))

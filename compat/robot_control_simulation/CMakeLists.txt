@@ -1,0 +1,8 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(robot_control_simulation)
+
+# Only the course's ball_traj service type; ur10_catch serves it (see its README, "Coming from the course").
+find_package(catkin REQUIRED COMPONENTS genmsg geometry_msgs)
+add_service_files(FILES ball_traj.srv)
+generate_messages(DEPENDENCIES geometry_msgs)
+catkin_package(CATKIN_DEPENDS message_runtime geometry_msgs)
