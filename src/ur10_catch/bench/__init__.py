@@ -10,7 +10,7 @@ all registered) on every throw, each from the start joints in a fresh World, in 
 nodes and reports what ROS costs per move.
 
 The JSON file (``ur10_catch.bench.results``, schema ``ur10_catch.bench/1``): top level ``schema``,
-``command``, ``created``, ``suite`` {throws, seed, max_moves, gravity_mps2}, ``workers``, ``wall_time_s``,
+``command``, ``created``, ``suite`` {throws, seed, max_moves, gravity_mps2, profile}, ``workers``, ``wall_time_s``,
 ``strategies``, ``summary`` (the table's figures per strategy), ``records`` and ``ros`` (null, or
 {throws, records, comparison}). A record: ``index`` (in the suite), ``strategy``, ``caught``, ``moves``
 (refused ones included), ``refused``, ``sim_time_s``, ``wall_time_s``, ``distance_error_m`` and

@@ -9,7 +9,9 @@ import sys
 import time
 from pathlib import Path
 
+from ..config import SimConfig
 from ..exceptions import Ur10CatchError
+from ..profiles import PROFILES, profile_named
 from . import results
 from .options import BenchOptions
 from .suite import make_suite, throw_from_list
@@ -28,6 +30,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--also-seed", type=int, action="append", default=[], metavar="SEED",
                    help="also run every strategy on a suite of the same size with this seed (repeatable); "
                         "reported as a table of its own")
+    p.add_argument("--profile", default=d.sim.profile.name, choices=sorted(PROFILES),
+                   help=f"throw and error model (default {d.sim.profile.name}; coursework: the course staff's)")
     p.add_argument("--max-moves", type=int, default=d.max_moves,
                    help=f"move budget per throw (default {d.max_moves})")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
@@ -57,7 +61,8 @@ def options_from(args) -> BenchOptions:
     names = tuple(n.strip() for n in args.strategies.split(",") if n.strip())
     try:
         options = BenchOptions(strategies=names, throws=args.throws, seed=args.seed, max_moves=args.max_moves,
-                               workers=args.workers, progress=not args.no_progress)
+                               workers=args.workers, progress=not args.no_progress,
+                               sim=SimConfig(profile=profile_named(args.profile)))
         check_strategies(names)
     except ValueError as error:
         raise UsageError(str(error)) from None

@@ -85,7 +85,8 @@ def record_throw(strategy: str, throw: Throw, path, sim: SimConfig = SimConfig()
 
     A first, unrendered run of the same throw gives its simulated time, which sets the frame interval.
     """
-    dry = run_throw(make_strategy(strategy, log=quiet), InProcessArm(fresh_world(sim, throw)), max_moves)
+    dry = run_throw(make_strategy(strategy, log=quiet, profile=sim.profile), InProcessArm(fresh_world(sim, throw)),
+                    max_moves)
     interval_s = max(dry.sim_time_s, 1e-3) / options.max_frames
     scene = BulletScene()
     try:
@@ -100,7 +101,8 @@ def record_throw(strategy: str, throw: Throw, path, sim: SimConfig = SimConfig()
         world = fresh_world(sim, throw, scene=scene, animate=True, sleep=clock)
         holder["world"] = world
         clock.snap()
-        record = run_throw(make_strategy(strategy, log=quiet), InProcessArm(world), max_moves, index)
+        record = run_throw(make_strategy(strategy, log=quiet, profile=sim.profile), InProcessArm(world), max_moves,
+                           index)
         outcome = "caught" if record.caught else "missed"
         _reveal(scene, throw, world.pose.position, record.caught, options.trajectory_dots)
         clock.snap(f"{strategy}: {outcome} in {record.moves} moves, {record.sim_time_s:.0f} s; trajectory revealed")

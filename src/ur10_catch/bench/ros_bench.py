@@ -125,7 +125,8 @@ def wait_for_master(uri: str, core: subprocess.Popen, timeout_s: float) -> None:
 
 def _client(procs: Processes, strategy: str, options: BenchOptions, ros: RosOptions, out: Path) -> list:
     sim = procs.start(f"throw_sim_{strategy}", ["rosrun", "ur10_catch", "throw_sim.py", f"_seed:={options.seed}",
-                                                 f"_catch_pause:={ros.catch_pause_s}"])
+                                                 f"_catch_pause:={ros.catch_pause_s}",
+                                                 f"_profile:={options.sim.profile.name}"])
     try:
         command = [sys.executable, "-m", "ur10_catch.ros.bench_client", "--strategy", strategy,
                    "--throws", str(ros.throws), "--max-moves", str(options.max_moves),

@@ -53,7 +53,8 @@ def fresh_world(sim: SimConfig, throw, scene: BulletScene | None = None, **world
 def run_task(task: Task) -> ThrowRecord:
     """Run one task and return its record, with the throw's parameters filled in after the fact."""
     world = fresh_world(task.sim, throw_from_list(task.throw, task.sim.throw.gravity_mps2))
-    record = run_throw(make_strategy(task.strategy, log=quiet), InProcessArm(world), task.max_moves, task.index)
+    strategy = make_strategy(task.strategy, log=quiet, profile=task.sim.profile)
+    record = run_throw(strategy, InProcessArm(world), task.max_moves, task.index)
     record.throw = list(task.throw)
     return record
 

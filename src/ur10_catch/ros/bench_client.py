@@ -20,6 +20,7 @@ from ..config import SimConfig
 from ..exceptions import SimulationUnavailable
 from ..runner import run_throw
 from ..strategies import make_strategy
+from . import params
 from .arm_client import RosArm
 
 UNAVAILABLE = 3
@@ -48,11 +49,12 @@ def _joints_now(arm: RosArm) -> tuple:
 def run(strategy: str, throws: int, max_moves: int, timeout_s: float) -> list:
     """Run ``strategy`` on the simulation's next ``throws`` throws; a miss asks for a new throw."""
     arm = RosArm(timeout_s=timeout_s)
+    profile = params.profile("/throw_sim/")
     start = list(SimConfig().start_joints_rad)
     records = []
     for i in range(throws):
         at_start = back_to_start(arm, start)
-        record = run_throw(make_strategy(strategy, log=lambda _line: None), arm, max_moves, i)
+        record = run_throw(make_strategy(strategy, log=lambda _line: None, profile=profile), arm, max_moves, i)
         records.append({**record.as_dict(), "throw": None, "from_start": at_start})
         if i + 1 == throws:
             break

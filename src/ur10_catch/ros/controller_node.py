@@ -36,15 +36,14 @@ class CatchControllerNode:
         self._summary = rospy.Publisher("~summary", String, queue_size=1, latch=True)
 
     def _strategy(self):
+        """The strategy for the simulation's profile (its name and throw ranges, read from ~sim_ns)."""
         o = self.options
         extra = {}
         if o.strategy == "greedy":
             catch = params.catch_config(o.sim_prefix)
             extra = {"home_selection": o.home_selection, "distance_threshold_m": catch.distance_threshold_m,
                      "rotation_threshold_deg": catch.angle_threshold_deg}
-        elif o.strategy == "model":
-            extra = {"throw": params.throw_config(o.sim_prefix)}
-        return make_strategy(o.strategy, log=_say, **extra)
+        return make_strategy(o.strategy, log=_say, profile=params.profile(o.sim_prefix), **extra)
 
     def run(self) -> int:
         """Catch the throws; 0 when done, 1 when the simulation never came up or a setting is wrong."""

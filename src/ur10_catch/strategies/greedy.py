@@ -35,16 +35,26 @@ HOMES = (
 )
 HOME_3 = 2  # facing +Y: the report's final choice
 
+# The report's final home (home 3, facing +Y), as joints (rad), and the other three: the same arm turned
+# about the base axis to face +X, -X and -Y. With the course's model (profile coursework) the flight starts
+# above the base and falls forward: these are the homes the report's strategy was tuned on.
+COURSE_HOME_3 = (1.5708, -1.5708, -2.61799, -0.802851, 4.71239, -0.031)
+COURSE_HOMES = tuple((pan, *COURSE_HOME_3[1:]) for pan in (0.0, np.pi, COURSE_HOME_3[0], -np.pi / 2))
+HOMES_BY_PROFILE = {"exact": HOMES, "coursework": COURSE_HOMES}
+
 
 @dataclass(frozen=True)
 class GreedyConfig:
     """``home_selection``: 'all' (try four homes, keep the best) or 'fixed' (home 3 only).
 
-    The last tier of Table 1 and the rotation loop run down to the simulation's catch thresholds
-    (``distance_threshold_m``, ``rotation_threshold_deg``; the report's 0.05 m and 5 deg by default).
+    ``homes``: the waypoints facing +X, -X, +Y, -Y, each a tool0 Pose or joints (rad); ``for_profile``
+    picks those made for a profile. The last tier of Table 1 and the rotation loop run down to the
+    simulation's catch thresholds (``distance_threshold_m``, ``rotation_threshold_deg``; the report's 0.05 m
+    and 5 deg by default).
     """
 
     home_selection: str = "all"
+    homes: tuple = HOMES
     tiers: tuple = TABLE_1
     distance_threshold_m: float = 0.05
     rotation_threshold_deg: float = 5.0
@@ -54,6 +64,13 @@ class GreedyConfig:
     def __post_init__(self):
         if self.home_selection not in ("all", "fixed"):
             raise ValueError(f"home_selection must be 'all' or 'fixed', got {self.home_selection!r}")
+        if len(self.homes) != 4:
+            raise ValueError(f"greedy needs four homes (facing +X, -X, +Y, -Y), got {len(self.homes)}")
+
+    @staticmethod
+    def for_profile(profile_name: str, **options) -> GreedyConfig:
+        """The config with the homes made for the profile called ``profile_name`` (exact | coursework)."""
+        return GreedyConfig(homes=HOMES_BY_PROFILE[profile_name], **options)
 
 
 class GreedyStrategy(Strategy):
@@ -85,16 +102,16 @@ class GreedyStrategy(Strategy):
 
     def go_home(self, arm: Arm) -> None:
         """Visit the home waypoints and return to the one with the smallest distance error."""
-        homes = HOMES if self.config.home_selection == "all" else (HOMES[HOME_3],)
+        homes = self.config.homes if self.config.home_selection == "all" else (self.config.homes[HOME_3],)
         errors = []
-        for pose in homes:
+        for home in homes:
             self._moves += 1
-            result = arm.move_j_pose(pose)
+            result = _go_to(arm, home)
             errors.append(result.feedback.distance_error_m if result.success else np.inf)
         best = int(np.argmin(errors))
         if len(homes) > 1 and best != len(homes) - 1 and np.isfinite(errors[best]):
             self._moves += 1
-            arm.move_j_pose(homes[best])
+            _go_to(arm, homes[best])
 
     def reduce_distance(self, arm: Arm) -> None:
         """Table 1: per tier, step along x, y, z; step back where the error grew."""
@@ -148,3 +165,8 @@ class GreedyStrategy(Strategy):
     def _report_refusal(self, result: MoveResult) -> None:
         if not result.success:
             self.log(f"REFUSED: {result.message}")
+
+
+def _go_to(arm: Arm, home) -> MoveResult:
+    """A home waypoint: a Pose by move_j_pose, joints by move_joints."""
+    return arm.move_j_pose(home) if isinstance(home, Pose) else arm.move_joints(home)
