@@ -1,7 +1,8 @@
 """Time-parameterised joint and Cartesian paths, planned before the arm moves (rad, m, s).
 
 Timing follows a UR controller: a trapezoidal profile at the leading axis (movej) or along the tool path
-(movel), scaled by ``speed_scale`` and slowed wherever a joint would exceed its velocity limit.
+(movel), scaled by ``speed_scale`` and slowed wherever a joint would exceed its velocity limit. A
+``MoveTiming`` sets URScript's own ``a``, ``v`` and ``t`` for one move instead.
 """
 
 from __future__ import annotations
@@ -15,6 +16,20 @@ from .config import MotionConfig
 from .exceptions import MoveRefused
 from .kinematics import Ur10Model
 from .transforms import Pose, rotation_angle, slerp
+
+
+@dataclass(frozen=True)
+class MoveTiming:
+    """URScript's ``a``, ``v`` and ``t`` of one move; None keeps the MotionConfig default times speed_scale.
+
+    movej: ``speed`` rad/s and ``accel`` rad/s^2 of the leading joint; movel: m/s and m/s^2 of the tool
+    along its line (its rotation keeps the configured bound). ``duration_s``: the move takes this long,
+    ignoring speed and accel, but never less than the joint velocity limits allow.
+    """
+
+    speed: float | None = None
+    accel: float | None = None
+    duration_s: float | None = None
 
 
 @dataclass(frozen=True)
@@ -63,6 +78,20 @@ def check_speed_scale(speed_scale: float, config: MotionConfig) -> float:
     return float(speed_scale)
 
 
+def check_timing(timing: MoveTiming | None) -> MoveTiming:
+    """The timing (None: all defaults); refuses values that are not finite and positive."""
+    timing = timing if timing is not None else MoveTiming()
+    for name in ("speed", "accel", "duration_s"):
+        value = getattr(timing, name)
+        if value is not None and not (np.isfinite(value) and value > 0.0):
+            raise MoveRefused(f"the move's {name} must be finite and positive, got {value}")
+    return timing
+
+
+def _or_default(value: float | None, default: float) -> float:
+    return default if value is None else float(value)
+
+
 def sampled_segment(q0: np.ndarray, q1: np.ndarray, step_rad: float) -> np.ndarray:
     """Straight joint-space samples from q0 to q1, no joint changing more than ``step_rad`` per step."""
     n = max(1, int(np.ceil(np.max(np.abs(q1 - q0)) / step_rad)))
@@ -76,35 +105,40 @@ def densified(path: np.ndarray, step_rad: float) -> np.ndarray:
     return np.vstack([*pieces, path[-1:]])
 
 
-def plan_joint_move(q0, q1, config: MotionConfig, model: Ur10Model, speed_scale: float = 0.0) -> Plan:
+def plan_joint_move(q0, q1, config: MotionConfig, model: Ur10Model, speed_scale: float = 0.0,
+                    timing: MoveTiming | None = None) -> Plan:
     """A movej from q0 to q1 (rad): refused outside the joint limits."""
     q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
     if not model.within_limits(q1):
         raise MoveRefused("the target is outside the joint limits")
     scale = check_speed_scale(speed_scale, config)
+    timing = check_timing(timing)
     path = sampled_segment(q0, q1, config.check_step_rad)
+    if timing.duration_s is not None:
+        return Plan(path, max(timing.duration_s, joint_limit_time(path, model)))
     lead = float(np.max(np.abs(q1 - q0)))
-    speed = min(config.joint_speed_radps * scale, lead_speed_cap(q1 - q0, model))
-    return Plan(path, trapezoid_time(lead, speed, config.joint_accel_radps2 * scale))
+    speed = min(_or_default(timing.speed, config.joint_speed_radps * scale), lead_speed_cap(q1 - q0, model))
+    return Plan(path, trapezoid_time(lead, speed, _or_default(timing.accel, config.joint_accel_radps2 * scale)))
 
 
 def plan_pose_move(q0, target: Pose, config: MotionConfig, model: Ur10Model,
-                   speed_scale: float = 0.0) -> Plan:
+                   speed_scale: float = 0.0, timing: MoveTiming | None = None) -> Plan:
     """A move_j_pose: the IK solution nearest q0, then a movej; refused where no solution exists."""
     q1 = kinematics.nearest_solution(target.matrix(), q0, model)
     if q1 is None:
         raise MoveRefused("the pose is unreachable: no inverse-kinematics solution within the joint limits")
-    return plan_joint_move(q0, q1, config, model, speed_scale)
+    return plan_joint_move(q0, q1, config, model, speed_scale, timing)
 
 
 def plan_linear_move(q0, start: Pose, target: Pose, config: MotionConfig, model: Ur10Model,
-                     speed_scale: float = 0.0) -> Plan:
+                     speed_scale: float = 0.0, timing: MoveTiming | None = None) -> Plan:
     """A movel: tool0 on a straight line (orientation slerped), IK at each sample from the last one.
 
     Refused where a sample has no IK solution (the line leaves the workspace) or the joints jump between
     samples (a wrist flip or a change of arm configuration).
     """
     scale = check_speed_scale(speed_scale, config)
+    timing = check_timing(timing)
     if not kinematics.in_reach(target.position, model)[0]:
         raise MoveRefused("the pose is unreachable: beyond the arm's length")
     length = float(np.linalg.norm(target.position - start.position))
@@ -121,9 +155,18 @@ def plan_linear_move(q0, start: Pose, target: Pose, config: MotionConfig, model:
             raise MoveRefused(f"the line passes a singularity (wrist flip) at {100 * s:.0f}% of the way")
         path.append(q)
     path = densified(np.array(path), config.check_step_rad)
-    duration = max(
-        trapezoid_time(length, config.linear_speed_mps * scale, config.linear_accel_mps2 * scale),
-        trapezoid_time(turn, config.linear_rot_speed_radps * scale, config.linear_rot_accel_radps2 * scale),
+    return Plan(path, _linear_duration(length, turn, path, config, model, scale, timing))
+
+
+def _linear_duration(length_m: float, turn_rad: float, path: np.ndarray, config: MotionConfig,
+                     model: Ur10Model, scale: float, timing: MoveTiming) -> float:
+    """A movel's time (s): its trapezoids (or the timing's duration), never below the joint limits' time."""
+    if timing.duration_s is not None:
+        return max(timing.duration_s, joint_limit_time(path, model))
+    speed = _or_default(timing.speed, config.linear_speed_mps * scale)
+    accel = _or_default(timing.accel, config.linear_accel_mps2 * scale)
+    return max(
+        trapezoid_time(length_m, speed, accel),
+        trapezoid_time(turn_rad, config.linear_rot_speed_radps * scale, config.linear_rot_accel_radps2 * scale),
         joint_limit_time(path, model),
     )
-    return Plan(path, duration)

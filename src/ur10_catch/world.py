@@ -17,7 +17,7 @@ from .config import SimConfig
 from .exceptions import MoveRefused
 from .feedback import Feedback, MoveResult, measure
 from .kinematics import JOINT_NAMES, Ur10Model
-from .motion import Plan, plan_joint_move, plan_linear_move, plan_pose_move
+from .motion import MoveTiming, Plan, plan_joint_move, plan_linear_move, plan_pose_move
 from .reach import Reach
 from .throws import Throw, ThrowSampler
 from .transforms import Pose, checked_pose
@@ -66,26 +66,26 @@ class World:
         self.feedback = measure(self._throw, self.pose, self.config.catch)
         return self.feedback
 
-    def move_joints(self, positions, speed_scale: float = 0.0) -> MoveResult:
-        """Joint-space move to ``positions`` (rad, URDF joint order)."""
+    def move_joints(self, positions, speed_scale: float = 0.0, timing: MoveTiming | None = None) -> MoveResult:
+        """Joint-space move to ``positions`` (rad, URDF joint order); ``timing``: URScript's a, v, t."""
         def plan() -> Plan:
             q = np.asarray(positions, dtype=float).reshape(-1)
             if q.shape != (len(JOINT_NAMES),):
                 raise MoveRefused(f"expected {len(JOINT_NAMES)} joint positions, got {q.size}")
             if not np.all(np.isfinite(q)):
                 raise MoveRefused("the joint positions contain NaN or infinite values")
-            return plan_joint_move(self.joints, q, self.config.motion, self.model, speed_scale)
+            return plan_joint_move(self.joints, q, self.config.motion, self.model, speed_scale, timing)
         return self._execute(plan)
 
-    def move_j_pose(self, target: Pose, speed_scale: float = 0.0) -> MoveResult:
-        """IK to the tool0 pose, then a joint-space move."""
+    def move_j_pose(self, target: Pose, speed_scale: float = 0.0, timing: MoveTiming | None = None) -> MoveResult:
+        """IK to the tool0 pose, then a joint-space move; ``timing``: URScript's a, v, t."""
         return self._execute(lambda: plan_pose_move(
-            self.joints, _checked(target), self.config.motion, self.model, speed_scale))
+            self.joints, _checked(target), self.config.motion, self.model, speed_scale, timing))
 
-    def move_l(self, target: Pose, speed_scale: float = 0.0) -> MoveResult:
-        """tool0 along a straight line to the pose."""
+    def move_l(self, target: Pose, speed_scale: float = 0.0, timing: MoveTiming | None = None) -> MoveResult:
+        """tool0 along a straight line to the pose; ``timing``: URScript's a, v, t."""
         return self._execute(lambda: plan_linear_move(
-            self.joints, self.pose, _checked(target), self.config.motion, self.model, speed_scale))
+            self.joints, self.pose, _checked(target), self.config.motion, self.model, speed_scale, timing))
 
     def _execute(self, plan: Callable[[], Plan]) -> MoveResult:
         self.moves += 1
