@@ -119,3 +119,42 @@ def frame_with_z(z_axis, roll_rad: float = 0.0) -> np.ndarray:
     y = np.cross(z, x)
     R = np.column_stack([x, y, z])
     return R @ axis_rotation(2, roll_rad)
+
+
+def rotvec_to_quat(rotvec) -> np.ndarray:
+    """Unit quaternion (x, y, z, w) of a rotation vector (axis * angle, rad); exact near zero too."""
+    v = np.asarray(rotvec, dtype=float).reshape(3)
+    angle = float(np.linalg.norm(v))
+    if angle < 1e-6:   # sin(a/2)/a by its series: no 0/0, and exact to double precision here
+        half_sinc = 0.5 - angle * angle / 48.0
+    else:
+        half_sinc = np.sin(angle / 2.0) / angle
+    q = np.append(v * half_sinc, np.cos(angle / 2.0))
+    return q / np.linalg.norm(q)
+
+
+def quat_to_rotvec(q) -> np.ndarray:
+    """Rotation vector (axis * angle, rad, angle in [0, pi]) of a quaternion (x, y, z, w; normalised here)."""
+    q = np.asarray(q, dtype=float).reshape(4)
+    q = q / np.linalg.norm(q)
+    if q[3] < 0.0:     # q and -q are one rotation: take the one turning at most pi
+        q = -q
+    n = float(np.linalg.norm(q[:3]))
+    if n < 1e-9:       # angle / sin(angle / 2) -> 2 / w as the angle goes to zero
+        return 2.0 * q[:3] / q[3]
+    return q[:3] * (2.0 * np.arctan2(n, q[3]) / n)
+
+
+def pose_from_urscript(values) -> Pose:
+    """The Pose of a URScript pose p[x, y, z, rx, ry, rz] (m; rotation vector in rad, base frame)."""
+    v = np.asarray(values, dtype=float).reshape(-1)
+    if v.shape != (6,):
+        raise MoveRefused(f"a URScript pose needs 6 values, got {v.size}")
+    if not np.all(np.isfinite(v)):
+        raise MoveRefused("the pose contains NaN or infinite values")
+    return Pose(v[:3].copy(), rotvec_to_quat(v[3:]))
+
+
+def pose_to_urscript(pose: Pose) -> list:
+    """The URScript pose [x, y, z, rx, ry, rz] (m, rad) of a Pose, as plain floats."""
+    return [float(x) for x in (*pose.position, *quat_to_rotvec(pose.orientation))]

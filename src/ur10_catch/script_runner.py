@@ -1,0 +1,194 @@
+"""URScript programs on a World: the target binding, and a runner that plays programs one at a time.
+
+The ROS node only hands program text to ``ProgramRunner.submit`` and forwards ``report`` to rosout.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import urscript
+from .feedback import MoveResult
+from .motion import MoveTiming
+from .transforms import Pose
+from .urscript import Program, ScriptRejected, compile_program
+from .world import World
+
+_log = logging.getLogger("ur10_catch.urscript")
+_LEVELS = {"info": logging.INFO, "warn": logging.WARNING, "error": logging.ERROR}
+
+
+def log_report(level: str, text: str) -> None:
+    """The default ``report``: Python logging (level "info", "warn" or "error")."""
+    _log.log(_LEVELS.get(level, logging.INFO), text)
+
+
+class WorldScriptTarget:
+    """The URScript target (``urscript.ScriptTarget``) on a World: the same checked, timed, counted moves
+    as the services. Poses are tool0 in the base frame (the TCP is tool0)."""
+
+    def __init__(self, world: World, lock=None, wall_sleep: Callable[[float], object] | None = None,
+                 on_move: Callable[[MoveResult], None] | None = None, log: Callable[[str], None] | None = None):
+        """``lock``: held around every access to the world (share the node's; default a private one).
+        ``wall_sleep(seconds)``: wall-clock wait after each sleep and each move (its simulated duration,
+        unless the world animates moves itself), outside the lock; it should return early when the program
+        is cancelled (``ProgramRunner.wall_sleep`` does). None: no wall-clock waiting.
+        ``on_move(result)``: called after each move with the lock held (e.g. to publish the state).
+        ``log(text)``: where textmsg and notes go (default: Python logging)."""
+        self.world = world
+        self.lock = lock if lock is not None else threading.Lock()
+        self.wall_sleep = wall_sleep
+        self.on_move = on_move
+        self._log = log or _log.info
+
+    def joints(self) -> np.ndarray:
+        with self.lock:
+            return self.world.joints.copy()
+
+    def tcp_pose(self) -> Pose:
+        with self.lock:
+            return self.world.pose
+
+    def movej(self, q, timing: MoveTiming) -> MoveResult:
+        return self._move(lambda: self.world.move_joints(q, timing=timing))
+
+    def movej_pose(self, pose: Pose, timing: MoveTiming) -> MoveResult:
+        return self._move(lambda: self.world.move_j_pose(pose, timing=timing))
+
+    def movel(self, pose: Pose, timing: MoveTiming) -> MoveResult:
+        return self._move(lambda: self.world.move_l(pose, timing=timing))
+
+    def sleep(self, seconds: float) -> None:
+        """Advance the simulated clock by ``seconds`` at once, then wait them on the wall clock if asked."""
+        with self.lock:
+            self.world.sim_time_s += seconds
+        self._wait(seconds)
+
+    def log(self, text: str) -> None:
+        self._log(text)
+
+    def _move(self, move: Callable[[], MoveResult]) -> MoveResult:
+        with self.lock:
+            result = move()
+            if self.on_move is not None:
+                self.on_move(result)
+        if result.success and not self.world.animate:     # an animating world has played the move already
+            self._wait(result.duration_s)
+        return result
+
+    def _wait(self, seconds: float) -> None:
+        if self.wall_sleep is not None and seconds > 0.0:
+            self.wall_sleep(seconds)
+
+
+@dataclass
+class _Run:
+    """One submitted program: its cancel event and its thread."""
+
+    program: Program
+    cancel: threading.Event = field(default_factory=threading.Event)
+    thread: threading.Thread | None = None
+
+
+class ProgramRunner:
+    """Runs URScript programs on a background thread, one at a time, the way the UR controller does.
+
+    ``submit(text)`` checks the program whole at once. A valid program cancels the running one (between
+    statements, or during a wall-clock wait) and starts when it has ended. A rejected program is reported
+    and changes nothing: the running program goes on (a typo is not a stop command). Everything is
+    reported through ``report(level, text)``, level "info", "warn" (a program stopped: refused move,
+    runtime error) or "error" (a rejection, a crash), from the submitting thread or the program's thread.
+    Thread-safe; ``close()`` cancels the running program and ends the runner.
+    """
+
+    def __init__(self, target, report: Callable[[str, str], None] = log_report):
+        """``target``: a ``urscript.ScriptTarget`` (e.g. a WorldScriptTarget); ``report`` as above."""
+        self.target = target
+        self._report = report
+        self._lock = threading.Lock()
+        self._current: _Run | None = None
+        self._closed = False
+        self._local = threading.local()   # the cancel event of the program running on this thread
+
+    @classmethod
+    def for_world(cls, world: World, lock=None, real_time: bool = False,
+                  report: Callable[[str, str], None] = log_report,
+                  on_move: Callable[[MoveResult], None] | None = None) -> ProgramRunner:
+        """A runner on a WorldScriptTarget; ``real_time``: moves and sleeps also take their time on the wall
+        clock (cut short by a cancel); textmsg goes to ``report`` at "info"."""
+        runner = cls(None, report)
+        runner.target = WorldScriptTarget(world, lock, runner.wall_sleep if real_time else None, on_move,
+                                          lambda text: report("info", text))
+        return runner
+
+    def submit(self, text: str) -> bool:
+        """Check ``text`` and, if valid, replace the running program with it; False (reported) if rejected."""
+        try:
+            program = compile_program(text)
+        except ScriptRejected as rejection:
+            self._report("error", f"URScript program rejected: {rejection}")
+            return False
+        with self._lock:
+            if self._closed:
+                self._report("warn", "URScript program ignored: the runner is closed")
+                return False
+            previous, run = self._current, _Run(program)
+            if previous is not None:
+                previous.cancel.set()
+            run.thread = threading.Thread(target=self._play, args=(run, previous), name="urscript", daemon=True)
+            self._current = run
+            run.thread.start()
+        return True
+
+    def cancel(self) -> None:
+        """Stop the running program, if any, at its next statement or wait (like the pendant's stop)."""
+        with self._lock:
+            if self._current is not None:
+                self._current.cancel.set()
+
+    @property
+    def busy(self) -> bool:
+        """Whether a program is running or waiting to start."""
+        with self._lock:
+            current = self._current
+        return current is not None and current.thread.is_alive()
+
+    def wait(self, timeout_s: float | None = None) -> bool:
+        """Wait until no program runs (at most ``timeout_s``); True if idle."""
+        with self._lock:
+            current = self._current
+        if current is not None:
+            current.thread.join(timeout_s)
+        return not self.busy
+
+    def wall_sleep(self, seconds: float) -> bool:
+        """Wait ``seconds`` on the wall clock, returning early (True) if the calling program is cancelled."""
+        cancel = getattr(self._local, "cancel", None) or threading.Event()
+        return cancel.wait(seconds)
+
+    def close(self, timeout_s: float = 5.0) -> None:
+        """Cancel the running program and refuse new ones; waits up to ``timeout_s`` for it to end."""
+        with self._lock:
+            self._closed = True
+        self.cancel()
+        self.wait(timeout_s)
+
+    def _play(self, run: _Run, previous: _Run | None) -> None:
+        if previous is not None:
+            previous.thread.join()
+        if run.cancel.is_set():
+            self._report("info", f"URScript program {run.program.label} replaced before it started")
+            return
+        self._local.cancel = run.cancel
+        self._report("info", f"URScript program {run.program.label} started")
+        try:
+            outcome = urscript.run(run.program, self.target, run.cancel)
+        except Exception as error:   # noqa: BLE001 - a crash is reported, never lost on a daemon thread
+            self._report("error", f"URScript program {run.program.label} failed: {error!r}")
+            return
+        self._report("warn" if outcome.status == "stopped" else "info", f"URScript {outcome.message}")
