@@ -265,6 +265,8 @@ def test_urscript_pose_round_trip(rng):
     ("sleep(x)\nx = 1", "line 1, column 7: unknown name 'x'"),
     (f"def a():\n  movej({NEAR_Q})\nend\ndef b():\n  foo()\nend", "line 5, column 3: foo() is not supported"),
     (f"def a():\n  sleep(1)\nend\nmovej({NEAR_Q})", "either defs or bare statements"),
+    ("x = " + "-" * 5000 + "1", "nests its expressions too deeply"),
+    (b"movej([0, 0, 0, 0, 0, 0])", "a program is text"),
 ])
 def test_rejected_programs_leave_the_arm_exactly_as_it_was(world, target, program, expected):
     before = snapshot(world)

@@ -391,6 +391,13 @@ def compile_program(text: str) -> Program:
     """Parse and check ``text`` whole; raises ScriptRejected (with line and column) before anything runs."""
     if not isinstance(text, str):
         raise ScriptRejected(f"a program is text, got {type(text).__name__}")
+    try:
+        return _compile(text)
+    except RecursionError:
+        raise ScriptRejected("the program nests its expressions too deeply") from None
+
+
+def _compile(text: str) -> Program:
     items = parse(text)
     defs = [item for item in items if isinstance(item, tuple)]
     if defs and len(defs) != len(items):
