@@ -535,7 +535,7 @@ def run(program: Program | str, target: ScriptTarget, cancel: threading.Event | 
 
     ``cancel`` is checked before every statement: a set event ends the run there ("cancelled").
     """
-    program = compile_program(program) if isinstance(program, str) else program
+    program = program if isinstance(program, Program) else compile_program(program)
     interpreter = _Interpreter(target, cancel)
     for statement in program.body:
         if interpreter.cancelled():
