@@ -388,6 +388,21 @@ def test_a_rejected_program_is_reported_and_the_running_one_goes_on(world, realt
     assert not any("cancelled" in t for _, t in reports.items)
 
 
+def test_moves_go_through_the_nodes_serve_path(world, reports):
+    lock, served = threading.Lock(), []
+
+    def serve(move):                     # what the node's _serve does: its lock, then its bookkeeping
+        with lock:
+            result = move()
+            served.append((result.success, world.moves))
+        return result
+    runner = ProgramRunner.for_world(world, lock, report=reports, serve=serve)
+    runner.submit(f"movej({NEAR_Q})\nsleep(1)\nmovel({UNREACHABLE})")
+    assert runner.wait(5.0)
+    assert served == [(True, 1), (False, 2)]
+    runner.close()
+
+
 def test_a_stopped_program_is_reported_as_a_warning(world, reports):
     runner = ProgramRunner.for_world(world, report=reports)
     runner.submit(f"movel({UNREACHABLE})")

@@ -33,17 +33,20 @@ class WorldScriptTarget:
     as the services. Poses are tool0 in the base frame (the TCP is tool0)."""
 
     def __init__(self, world: World, lock=None, wall_sleep: Callable[[float], object] | None = None,
-                 on_move: Callable[[MoveResult], None] | None = None, log: Callable[[str], None] | None = None):
-        """``lock``: held around every access to the world (share the node's; default a private one).
+                 serve: Callable[[Callable[[], MoveResult]], MoveResult] | None = None,
+                 log: Callable[[str], None] | None = None):
+        """``lock``: held around every read of the world and every sleep (share the node's; default a
+        private one). ``serve(move)``: runs a move (a no-argument callable) and returns its result -- pass
+        the node's own service path (its lock, state publishing, catch bookkeeping) so a URScript move is
+        served exactly like a service call; None: the move runs under ``lock``.
         ``wall_sleep(seconds)``: wall-clock wait after each sleep and each move (its simulated duration,
         unless the world animates moves itself), outside the lock; it should return early when the program
         is cancelled (``ProgramRunner.wall_sleep`` does). None: no wall-clock waiting.
-        ``on_move(result)``: called after each move with the lock held (e.g. to publish the state).
         ``log(text)``: where textmsg and notes go (default: Python logging)."""
         self.world = world
         self.lock = lock if lock is not None else threading.Lock()
         self.wall_sleep = wall_sleep
-        self.on_move = on_move
+        self._serve = serve or self._locked
         self._log = log or _log.info
 
     def joints(self) -> np.ndarray:
@@ -72,11 +75,12 @@ class WorldScriptTarget:
     def log(self, text: str) -> None:
         self._log(text)
 
-    def _move(self, move: Callable[[], MoveResult]) -> MoveResult:
+    def _locked(self, move: Callable[[], MoveResult]) -> MoveResult:
         with self.lock:
-            result = move()
-            if self.on_move is not None:
-                self.on_move(result)
+            return move()
+
+    def _move(self, move: Callable[[], MoveResult]) -> MoveResult:
+        result = self._serve(move)
         if result.success and not self.world.animate:     # an animating world has played the move already
             self._wait(result.duration_s)
         return result
@@ -118,11 +122,13 @@ class ProgramRunner:
     @classmethod
     def for_world(cls, world: World, lock=None, real_time: bool = False,
                   report: Callable[[str, str], None] = log_report,
-                  on_move: Callable[[MoveResult], None] | None = None) -> ProgramRunner:
-        """A runner on a WorldScriptTarget; ``real_time``: moves and sleeps also take their time on the wall
-        clock (cut short by a cancel); textmsg goes to ``report`` at "info"."""
+                  serve: Callable[[Callable[[], MoveResult]], MoveResult] | None = None) -> ProgramRunner:
+        """A runner on a WorldScriptTarget (``lock`` and ``serve`` as there); ``real_time``: moves and
+        sleeps also take their time on the wall clock (cut short by a cancel); textmsg goes to ``report``
+        at "info". The node's whole wiring:
+        ``ProgramRunner.for_world(world, self._lock, real_time, report, serve=self._serve)``."""
         runner = cls(None, report)
-        runner.target = WorldScriptTarget(world, lock, runner.wall_sleep if real_time else None, on_move,
+        runner.target = WorldScriptTarget(world, lock, runner.wall_sleep if real_time else None, serve,
                                           lambda text: report("info", text))
         return runner
 

@@ -73,7 +73,7 @@ class Var(Node):
 
 
 @dataclass(frozen=True)
-class Sequence(Node):
+class ListLit(Node):
     items: tuple
     is_pose: bool
 
@@ -146,10 +146,10 @@ class _ToTree(lark.Transformer):
         return Keyword(name=str(children[0]), value=children[1], **_at(meta))
 
     def list(self, meta, children):
-        return Sequence(items=tuple(c for c in children if c is not None), is_pose=False, **_at(meta))
+        return ListLit(items=tuple(c for c in children if c is not None), is_pose=False, **_at(meta))
 
     def pose(self, meta, children):
-        return Sequence(items=tuple(c for c in children[1:] if c is not None), is_pose=True, **_at(meta))
+        return ListLit(items=tuple(c for c in children[1:] if c is not None), is_pose=True, **_at(meta))
 
     def number(self, meta, children):
         return Num(text=str(children[0]), **_at(meta))
@@ -202,11 +202,11 @@ _parser_lock = threading.Lock()
 
 
 def _lalr() -> lark.Lark:
+    """The parser, built once (call with _parser_lock held)."""
     global _parser
-    with _parser_lock:
-        if _parser is None:
-            _parser = lark.Lark(GRAMMAR_PATH.read_text(), parser="lalr", propagate_positions=True)
-        return _parser
+    if _parser is None:
+        _parser = lark.Lark(GRAMMAR_PATH.read_text(), parser="lalr", propagate_positions=True)
+    return _parser
 
 
 def _syntax_error(error: lark.exceptions.UnexpectedInput) -> ScriptRejected:
@@ -226,7 +226,9 @@ def _syntax_error(error: lark.exceptions.UnexpectedInput) -> ScriptRejected:
 def parse(text: str) -> list:
     """The top-level items of ``text``: statements and ("def", name, body, position) tuples."""
     try:
-        return _ToTree().transform(_lalr().parse(text))
+        with _parser_lock:     # one parse at a time: programs are short, and lark's state is then never shared
+            tree = _lalr().parse(text)
+        return _ToTree().transform(tree)
     except lark.exceptions.UnexpectedInput as error:
         raise _syntax_error(error) from None
 
@@ -332,7 +334,7 @@ class _Checker:
             return (BOOL if isinstance(node.value, bool) else STRING), None
         if isinstance(node, Var):
             return self._var(node), None
-        if isinstance(node, Sequence):
+        if isinstance(node, ListLit):
             return self._sequence(node), None
         if isinstance(node, Neg):
             kind, value = self._number(node.operand, "unary '-'")
@@ -357,7 +359,7 @@ class _Checker:
             raise ScriptRejected(f"{node.where}: {what} needs numbers, got {_type_name(kind)}")
         return kind, value
 
-    def _sequence(self, node: Sequence) -> str:
+    def _sequence(self, node: ListLit) -> str:
         for item in node.items:
             self._number(item, "a pose" if node.is_pose else "a list")
         if node.is_pose and len(node.items) != 6:
@@ -458,7 +460,7 @@ class _Interpreter:
             return node.value
         if isinstance(node, Var):
             return self.names[node.name]
-        if isinstance(node, Sequence):
+        if isinstance(node, ListLit):
             values = [float(self.expr(item)) for item in node.items]
             return self._pose(values, node) if node.is_pose else tuple(values)
         if isinstance(node, Neg):
