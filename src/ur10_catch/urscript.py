@@ -109,6 +109,12 @@ class Assign(Node):
 
 
 @dataclass(frozen=True)
+class FuncDef(Node):
+    name: str
+    body: tuple
+
+
+@dataclass(frozen=True)
 class Program:
     """A parsed and checked program: the statements that run, and the name of their def (None: bare)."""
 
@@ -132,7 +138,7 @@ class _ToTree(lark.Transformer):
         return [item for item in items if item is not None]
 
     def funcdef(self, meta, children):
-        return ("def", str(children[0]), tuple(children[1:]), _at(meta))
+        return FuncDef(name=str(children[0]), body=tuple(children[1:]), **_at(meta))
 
     def assign(self, meta, children):
         return Assign(name=str(children[0]), value=children[1], **_at(meta))
@@ -224,7 +230,7 @@ def _syntax_error(error: lark.exceptions.UnexpectedInput) -> ScriptRejected:
 
 
 def parse(text: str) -> list:
-    """The top-level items of ``text``: statements and ("def", name, body, position) tuples."""
+    """The top-level items of ``text``: FuncDefs and statements."""
     try:
         with _parser_lock:     # one parse at a time: programs are short, and lark's state is then never shared
             tree = _lalr().parse(text)
@@ -401,11 +407,11 @@ def compile_program(text: str) -> Program:
 
 def _compile(text: str) -> Program:
     items = parse(text)
-    defs = [item for item in items if isinstance(item, tuple)]
+    defs = [item for item in items if isinstance(item, FuncDef)]
     if defs and len(defs) != len(items):
         raise ScriptRejected("a program is either defs or bare statements, not both: "
                              "put the statements into a def")
-    blocks = [(name, body) for _, name, body, _ in defs] or [(None, tuple(items))]
+    blocks = [(d.name, d.body) for d in defs] or [(None, tuple(items))]
     for _, body in blocks:
         checker = _Checker()
         for statement in body:
