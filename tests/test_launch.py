@@ -11,7 +11,7 @@ def args(name: str) -> dict:
 
 
 def test_every_arg_is_documented():
-    for name in ("sim.launch", "catch.launch"):
+    for name in ("sim.launch", "catch.launch", "coursework.launch"):
         for arg, element in args(name).items():
             assert element.get("doc"), f"{name}: arg {arg} has no doc="
 

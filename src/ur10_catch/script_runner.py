@@ -69,7 +69,7 @@ class WorldScriptTarget:
     def sleep(self, seconds: float) -> None:
         """Advance the simulated clock by ``seconds`` at once, then wait them on the wall clock if asked."""
         with self.lock:
-            self.world.sim_time_s += seconds
+            self.world.advance(seconds)
         self._wait(seconds)
 
     def log(self, text: str) -> None:

@@ -71,6 +71,10 @@ class World:
         """The current throw's feedback for tool0 at ``pose`` (the profile's errors and the catch rule)."""
         return self.profile.measure(self._throw, pose, self.config.catch)
 
+    def advance(self, seconds: float) -> None:
+        """Let ``seconds`` (s) of simulated time pass with the arm still (a URScript sleep)."""
+        self.sim_time_s += seconds
+
     def evaluate_pose(self, position, orientation) -> Feedback:
         """The course's ``ball_traj`` rule: the errors at the pose *asked about* (the arm does not move);
         a catch there is counted and a new throw drawn at once, the answer carrying the errors just computed.

@@ -12,7 +12,7 @@ import rospy
 from geometry_msgs.msg import PoseStamped
 from robot_control_simulation.srv import ball_traj, ball_trajResponse
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Bool, Float64, Float64MultiArray, UInt32
+from std_msgs.msg import Bool, Float64, Float64MultiArray, String, UInt32
 from std_srvs.srv import Trigger, TriggerResponse
 
 from ur10_catch.srv import MoveJoints, MoveJointsResponse, MovePose, MovePoseResponse
@@ -20,10 +20,19 @@ from ur10_catch.srv import MoveJoints, MoveJointsResponse, MovePose, MovePoseRes
 from ..bullet import BulletScene
 from ..exceptions import MoveRefused
 from ..feedback import Feedback, MoveResult
+from ..script_runner import ProgramRunner
 from ..throws import Throw
 from ..transforms import Pose
 from ..world import World
 from . import conversions, params
+
+SCRIPT_TOPIC = "/ur_hardware_interface/script_command"   # the UR ROS driver's URScript topic
+_ROSOUT = {"info": rospy.loginfo, "warn": rospy.logwarn, "error": rospy.logerr}
+
+
+def _rosout(level: str, text: str) -> None:
+    """The URScript runner's reports, on rosout at their level."""
+    _ROSOUT.get(level, rospy.loginfo)(text)
 
 
 @dataclass(frozen=True)
@@ -46,6 +55,8 @@ class ThrowSimNode:
         /debug/throw (std_msgs/Float64MultiArray [x0, y0, z0, vx, vy, vz]; only with ~reveal_throw);
         and /joint_states (sensor_msgs/JointState, rad, stamped) at ~joint_state_rate, from which
         robot_state_publisher makes /tf.
+    Subscribes: /ur_hardware_interface/script_command (std_msgs/String): URScript programs, run as the UR
+        controller runs them (the subset in ur10_catch.urscript); a new program replaces the running one.
     Services:
         /move_j_pose, /move_l (ur10_catch/MovePose), /move_joints (ur10_catch/MoveJoints),
         /new_throw (std_srvs/Trigger), /ball_traj (robot_control_simulation/ball_traj: the course's).
@@ -68,6 +79,9 @@ class ThrowSimNode:
         rospy.Service("move_joints", MoveJoints, self._move_joints)
         rospy.Service("new_throw", Trigger, self._new_throw)
         rospy.Service("ball_traj", ball_traj, self._ball_traj)
+        self._scripts = ProgramRunner.for_world(self.world, self._lock, self.options.real_time, report=_rosout,
+                                                serve=self._serve)
+        rospy.Subscriber(SCRIPT_TOPIC, String, lambda msg: self._scripts.submit(msg.data), queue_size=10)
         self._wake = threading.Event()
         self._rethrow = None          # (due monotonic s, caught throw id, catches) after a catch
         self._rethrow_logged = False
@@ -199,4 +213,5 @@ class ThrowSimNode:
 
     def spin(self) -> None:
         rospy.spin()
+        self._scripts.close()
         self.world.scene.close()

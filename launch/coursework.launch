@@ -1,0 +1,21 @@
+<launch>
+  <!-- What a controller written for the PDE-3433 course expects, in place of URSim + the UR ROS driver +
+       the staff's ball_traj node: the simulation with the course's throw and error model (profile
+       coursework), robot_description and /tf (base_link, base, ..., tool0) from robot_state_publisher,
+       URScript on /ur_hardware_interface/script_command and the /ball_traj service
+       (robot_control_simulation/ball_traj). Then: python3 my_course_controller.py -->
+  <arg name="seed" default="-1" doc="Seed of the throws; the same seed gives the same throws. -1: random."/>
+  <arg name="distance_only" default="false" doc="The staff node's distance-only mode: caught on the distance alone."/>
+  <arg name="real_time" default="false" doc="Play each move (and URScript sleeps) at wall speed, shown in the GUI if it is open."/>
+  <arg name="gui" default="false" doc="Open PyBullet's GUI (needs a DISPLAY; headless otherwise)."/>
+  <arg name="reveal_throw" default="false" doc="Publish the hidden throw on /debug/throw (teaching and tests only)."/>
+
+  <include file="$(find ur10_catch)/launch/sim.launch">
+    <arg name="profile" value="coursework"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="distance_only" value="$(arg distance_only)"/>
+    <arg name="real_time" value="$(arg real_time)"/>
+    <arg name="gui" value="$(arg gui)"/>
+    <arg name="reveal_throw" value="$(arg reveal_throw)"/>
+  </include>
+</launch>
