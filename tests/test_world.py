@@ -10,6 +10,7 @@ from scipy.spatial.transform import Rotation
 
 from ur10_catch import kinematics
 from ur10_catch.config import SimConfig
+from ur10_catch.exceptions import MoveRefused
 from ur10_catch.motion import trapezoid_time
 from ur10_catch.transforms import Pose
 
@@ -212,3 +213,17 @@ def test_moving_onto_the_trajectory_is_caught(world):
     # Touching the same throw again is not a second catch.
     again = world.move_j_pose(Pose(option.pose.position + [0.0, 0.0, 0.001], option.pose.orientation))
     assert again.success and again.caught and world.catches == 1
+
+
+def test_evaluate_pose_is_the_staff_rule_counting_each_throw_once(make_world):
+    world = make_world(seed=5)
+    option = world.reach.options(world.throw, world.joints, first_only=True)[0]
+    first, joints, moves = world.throws, world.joints.copy(), world.moves
+    far = world.evaluate_pose([0.0, 0.0, 3.0], [0.0, 0.0, 0.0, 1.0])
+    assert not far.caught and world.throws == first and world.moves == moves
+    np.testing.assert_array_equal(world.joints, joints)          # the pose asked about, not the arm's
+    assert world.move_joints(option.joints).caught and world.catches == 1
+    again = world.evaluate_pose(option.pose.position, option.pose.orientation)
+    assert again.caught and world.catches == 1 and world.throws == first + 1   # re-thrown at once, not recounted
+    with pytest.raises(MoveRefused):
+        world.evaluate_pose([np.nan, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0])

@@ -81,7 +81,7 @@ class World:
         Raises MoveRefused for a pose that is not one (NaN, infinite, zero quaternion)."""
         feedback = self.measure(checked_pose(position, orientation))
         if feedback.caught:
-            self.catches += 1
+            self.catches += not self._throw_caught    # a throw the arm has caught already is not counted twice
             self.new_throw()
         return feedback
 
