@@ -19,7 +19,7 @@ APT_PACKAGES := ros-core catkin cmake g++ python3-dev python3-venv \
 	python3-rosnode python3-rosmsg python3-std-msgs python3-geometry-msgs python3-sensor-msgs \
 	python3-std-srvs python3-genmsg python3-genpy python3-catkin-pkg rospack-tools \
 	libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libstd-srvs-dev ros-std-msgs ros-geometry-msgs \
-	rosbash ros-robot-state-publisher tf-tools python3-tf python3-tf2-ros python3-tf2-msgs
+	rosbash ros-robot-state-publisher tf-tools libtf-dev python3-tf python3-tf2-ros python3-tf2-msgs
 # The ROS environment for a command: the workspace overlay (whose env hook adds the venv).
 ROSENV := source $(WS)/devel/setup.bash && export ROS_HOME=$(BUILD)/ros_home &&
 
