@@ -167,3 +167,14 @@ def test_ros_mode_matches_in_process(tmp_path, seed_11):
     assert row["same_outcome"] == 2 and row["ros_ms_per_move"] > 0 and row["moves"] == sum(
         r["moves"] for r in doc["records"])
     assert [r["throw"] for r in ros["records"]] == [r["throw"] for r in seed_11["records"][:2]]
+
+
+def test_also_profile_runs_the_course_model_beside_the_first(tmp_path, seed_11):
+    doc = run_bench(tmp_path, "--seed", "11", "--also-profile", "coursework")
+    assert without_wall_times(doc) == without_wall_times(seed_11)
+    (other,) = doc["other_suites"]
+    assert other["profile"] == "coursework" and other["seed"] == 11
+    course = run_bench(tmp_path, "--seed", "11", "--profile", "coursework", name="course.json")
+    assert course["suite"]["profile"] == "coursework"
+    assert without_wall_times(other) == without_wall_times(course)
+    assert all(r["throw"][:3] == [0.0, 0.0, 2.0] for r in course["records"])   # the staff's launch point

@@ -32,6 +32,9 @@ def parser() -> argparse.ArgumentParser:
                         "reported as a table of its own")
     p.add_argument("--profile", default=d.sim.profile.name, choices=sorted(PROFILES),
                    help=f"throw and error model (default {d.sim.profile.name}; coursework: the course staff's)")
+    p.add_argument("--also-profile", action="append", default=[], metavar="PROFILE", choices=sorted(PROFILES),
+                   help="also run every strategy on a suite of the same size and seed drawn under this profile "
+                        "(repeatable); reported as a table of its own")
     p.add_argument("--max-moves", type=int, default=d.max_moves,
                    help=f"move budget per throw (default {d.max_moves})")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
@@ -103,10 +106,12 @@ def _in_process(options: BenchOptions) -> tuple:
 
 
 def _other_suites(args, options: BenchOptions) -> list:
-    """The --also-seed suites: per seed, its JSON section and its summaries (tables printed)."""
+    """The --also-seed and --also-profile suites: per suite, its JSON section (tables printed)."""
     suites = []
-    for seed in args.also_seed:
-        other = dataclasses.replace(options, seed=seed)
+    variants = [dataclasses.replace(options, seed=seed) for seed in args.also_seed]
+    variants += [dataclasses.replace(options, sim=dataclasses.replace(options.sim, profile=profile_named(name)))
+                 for name in args.also_profile]
+    for other in variants:
         _say("")
         _, records, wall = _in_process(other)
         summaries = summarise(records, other.strategies)

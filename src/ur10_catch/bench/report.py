@@ -52,7 +52,7 @@ def _field_table(fields) -> list:
 
 
 def _other_suite_lines(doc: dict) -> list:
-    """A table per --also-seed suite, the same strategies on other throws."""
+    """A table per --also-seed or --also-profile suite, the same strategies on other throws."""
     from dataclasses import fields
 
     from .table import StrategySummary
@@ -60,8 +60,9 @@ def _other_suite_lines(doc: dict) -> list:
     out = []
     for other in doc.get("other_suites", []):
         summaries = [StrategySummary(**{k: s[k] for k in names}) for s in other["summary"]]
-        out += [f"Again on a second suite: {other['throws']} throws drawn with seed {other['seed']} "
-                f"({other['wall_time_s']:.1f} s wall time):", "", markdown_table(summaries), ""]
+        profile = other.get("profile", doc["suite"].get("profile", "exact"))
+        out += [f"Again on another suite: {other['throws']} throws drawn with seed {other['seed']}, profile "
+                f"`{profile}` ({other['wall_time_s']:.1f} s wall time):", "", markdown_table(summaries), ""]
     return out
 
 
@@ -74,7 +75,8 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
            "```", doc["command"], "```", "",
            f"Run on {doc['created']} on this machine:", "", *_machine_lines(machine()), "",
            "## Catch strategies, side by side", "",
-           f"{s['throws']} seeded throws (seed {s['seed']}), the same throws for every strategy, each from the "
+           f"{s['throws']} seeded throws (seed {s['seed']}, profile `{s.get('profile', 'exact')}`: see the README's "
+           "profiles), the same throws for every strategy, each from the "
            f"start joints; move budget {s['max_moves']} per throw (a refused move counts). In-process (no ROS), "
            f"{doc['workers']} worker processes, {doc['wall_time_s']:.1f} s wall time in all.", "",
            markdown_table(summaries), "",

@@ -23,8 +23,8 @@ TOP_FIELDS = (
                                 "moves_max, sim_time_median_s, wall_ms_per_move, wall_ms_per_throw_median, "
                                 "refused, moves_per_s, ...)"),
     ("records", "list[object]", "one per strategy and throw, sorted by strategy then index (fields below)"),
-    ("other_suites", "list[object]", "with --also-seed: per extra suite, seed, throws, wall_time_s, summary and "
-                                     "records (as above)"),
+    ("other_suites", "list[object]", "with --also-seed / --also-profile: per extra suite, seed, throws, "
+                                     "profile, wall_time_s, summary and records (as above)"),
     ("ros", "object or null", "with --ros: throws, records (same fields, plus from_start) and comparison "
                               "(per strategy: in_process_ms_per_move, ros_ms_per_move, ratio, "
                               "move_call_ms_in_process, move_call_ms_over_ros, overhead_ms_per_move, "
@@ -65,8 +65,9 @@ def _plain(value):
 
 
 def other_suite(options, wall_time_s: float, records: list, summaries: list) -> dict:
-    """An --also-seed suite's section of the document."""
-    return {"seed": options.seed, "throws": options.throws, "wall_time_s": wall_time_s,
+    """An --also-seed or --also-profile suite's section of the document."""
+    return {"seed": options.seed, "throws": options.throws, "profile": options.sim.profile.name,
+            "wall_time_s": wall_time_s,
             "summary": [s.as_dict() for s in summaries], "records": [record_dict(r) for r in records]}
 
 
