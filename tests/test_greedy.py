@@ -184,7 +184,8 @@ def test_a_refused_move_counts_and_is_treated_as_the_error_grew():
     i = refused[0]
     forward, back = calls[i], calls[i + 1]
     assert back[1] == forward[1] and back[2] == dict((f, b) for _, f, b in TABLE_1)[forward[2]]
-    assert record.refused >= 1 and any(line.startswith("REFUSED: refused:") for line in lines)
+    assert record.refused >= 1 and any(line.startswith("REFUSED: ") for line in lines)
+    assert not any(line.startswith("REFUSED: refused") for line in lines)  # one prefix, not two
 
 
 def test_invalid_home_selection_is_refused_clearly():

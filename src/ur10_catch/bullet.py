@@ -6,17 +6,47 @@ package never sees pybullet's indices (the pattern of panda-gym's PyBullet wrapp
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import ctypes
+import os
+import sys
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
-import pybullet
-from pybullet_utils.bullet_client import BulletClient
 
-from .kinematics import JOINT_NAMES
-from .transforms import Pose
+
+@contextmanager
+def _c_output_discarded() -> Iterator[None]:
+    """Discard what the C library writes to fd 1 and 2 meanwhile: pybullet prints "pybullet build time: ..."
+    (stderr) on import and "argv[0]=" (stdout) on every connect (BulletClient always passes ``options``),
+    noise in a node's log. C's stdio buffers are flushed before the fds are given back, so none of it
+    leaks out later; Python exceptions raised meanwhile are printed after."""
+    libc = ctypes.CDLL(None)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    saved = {fd: os.dup(fd) for fd in (1, 2)}
+    for fd in saved:
+        os.dup2(devnull, fd)
+    try:
+        yield
+    finally:
+        libc.fflush(None)
+        for fd, copy in saved.items():
+            os.dup2(copy, fd)
+            os.close(copy)
+        os.close(devnull)
+
+
+with _c_output_discarded():
+    import pybullet
+from pybullet_utils.bullet_client import BulletClient  # noqa: E402
+
+from .kinematics import JOINT_NAMES  # noqa: E402
+from .transforms import Pose  # noqa: E402
 
 URDF_PATH = Path(__file__).resolve().parents[2] / "urdf" / "ur10.urdf"
 
@@ -52,7 +82,8 @@ class BulletScene:
 
     def __init__(self, urdf_path: Path = URDF_PATH, gui: bool = False):
         mode = pybullet.GUI if gui else pybullet.DIRECT
-        self._p = BulletClient(connection_mode=mode)
+        with _c_output_discarded():
+            self._p = BulletClient(connection_mode=mode)
         plane = self._p.createCollisionShape(pybullet.GEOM_PLANE)
         self.floor = self._p.createMultiBody(baseMass=0, baseCollisionShapeIndex=plane)
         self.robot = self._p.loadURDF(str(urdf_path), useFixedBase=True,

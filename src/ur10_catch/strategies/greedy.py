@@ -146,5 +146,6 @@ class GreedyStrategy(Strategy):
         return result
 
     def _report_refusal(self, result: MoveResult) -> None:
+        """One ``REFUSED: <reason>`` line; the world's message already starts with "refused: "."""
         if not result.success:
-            self.log(f"REFUSED: {result.message}")
+            self.log(f"REFUSED: {result.message.removeprefix('refused: ')}")
