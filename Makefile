@@ -19,8 +19,11 @@ APT_PACKAGES := ros-core catkin cmake g++ python3-dev python3-venv \
 	python3-rosnode python3-rosmsg python3-std-msgs python3-geometry-msgs python3-sensor-msgs \
 	python3-std-srvs python3-genmsg python3-genpy python3-catkin-pkg rospack-tools \
 	libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libstd-srvs-dev ros-std-msgs ros-geometry-msgs
-# The ROS environment for a command: the workspace overlay (whose env hook adds the venv).
-ROSENV := source $(WS)/devel/setup.bash && export ROS_HOME=$(BUILD)/ros_home &&
+# The ROS environment for a command: the workspace overlay (whose env hook adds the venv), and every node,
+# the master and roslaunch on loopback only (README: "Network"); ROS_MASTER_URI can be overridden.
+ROS_MASTER_URI ?= http://127.0.0.1:11311
+ROSENV := source $(WS)/devel/setup.bash && export ROS_HOME=$(BUILD)/ros_home ROS_IP=127.0.0.1 \
+	ROS_HOSTNAME=localhost ROS_MASTER_URI=$(ROS_MASTER_URI) &&
 
 .PHONY: help setup apt venv workspace demo test lint unit rostest bench clean
 
@@ -56,8 +59,10 @@ $(BUILD)/.ws.stamp: $(BUILD)/.venv.stamp CMakeLists.txt package.xml setup.py $(w
 	  || { tail -40 $(BUILD)/catkin_make.log; exit 1; }
 	@touch $@
 
+# The launcher is roslaunch with an exit status: the controller's (README: "Exit status").
 demo: setup
-	$(ROSENV) roslaunch ur10_catch catch.launch throws:=$(THROWS) seed:=$(SEED) strategy:=$(STRATEGY)
+	$(ROSENV) $(PY) -m ur10_catch.ros.launcher --until catch_controller ur10_catch catch.launch required:=false \
+	  throws:=$(THROWS) seed:=$(SEED) strategy:=$(STRATEGY)
 
 test: setup lint unit rostest
 

@@ -3,10 +3,11 @@
 
 import sys
 
-import rospy
-
+from ur10_catch.ros import startup
 from ur10_catch.ros.controller_node import CatchControllerNode
 
 if __name__ == "__main__":
-    rospy.init_node("catch_controller")
-    sys.exit(CatchControllerNode().run())
+    startup.init_node("catch_controller")
+    with startup.refused_at_start():      # a bad parameter: one line, exit status 2
+        node = CatchControllerNode()
+    sys.exit(node.run())

@@ -44,6 +44,11 @@ class CatchConfig:
     distance_threshold_m: float = 0.05
     angle_threshold_deg: float = 5.0
 
+    def __post_init__(self):
+        for f in fields(self):
+            if not getattr(self, f.name) > 0:
+                raise ConfigError(f"{f.name} must be above 0, got {getattr(self, f.name)}")
+
 
 @dataclass(frozen=True)
 class MotionConfig:
@@ -82,6 +87,12 @@ class SimConfig:
     reach: ReachConfig = field(default_factory=ReachConfig)
     catch_pause_s: float = 1.0
     start_joints_rad: tuple = (-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0)  # hand down, in front
+
+    def __post_init__(self):
+        if self.seed is not None and not (isinstance(self.seed, int) and self.seed >= 0):
+            raise ConfigError(f"seed must be None (draw one) or an integer >= 0, got {self.seed!r}")
+        if not self.catch_pause_s >= 0:
+            raise ConfigError(f"catch_pause_s must be >= 0, got {self.catch_pause_s}")
 
 
 __all__ = ["ThrowConfig", "CatchConfig", "MotionConfig", "ReachConfig", "SimConfig", "replace"]

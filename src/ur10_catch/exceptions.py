@@ -19,3 +19,12 @@ class SimulationUnavailable(Ur10CatchError):
 
 class ConfigError(Ur10CatchError):
     """A configuration value is out of its valid range."""
+
+
+class ThrowInterrupted(Ur10CatchError):
+    """The throw being worked on is gone (the simulation restarted or its connection was lost and made
+    again); the next throw is the simulation's current one."""
+
+
+class ShuttingDown(Ur10CatchError):
+    """The process is shutting down (e.g. Ctrl-C): stop now, without waiting or retrying."""

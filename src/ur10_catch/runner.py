@@ -9,6 +9,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from .arm import Arm
+from .exceptions import ShuttingDown, ThrowInterrupted
 from .strategies.base import Log, Strategy, ThrowOver, TrackedArm
 
 
@@ -52,17 +53,33 @@ def run_throw(strategy: Strategy, arm: Arm, max_moves: int, index: int = 0) -> T
 
 def run_throws(strategy: Strategy, arm: Arm, throws: int, max_moves: int, log: Log = print,
                keep_going: Callable[[], bool] = lambda: True) -> list:
-    """Catch ``throws`` throws in a row (0 = until ``keep_going`` says stop); a miss asks for a new throw."""
+    """Catch ``throws`` throws in a row (0 = until ``keep_going`` says stop); a miss asks for a new throw.
+
+    A throw the arm lost (ThrowInterrupted: the simulation started anew) is left unrecorded and the
+    simulation's current throw is worked on next; ShuttingDown ends the run with the throws done so far.
+    """
     records = []
-    while (throws == 0 or len(records) < throws) and keep_going():
-        record = run_throw(strategy, arm, max_moves, index=len(records))
-        records.append(record)
-        if record.caught:
-            arm.next_throw()
-        else:
-            log(f"MISSED: throw {record.index + 1} not caught in {record.moves} moves; asking for a new throw")
-            arm.new_throw()
+    try:
+        while (throws == 0 or len(records) < throws) and keep_going():
+            try:
+                _one_throw(strategy, arm, max_moves, records, log)
+            except ThrowInterrupted as lost:
+                log(f"INTERRUPTED: {lost}; going on with the simulation's current throw")
+    except ShuttingDown:
+        pass
     return records
+
+
+def _one_throw(strategy: Strategy, arm: Arm, max_moves: int, records: list, log: Log) -> None:
+    """Work on the current throw, record it, and move on: a caught throw is followed by the next one, a
+    missed one is given up with a new throw."""
+    record = run_throw(strategy, arm, max_moves, index=len(records))
+    records.append(record)
+    if record.caught:
+        arm.next_throw()
+    else:
+        log(f"MISSED: throw {record.index + 1} not caught in {record.moves} moves; asking for a new throw")
+        arm.new_throw()
 
 
 def summary_line(records: list) -> str:

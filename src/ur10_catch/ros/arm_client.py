@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import threading
+import time
 
 import numpy as np
+import rosgraph
 import rospy
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
@@ -15,41 +17,69 @@ from ur10_catch.srv import MoveJoints, MovePose
 
 from .. import kinematics
 from ..arm import Arm, checked_motion
-from ..exceptions import SimulationUnavailable
+from ..exceptions import ShuttingDown, SimulationUnavailable, ThrowInterrupted
 from ..feedback import Feedback, MoveResult
 from ..transforms import Pose
 from . import conversions
 
 SERVICES = {"move_j_pose": MovePose, "move_l": MovePose, "move_joints": MoveJoints, "new_throw": Trigger}
+TOPICS = {"distance_error": Float64, "angular_error": Float64, "caught": Bool, "throw_id": UInt32,
+          "ee_pose": PoseStamped, "joint_states": JointState}
+SERVER_CHECK_S = 0.5   # s between looks at the master, while waiting, for a simulation started anew
 
 
 class _Latest:
-    """The latest message of each state topic, and a condition to wait on a change."""
+    """The latest message of each state topic, and a condition to wait on a change (or on shutdown)."""
 
     def __init__(self):
         self.cond = threading.Condition()
         self.values = {}
         self.stamps = {}        # topic -> count of messages received
         self.at_new_throw = {}  # the counts when /throw_id last changed: later messages are the new throw's
+        self.restarts = 0       # times /throw_id went back: a simulation started anew
 
     def callback(self, key):
         def store(msg):
             with self.cond:
                 if key == "throw_id" and (key not in self.values or msg.data != self.values[key].data):
                     self.at_new_throw = dict(self.stamps)
+                    self.restarts += key in self.values and msg.data < self.values[key].data
                 self.values[key] = msg
                 self.stamps[key] = self.stamps.get(key, 0) + 1
                 self.cond.notify_all()
         return store
 
-    def wait(self, predicate, timeout_s: float, what: str):
+    def wake(self) -> None:
+        """Wake every waiter (rospy's shutdown hook): they see rospy.is_shutdown() and stop."""
         with self.cond:
-            if not self.cond.wait_for(lambda: predicate(self), timeout=timeout_s):
-                raise SimulationUnavailable(f"no {what} from the simulation within {timeout_s:.0f} s")
+            self.cond.notify_all()
+
+    def until(self, predicate, timeout_s: float) -> bool:
+        """Wait up to ``timeout_s`` (s) for ``predicate``; raises ShuttingDown when rospy shuts down."""
+        with self.cond:
+            met = self.cond.wait_for(lambda: rospy.is_shutdown() or predicate(self), timeout=max(timeout_s, 0.0))
+        if rospy.is_shutdown():
+            raise ShuttingDown("rospy is shutting down")
+        return met
+
+    def wait(self, predicate, timeout_s: float, what: str) -> None:
+        if not self.until(predicate, timeout_s):
+            raise SimulationUnavailable(f"no {what} from the simulation within {timeout_s:.0f} s")
+
+
+def _stop_if_shut_down() -> None:
+    if rospy.is_shutdown():
+        raise ShuttingDown("rospy is shutting down")
 
 
 class RosArm(Arm):
-    """Moves through /move_j_pose, /move_l, /move_joints; reads /distance_error, /angular_error, /caught."""
+    """Moves through /move_j_pose, /move_l, /move_joints; reads /distance_error, /angular_error, /caught.
+
+    A simulation started anew (its /throw_id went back, or its services moved) or a lost connection is
+    reconnected to within ``timeout_s``; the move that finds it raises ThrowInterrupted (the throw worked on
+    is gone), and a wait for the next throw takes the new simulation's throw. Past ``timeout_s``:
+    SimulationUnavailable. Once rospy shuts down, every call and wait raises ShuttingDown at once.
+    """
 
     def __init__(self, timeout_s: float = 30.0, relative_motion: str = "move_j", namespace: str = "",
                  catch_pause_s: float = 0.0):
@@ -61,41 +91,80 @@ class RosArm(Arm):
         self.timeout_s = timeout_s
         self._ns = namespace
         self._latest = _Latest()
-        for topic, kind in (("distance_error", Float64), ("angular_error", Float64), ("caught", Bool),
-                            ("throw_id", UInt32), ("ee_pose", PoseStamped), ("joint_states", JointState)):
+        rospy.on_shutdown(self._latest.wake)
+        for topic, kind in TOPICS.items():
             rospy.Subscriber(self._name(topic), kind, self._latest.callback(topic), queue_size=1)
-        self._proxies = {name: self._connect(name) for name in SERVICES}
-        self._latest.wait(lambda s: len(s.values) == 6, timeout_s, "state topics")
+        self._proxies, self._server = {}, None
+        self._connect_all(time.monotonic() + timeout_s)
+        self._latest.wait(lambda s: len(s.values) == len(TOPICS), timeout_s, "state topics")
+        self._forget(self._latest.restarts)
+
+    def _forget(self, restarts: int) -> None:
+        """Start afresh on the simulation's current throw: nothing of an earlier move is kept."""
         self._last: MoveResult | None = None
         self._commanded = None   # the joints of the last successful move_joints, while no other move followed
+        self._restarts = restarts
         self._throw = self._throw_id()  # the throw being worked on
 
     def _name(self, name: str) -> str:
         return rospy.names.ns_join(self._ns, name) if self._ns else name
 
-    def _connect(self, name: str):
+    def _connect(self, name: str, deadline: float):
         try:
-            rospy.wait_for_service(self._name(name), timeout=self.timeout_s)
+            rospy.wait_for_service(self._name(name), timeout=max(deadline - time.monotonic(), 0.001))
+        except rospy.ROSInterruptException:
+            raise ShuttingDown("rospy is shutting down") from None
         except rospy.ROSException:
+            _stop_if_shut_down()
             raise SimulationUnavailable(
                 f"service {rospy.resolve_name(self._name(name))} did not come up within {self.timeout_s:.0f} s: "
                 "is the simulation (throw_sim.py, launch/sim.launch) running?") from None
         return rospy.ServiceProxy(self._name(name), SERVICES[name], persistent=True)
 
+    def _connect_all(self, deadline: float) -> None:
+        for proxy in self._proxies.values():
+            proxy.close()
+        self._proxies = {name: self._connect(name, deadline) for name in SERVICES}
+        self._server = self._server_uri()
+
+    def _server_uri(self) -> str | None:
+        """Where the master says /move_j_pose is served (a simulation started anew serves it elsewhere)."""
+        try:
+            return rosgraph.Master(rospy.get_name()).lookupService(rospy.resolve_name(self._name("move_j_pose")))
+        except (OSError, rosgraph.MasterException):
+            return None
+
+    def _reconnect(self, reason: str) -> None:
+        """Connect again (within ``timeout_s``) and wait for fresh state; SimulationUnavailable past it."""
+        rospy.logwarn("%s: %s; reconnecting (up to %.0f s)", rospy.get_name(), reason, self.timeout_s)
+        deadline = time.monotonic() + self.timeout_s
+        with self._latest.cond:
+            mark = dict(self._latest.stamps)
+        self._connect_all(deadline)
+        self._latest.wait(lambda s: all(s.stamps.get(k, 0) > mark.get(k, 0) for k in TOPICS),
+                          deadline - time.monotonic(), "state after reconnecting")
+        self._forget(self._latest.restarts)
+        rospy.loginfo("%s: reconnected; throw %d is next", rospy.get_name(), self._throw)
+
+    def _check_world(self) -> None:
+        """Stop at shutdown; on a simulation started anew, reconnect and raise ThrowInterrupted."""
+        _stop_if_shut_down()
+        if self._latest.restarts != self._restarts:
+            self._reconnect("the simulation started anew (/throw_id went back)")
+            raise ThrowInterrupted("the simulation started anew")
+
     def _call(self, name: str, *args):
-        """Call a service; a broken persistent link is reconnected and a move retried once (moves name
-        absolute targets, so a retry cannot move twice; /new_throw is never retried)."""
+        """Call a service. A lost connection (the simulation gone, perhaps back) is made again and raises
+        ThrowInterrupted: nothing is retried, as the world the call was meant for may be gone."""
+        self._check_world()
         try:
             return self._proxies[name](*args)
         except (rospy.ServiceException, rospy.ROSSerializationException) as error:
-            if name == "new_throw" or "responded with an error" in str(error):
+            _stop_if_shut_down()
+            if "responded with an error" in str(error):
                 raise SimulationUnavailable(f"{self._name(name)} failed: {error}") from None
-            self._proxies[name].close()
-            self._proxies[name] = self._connect(name)
-            try:
-                return self._proxies[name](*args)
-            except (rospy.ServiceException, rospy.ROSSerializationException) as again:
-                raise SimulationUnavailable(f"{self._name(name)} failed twice: {again}") from None
+            self._reconnect(f"lost the connection to {self._name(name)} ({error})")
+            raise ThrowInterrupted(f"lost the connection to the simulation ({error})") from None
 
     def _move(self, name: str, *args) -> MoveResult:
         self._last = conversions.result_from_response(self._call(name, *args))
@@ -115,12 +184,14 @@ class RosArm(Arm):
         return result
 
     def feedback(self) -> Feedback:
+        _stop_if_shut_down()
         if self._last is not None:
             return self._last.feedback
         v = self._latest.values
         return Feedback(v["distance_error"].data, v["angular_error"].data, v["caught"].data)
 
     def tool_pose(self) -> Pose:
+        _stop_if_shut_down()
         if self._last is not None:
             return self._last.pose
         return conversions.pose_from_msg(self._latest.values["ee_pose"].pose)
@@ -146,17 +217,30 @@ class RosArm(Arm):
             return self._latest.values["throw_id"].data
 
     def new_throw(self) -> Feedback:
-        self._call("new_throw")
+        try:
+            self._call("new_throw")
+        except ThrowInterrupted:   # reconnected: ask the simulation found there for a fresh throw
+            self._call("new_throw")
         return self._await_next_throw()
 
     def next_throw(self) -> Feedback:
         return self._await_next_throw()
 
     def _await_next_throw(self) -> Feedback:
-        """Wait for /throw_id to pass the throw worked on, then for fresh errors of the new throw."""
+        """Wait for /throw_id to pass the throw worked on, then for fresh errors of the new throw. A
+        simulation started anew meanwhile is reconnected to, and its current throw is the next one."""
         latest = self._latest
-        latest.wait(lambda s: s.values["throw_id"].data > self._throw, self.catch_pause_s + self.timeout_s,
-                    "new throw")
+        deadline = time.monotonic() + self.catch_pause_s + self.timeout_s
+        while not latest.until(lambda s: s.values["throw_id"].data != self._throw or s.restarts != self._restarts,
+                               min(SERVER_CHECK_S, deadline - time.monotonic())):
+            if self._server_uri() not in (self._server, None):
+                break
+            if time.monotonic() >= deadline:
+                raise SimulationUnavailable(f"no new throw from the simulation within "
+                                            f"{self.catch_pause_s + self.timeout_s:.0f} s")
+        if latest.restarts != self._restarts or self._server_uri() not in (self._server, None):
+            self._reconnect("the simulation started anew")
+            return self.feedback()
         self._throw = self._throw_id()
         # The simulation publishes /throw_id before the rest, so what arrives after the change is new.
         latest.wait(lambda s: all(s.stamps[k] > s.at_new_throw.get(k, 0)

@@ -5,10 +5,10 @@ from __future__ import annotations
 import rospy
 from std_msgs.msg import String
 
-from ..exceptions import SimulationUnavailable
+from ..exceptions import ConfigError, ShuttingDown, SimulationUnavailable
 from ..runner import run_throws, summary_line
 from ..strategies import make_strategy
-from . import params
+from . import params, startup
 from .arm_client import RosArm
 
 SUMMARY_LINGER_S = 0.5   # s the node stays up after publishing its summary, so that subscribers get it
@@ -47,23 +47,32 @@ class CatchControllerNode:
         return make_strategy(o.strategy, log=_say, **extra)
 
     def run(self) -> int:
-        """Catch the throws; 0 when done, 1 when the simulation never came up or a setting is wrong."""
+        """Catch the throws: 0 when done (or shut down), 1 when the simulation never came up or was lost past
+        ~wait_timeout, 2 when a parameter (the simulation's, read once it is up) is bad. One line says why."""
         o = self.options
         try:
-            strategy = self._strategy()
             arm = RosArm(timeout_s=o.wait_timeout_s, relative_motion=o.motion,
                          catch_pause_s=params.catch_pause_s(o.sim_prefix))
-        except (SimulationUnavailable, ValueError) as error:
-            rospy.logfatal("catch_controller: %s", error)
-            return 1
-        try:
+            strategy = self._strategy()   # after the simulation is up: it reads the simulation's params
             records = run_throws(strategy, arm, o.throws, o.max_moves, log=_say,
                                  keep_going=lambda: not rospy.is_shutdown())
+        except ShuttingDown:
+            return 0
+        except ConfigError as error:
+            return startup.refusal(error)
         except SimulationUnavailable as error:
-            rospy.logfatal("catch_controller: lost the simulation: %s", error)
+            if rospy.is_shutdown():
+                return 0
+            rospy.logfatal("%s: lost the simulation: %s", rospy.get_name(), error)
             return 1
         line = summary_line(records)
+        if rospy.is_shutdown():
+            _say(f"interrupted: {line}")
+            return 0
         _say(line)
         self._summary.publish(String(line))
-        rospy.sleep(SUMMARY_LINGER_S)
+        try:
+            rospy.sleep(SUMMARY_LINGER_S)
+        except rospy.ROSInterruptException:
+            pass
         return 0

@@ -1,22 +1,71 @@
-"""ROS parameters -> core configuration, read once in the node. Defaults are the core dataclasses'."""
+"""ROS parameters -> core configuration, read once in the node. Defaults are the core dataclasses'.
+
+Every value is checked for its type here (a launch arg such as ``seed:=abc`` or ``gui:=maybe`` arrives as
+a string) and for its range in the dataclasses' ``__post_init__``; either raises ConfigError with one
+line naming the parameter, which the scripts turn into a refusal at start-up (``startup.refused_at_start``).
+"""
 
 from __future__ import annotations
 
+import math
+import secrets
 from dataclasses import dataclass
 
 import rospy
 
+from ..arm import MOTIONS
 from ..config import CatchConfig, SimConfig, ThrowConfig
+from ..exceptions import ConfigError
+from ..strategies import STRATEGIES
+
+SEED_RANDOM = -1    # ~seed: draw one (and log it)
+HOME_SELECTIONS = ("all", "fixed")   # GreedyConfig.home_selection
 
 
 def _param(name: str, default, ns: str = "~"):
     return rospy.get_param(ns + name, default)
 
 
+def _label(name: str, ns: str) -> str:
+    return rospy.resolve_name(ns + name)
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _number(name: str, default: float, ns: str = "~") -> float:
+    value = _param(name, default, ns)
+    if not _is_number(value):
+        raise ConfigError(f"{_label(name, ns)} must be a finite number, got {value!r}")
+    return float(value)
+
+
+def _integer(name: str, default: int, ns: str = "~") -> int:
+    value = _param(name, default, ns)
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ConfigError(f"{_label(name, ns)} must be an integer, got {value!r}")
+    return value
+
+
+def _flag(name: str, default: bool, ns: str = "~") -> bool:
+    value = _param(name, default, ns)
+    if not isinstance(value, bool):
+        raise ConfigError(f"{_label(name, ns)} must be true or false, got {value!r}")
+    return value
+
+
+def _choice(name: str, default: str, choices, ns: str = "~") -> str:
+    value = _param(name, default, ns)
+    if value not in choices:
+        raise ConfigError(f"{_label(name, ns)} must be one of {', '.join(sorted(choices))}, got {value!r}")
+    return value
+
+
 def _pair(name: str, default: tuple, ns: str = "~") -> tuple:
     value = _param(name, list(default), ns)
-    if not isinstance(value, (list, tuple)) or len(value) != 2:
-        raise ValueError(f"{ns}{name} must be a list of two numbers [low, high], got {value!r}")
+    if not isinstance(value, (list, tuple)) or len(value) != 2 or not all(map(_is_number, value)):
+        raise ConfigError(f"{_label(name, ns)} must be a list of two numbers [low, high], got {value!r}")
     return (float(value[0]), float(value[1]))
 
 
@@ -28,6 +77,10 @@ class SimNodeOptions:
     real_time: bool = False
     publish_rate_hz: float = 10.0
     reveal_throw: bool = False
+
+    def __post_init__(self):
+        if not self.publish_rate_hz > 0:
+            raise ConfigError(f"publish_rate must be above 0 Hz, got {self.publish_rate_hz}")
 
 
 def throw_config(ns: str = "~") -> ThrowConfig:
@@ -43,35 +96,45 @@ def throw_config(ns: str = "~") -> ThrowConfig:
         speed_range_mps=_pair("speed_range", t.speed_range_mps, ns),
         down_angle_range_deg=_pair("down_angle_range", t.down_angle_range_deg, ns),
         lateral_angle_range_deg=_pair("lateral_angle_range", t.lateral_angle_range_deg, ns),
-        gravity_mps2=float(_param("gravity", t.gravity_mps2, ns)),
+        gravity_mps2=_number("gravity", t.gravity_mps2, ns),
     )
 
 
 def catch_config(ns: str = "~") -> CatchConfig:
     """The catch thresholds from ``ns`` + distance_threshold (m) and angle_threshold (deg)."""
     c = CatchConfig()
-    return CatchConfig(float(_param("distance_threshold", c.distance_threshold_m, ns)),
-                       float(_param("angle_threshold", c.angle_threshold_deg, ns)))
+    return CatchConfig(_number("distance_threshold", c.distance_threshold_m, ns),
+                       _number("angle_threshold", c.angle_threshold_deg, ns))
 
 
 def catch_pause_s(ns: str = "~") -> float:
     """The pause (s) between a catch and the next throw, from ``ns`` + catch_pause."""
-    return float(_param("catch_pause", SimConfig().catch_pause_s, ns))
+    return _number("catch_pause", SimConfig().catch_pause_s, ns)
+
+
+def seed() -> int:
+    """~seed, or a freshly drawn one for -1; logged either way, so that a random run can be replayed."""
+    value = _integer("seed", SEED_RANDOM)
+    if value < SEED_RANDOM:
+        raise ConfigError(f"{_label('seed', '~')} must be -1 (random) or a seed >= 0, got {value}")
+    if value == SEED_RANDOM:
+        value = secrets.randbelow(2**31)
+        rospy.loginfo("seed %d (drawn; pass seed:=%d to replay)", value, value)
+    else:
+        rospy.loginfo("seed %d", value)
+    return value
 
 
 def sim_config() -> SimConfig:
-    """The simulation's SimConfig from ~seed, the throw ranges, thresholds and ~catch_pause."""
-    seed = int(_param("seed", -1))
-    return SimConfig(seed=None if seed < 0 else seed, throw=throw_config("~"), catch=catch_config("~"),
-                     catch_pause_s=catch_pause_s("~"))
+    """The simulation's SimConfig from ~seed (-1: drawn here), the throw ranges, thresholds, ~catch_pause."""
+    return SimConfig(seed=seed(), throw=throw_config("~"), catch=catch_config("~"), catch_pause_s=catch_pause_s("~"))
 
 
 def sim_options() -> SimNodeOptions:
     """The node-level options from ~gui, ~real_time, ~publish_rate and ~reveal_throw."""
     d = SimNodeOptions()
-    return SimNodeOptions(bool(_param("gui", d.gui)), bool(_param("real_time", d.real_time)),
-                          float(_param("publish_rate", d.publish_rate_hz)),
-                          bool(_param("reveal_throw", d.reveal_throw)))
+    return SimNodeOptions(_flag("gui", d.gui), _flag("real_time", d.real_time),
+                          _number("publish_rate", d.publish_rate_hz), _flag("reveal_throw", d.reveal_throw))
 
 
 @dataclass(frozen=True)
@@ -86,6 +149,14 @@ class ControllerOptions:
     wait_timeout_s: float = 30.0
     sim_ns: str = "/throw_sim"     # where the simulation's params are: throw ranges, thresholds, catch pause
 
+    def __post_init__(self):
+        if self.throws < 0:
+            raise ConfigError(f"throws must be >= 0 (0: forever), got {self.throws}")
+        if self.max_moves < 1:
+            raise ConfigError(f"max_moves must be >= 1, got {self.max_moves}")
+        if not self.wait_timeout_s > 0:
+            raise ConfigError(f"wait_timeout must be above 0 s, got {self.wait_timeout_s}")
+
     @property
     def sim_prefix(self) -> str:
         """``sim_ns`` as a parameter-name prefix, e.g. "/throw_sim/"."""
@@ -96,8 +167,8 @@ def controller_options() -> ControllerOptions:
     """ControllerOptions from ~strategy, ~throws, ~max_moves, ~home_selection, ~motion, ~wait_timeout,
     ~sim_ns."""
     d = ControllerOptions()
-    return ControllerOptions(str(_param("strategy", d.strategy)), int(_param("throws", d.throws)),
-                             int(_param("max_moves", d.max_moves)),
-                             str(_param("home_selection", d.home_selection)),
-                             str(_param("motion", d.motion)), float(_param("wait_timeout", d.wait_timeout_s)),
+    return ControllerOptions(_choice("strategy", d.strategy, STRATEGIES), _integer("throws", d.throws),
+                             _integer("max_moves", d.max_moves),
+                             _choice("home_selection", d.home_selection, HOME_SELECTIONS),
+                             _choice("motion", d.motion, MOTIONS), _number("wait_timeout", d.wait_timeout_s),
                              str(_param("sim_ns", d.sim_ns)))
