@@ -48,7 +48,7 @@ class Outcome(ProcessListener):
             self.status = FAILED if exit_code is None else min(abs(exit_code), 255)
             self.why = f"{node} ended with status {exit_code}"
         elif exit_code:
-            self.status = FAILED
+            self.status = exit_code if exit_code > 0 else FAILED
             self.why = f"{node} ended with status {exit_code} before {self.until or 'the launch'} was done"
 
     def ended_without(self) -> None:
@@ -81,7 +81,6 @@ def launch_file(words: list) -> tuple:
 def run(words: list, until: str | None) -> int:
     """Run the launch until ``until`` ends (or until it ends by itself); its exit status."""
     interrupted = []
-    signal.signal(signal.SIGINT, lambda *_: interrupted.append(True))   # roslaunch's handler chains to it
     master = own_master()
     outcome = Outcome(until)
     uuid = roslaunch.rlutil.get_or_generate_uuid(None, False)
@@ -89,6 +88,12 @@ def run(words: list, until: str | None) -> int:
     parent = roslaunch.parent.ROSLaunchParent(uuid, [launch_file(words)], process_listeners=[outcome])
     try:
         parent.start()
+        roslaunchs = signal.getsignal(signal.SIGINT)     # roslaunch's own, which ends the launch
+
+        def on_interrupt(sig, frame):
+            interrupted.append(sig)
+            roslaunchs(sig, frame)
+        signal.signal(signal.SIGINT, on_interrupt)
         while outcome.status is None and not parent.pm.is_shutdown:
             parent.spin_once()
             time.sleep(POLL_S)

@@ -127,7 +127,8 @@ def seed() -> int:
 
 def sim_config() -> SimConfig:
     """The simulation's SimConfig from ~seed (-1: drawn here), the throw ranges, thresholds, ~catch_pause."""
-    return SimConfig(seed=seed(), throw=throw_config("~"), catch=catch_config("~"), catch_pause_s=catch_pause_s("~"))
+    throw, catch, pause = throw_config("~"), catch_config("~"), catch_pause_s("~")   # checked before the seed's log
+    return SimConfig(seed=seed(), throw=throw, catch=catch, catch_pause_s=pause)
 
 
 def sim_options() -> SimNodeOptions:

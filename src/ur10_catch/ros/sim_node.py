@@ -156,7 +156,12 @@ class ThrowSimNode:
             self._rethrow_if_due()
             with self._lock:
                 state = self._state
-            self._publish(state, reveal=state.throw_id != published_throw)
+            try:
+                self._publish(state, reveal=state.throw_id != published_throw)
+            except rospy.ROSException:    # the topics close as rospy shuts down (Ctrl-C): end quietly
+                if rospy.is_shutdown():
+                    return
+                raise
             published_throw = state.throw_id
 
     def _publish(self, state: _State, reveal: bool) -> None:
