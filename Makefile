@@ -19,11 +19,13 @@ APT_PACKAGES := ros-core catkin cmake g++ python3-dev python3-venv \
 	python3-rosnode python3-rosmsg python3-std-msgs python3-geometry-msgs python3-sensor-msgs \
 	python3-std-srvs python3-genmsg python3-genpy python3-catkin-pkg rospack-tools \
 	libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libstd-srvs-dev ros-std-msgs ros-geometry-msgs
-# The ROS environment for a command: the workspace overlay (whose env hook adds the venv), and every node,
-# the master and roslaunch on loopback only (README: "Network"); ROS_MASTER_URI can be overridden.
-ROS_MASTER_URI ?= http://127.0.0.1:11311
-ROSENV := source $(WS)/devel/setup.bash && export ROS_HOME=$(BUILD)/ros_home ROS_IP=127.0.0.1 \
-	ROS_HOSTNAME=localhost ROS_MASTER_URI=$(ROS_MASTER_URI) &&
+# The ROS environment for a command: the workspace overlay (whose env hook adds the venv), and the master,
+# roslaunch and every node on loopback only, whatever the shell's environment says (README: "Network").
+# Opened deliberately from the command line only: make demo ROS_IP=192.168.1.10 ROS_MASTER_URI=http://...
+ROS_IP := 127.0.0.1
+ROS_MASTER_URI := http://127.0.0.1:11311
+ROSENV := source $(WS)/devel/setup.bash && export ROS_HOME=$(BUILD)/ros_home ROS_IP=$(ROS_IP) \
+	ROS_HOSTNAME=$(ROS_IP) ROS_MASTER_URI=$(ROS_MASTER_URI) &&
 
 .PHONY: help setup apt venv workspace demo test lint unit rostest bench clean
 

@@ -1,6 +1,7 @@
 """The --ros mode: the same strategies and throws through the real nodes, and what ROS costs per move.
 
-It starts its own roscore on a free port, then per strategy a fresh ``throw_sim`` (``~seed`` = the suite's
+It starts its own ROS master (``rosmaster --core``, no rosout: roscpp's rosout listens on every interface
+whatever ROS_IP says) on a free loopback port, then per strategy a fresh ``throw_sim`` (``~seed`` = the suite's
 seed, a short ``~catch_pause``) and the client ``ur10_catch.ros.bench_client`` (RosArm, persistent service
 connections) in the ROS environment sourced from the workspace. Each of these runs in its own process
 group, and every one is stopped in a ``finally``. The in-process reference runs the same throws in this
@@ -33,12 +34,12 @@ REPO = Path(__file__).resolve().parents[3]
 
 
 class RosBenchError(Ur10CatchError):
-    """The ROS benchmark could not run: no ROS environment, roscore or the simulation did not come up."""
+    """The ROS benchmark could not run: no ROS environment, the master or the simulation did not come up."""
 
 
 @dataclass(frozen=True)
 class RosOptions:
-    """Throws per strategy, how long to wait for roscore and the simulation (s), the workspace setup."""
+    """Throws per strategy, how long to wait for the master and the simulation (s), the workspace setup."""
 
     throws: int = 10
     timeout_s: float = 30.0
@@ -52,21 +53,21 @@ class RosOptions:
 
 
 def ros_environment(setup_bash: Path, port: int, ros_home: Path) -> dict:
-    """This environment with the workspace sourced, the master on ``port`` and logs under ``ros_home``."""
+    """This environment with the workspace sourced, the master on loopback ``port``, every node on loopback
+    only, and logs under ``ros_home``."""
     if not Path(setup_bash).is_file():
         raise RosBenchError(f"{setup_bash} not found: run `make setup` to build the catkin workspace")
     dump = subprocess.run(["bash", "-c", f'source "{setup_bash}" && env -0'], capture_output=True, check=True)
     env = dict(line.split("=", 1) for line in dump.stdout.decode().split("\0") if "=" in line)
-    env.update(ROS_MASTER_URI=f"http://localhost:{port}", ROS_HOSTNAME="localhost", ROS_HOME=str(ros_home),
-               ROS_LOG_DIR=str(ros_home / "log"))
-    env.pop("ROS_IP", None)
+    env.update(ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1", ROS_HOSTNAME="localhost",
+               ROS_HOME=str(ros_home), ROS_LOG_DIR=str(ros_home / "log"))
     return env
 
 
 def free_port() -> int:
     """A TCP port that was free a moment ago (the kernel's pick)."""
     with socket.socket() as s:
-        s.bind(("localhost", 0))
+        s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
 
 
@@ -110,11 +111,11 @@ class Processes:
 
 
 def wait_for_master(uri: str, core: subprocess.Popen, timeout_s: float) -> None:
-    """Until the master at ``uri`` answers; raises if roscore exits or ``timeout_s`` passes."""
+    """Until the master at ``uri`` answers; raises if the master exits or ``timeout_s`` passes."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         if core.poll() is not None:
-            raise RosBenchError(f"roscore exited with status {core.returncode} before the master came up")
+            raise RosBenchError(f"rosmaster exited with status {core.returncode} before it came up")
         try:
             xmlrpc.client.ServerProxy(uri).getPid("/ur10_catch_bench")
             return
@@ -148,15 +149,15 @@ def _client(procs: Processes, strategy: str, options: BenchOptions, ros: RosOpti
 def run_ros(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
     """{strategy: records over ROS, or the RosBenchError it failed with} for the first ``ros.throws`` throws.
 
-    roscore not coming up fails the whole run; one strategy's client failing does not stop the others.
+    The master not coming up fails the whole run; one strategy's client failing does not stop the others.
     """
     with tempfile.TemporaryDirectory(prefix="ur10_catch_bench_ros_") as tmp:
         tmp = Path(tmp)
         port = free_port()
         procs = Processes(ros_environment(ros.setup_bash, port, tmp), tmp, ros.stop_timeout_s)
         try:
-            core = procs.start("roscore", ["roscore", "-p", str(port)])
-            wait_for_master(f"http://localhost:{port}", core, ros.timeout_s)
+            core = procs.start("rosmaster", ["rosmaster", "--core", "-p", str(port)])
+            wait_for_master(f"http://127.0.0.1:{port}", core, ros.timeout_s)
             found = {}
             for name in options.strategies:
                 try:

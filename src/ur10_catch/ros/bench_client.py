@@ -4,7 +4,7 @@ Started by ``ur10_catch.bench.ros_bench`` as ``python -m ur10_catch.ros.bench_cl
 environment. Each throw starts from the start joints (a ``/move_joints`` that is not counted), like the
 in-process bench, so both see the same throws from the same pose; the records (the bench's JSON schema,
 without the throw, which the client never sees) go to ``--out``. Exit status 3: the simulation never
-came up (the message says which service or topic was missing).
+came up, or was lost or restarted mid-run (the message says which service or topic, or what happened).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import rospy
 from sensor_msgs.msg import JointState
 
 from ..config import SimConfig
-from ..exceptions import SimulationUnavailable
+from ..exceptions import SimulationUnavailable, ThrowInterrupted
 from ..runner import run_throw
 from ..strategies import make_strategy
 from .arm_client import RosArm
@@ -74,7 +74,7 @@ def main(argv=None) -> int:
     rospy.init_node("ur10_catch_bench", disable_signals=True)
     try:
         records = run(args.strategy, args.throws, args.max_moves, args.timeout)
-    except SimulationUnavailable as error:
+    except (SimulationUnavailable, ThrowInterrupted) as error:   # a restart would change the throws: no figures
         print(f"bench_client: {error}", file=sys.stderr, flush=True)
         return UNAVAILABLE
     with open(args.out, "w") as out:
