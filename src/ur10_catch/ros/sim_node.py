@@ -193,12 +193,18 @@ class ThrowSimNode:
             self._wake.clear()
             self._rethrow_if_due()
             state, now = self._state, time.monotonic()
-            if changed or now >= next_state:
-                self._publish(state, reveal=state.throw_id != published_throw)
-                published_throw, next_state = state.throw_id, now + state_period
-            if changed or now >= next_joints:
-                self._pubs["joints"].publish(conversions.joint_state(self.world.scene.shown_joints, rospy.Time.now()))
-                next_joints = max(next_joints + joint_period, now)
+            try:
+                if changed or now >= next_state:
+                    self._publish(state, reveal=state.throw_id != published_throw)
+                    published_throw, next_state = state.throw_id, now + state_period
+                if changed or now >= next_joints:
+                    self._pubs["joints"].publish(conversions.joint_state(self.world.scene.shown_joints,
+                                                                         rospy.Time.now()))
+                    next_joints = max(next_joints + joint_period, now)
+            except rospy.ROSException:    # the topics close as rospy shuts down (Ctrl-C): end quietly
+                if rospy.is_shutdown():
+                    return
+                raise
 
     def _publish(self, state: _State, reveal: bool) -> None:
         f, now = state.feedback, rospy.Time.now()
