@@ -14,7 +14,7 @@ SEED ?= 7
 THROWS ?= 3
 STRATEGY ?= greedy
 
-APT_PACKAGES := ros-core catkin cmake g++ python3-dev python3-venv \
+APT_PACKAGES := ros-core ros-environment catkin cmake g++ python3-dev python3-venv \
 	python3-rospy python3-roslaunch python3-rostest python3-rosservice python3-rostopic \
 	python3-rosnode python3-rosmsg python3-std-msgs python3-geometry-msgs python3-sensor-msgs \
 	python3-std-srvs python3-genmsg python3-genpy python3-catkin-pkg rospack-tools \

@@ -9,12 +9,12 @@ from ur10_catch import kinematics
 from ur10_catch.arm import InProcessArm
 from ur10_catch.config import CatchConfig, ThrowConfig
 from ur10_catch.feedback import closest_time
-from ur10_catch.profiles import EXACT
+from ur10_catch.profiles import COURSEWORK, EXACT, ExactProfile
 from ur10_catch.runner import run_throw, run_throws
 from ur10_catch.strategies import make_strategy
 from ur10_catch.strategies.aim import Aim
 from ur10_catch.strategies.fit import FitConfig, TrajectoryFit
-from ur10_catch.strategies.forward import Reading, ThrowSpace, predict
+from ur10_catch.strategies.forward import Reading, ThrowSpace
 from ur10_catch.strategies.model import ModelConfig, ModelStrategy
 from ur10_catch.strategies.probes import ProbeConfig
 from ur10_catch.throws import Throw, launch_velocity
@@ -38,13 +38,13 @@ def known_throw(x0, y0, z0, speed, down_deg, lateral_deg) -> Throw:
 
 
 def test_forward_model_matches_feedback_measure(rng):
-    space = ThrowSpace(ThrowConfig())
+    space = ThrowSpace()
     theta = space.params(space.sample(rng, 60))
     # Tool positions from behind the launch box (closest point: the launch) to below the floor (the landing).
     positions = rng.uniform([-1.0, -0.5, -0.3], [1.0, 1.8, 2.2], size=(30, 3))
     hands = rng.normal(size=(30, 3))
     poses = [pose_at(p, h) for p, h in zip(positions, hands)]
-    d, a = predict(theta, positions, np.array([p.hand for p in poses]), 9.81)
+    d, a = space.predict(theta, positions, np.array([p.hand for p in poses]))
     ends = 0
     for i, th in enumerate(theta):
         throw = space.throw(th)
@@ -74,7 +74,7 @@ def test_fit_recovers_a_known_throw_from_its_exact_readings(params):
     for q in behind:
         assert closest_time(throw, q) == 0.0
     readings += [reading(throw, q, h) for q, h in zip(behind, [(0.0, 0.0, -1.0), (1.0, 1.0, 0.0)])]
-    fit = TrajectoryFit(ThrowSpace(ThrowConfig()), FitConfig())
+    fit = TrajectoryFit(ThrowSpace(), FitConfig())
     for r in readings:
         fit.add(r)
     solution = fit.fit()
@@ -85,7 +85,7 @@ def test_fit_recovers_a_known_throw_from_its_exact_readings(params):
 
 def test_fit_of_readings_from_two_different_throws_is_poor():
     a, b = known_throw(0.0, 0.4, 1.4, 0.5, 10.0, 0.0), known_throw(0.15, 0.65, 1.65, 1.3, 40.0, 12.0)
-    fit = TrajectoryFit(ThrowSpace(ThrowConfig()), FitConfig())
+    fit = TrajectoryFit(ThrowSpace(), FitConfig())
     for throw in (a, b):
         for s in (0.4, 0.7, 0.9):
             fit.add(reading(throw, throw.position(s * throw.flight_time_s) + [0.05, 0.0, 0.0], (0.0, 0.5, -1.0)))
@@ -152,7 +152,7 @@ def test_falls_back_to_local_search_when_no_throw_in_its_ranges_explains_the_rea
     # arm, so every fit is poor, and after ModelConfig.poor_fits of them the local search takes over.
     wrong = ThrowConfig(x_range_m=(2.0, 2.2), speed_range_mps=(0.1, 0.2))
     lines = []
-    strategy = ModelStrategy(ModelConfig(throw=wrong), log=lines.append)
+    strategy = ModelStrategy(ModelConfig(profile=ExactProfile(wrong)), log=lines.append)
     world = make_world(seed=3)
     record = run_throw(strategy, InProcessArm(world), max_moves=25)
     strategy.close()
@@ -172,3 +172,13 @@ def test_probes_chosen_by_information_gain_come_first_when_asked(make_world):
     assert first == ["START", "PROBE 1", "PROBE 2", "FIT"]
     gain = strategy.fit.information_gain(strategy.probes.positions, strategy.probes.hands)
     assert np.all(np.isfinite(gain)) and np.all(gain >= 0.0)   # a reading never adds uncertainty
+
+
+def test_model_catches_the_course_model_within_the_budget(make_world):
+    # The coursework profile: a fixed launch point, sampled errors and the -R^T z hand; the fit has three
+    # unknowns and must use the profile's own forward model to catch.
+    world = make_world(seed=44, profile=COURSEWORK)
+    strategy = make_strategy("model", log=lambda _line: None, profile=COURSEWORK)
+    records = run_throws(strategy, InProcessArm(world), throws=6, max_moves=40, log=lambda _line: None)
+    assert all(r.caught for r in records), [r.moves for r in records]
+    assert np.median([r.moves for r in records]) <= 3

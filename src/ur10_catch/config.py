@@ -46,9 +46,9 @@ class CatchConfig:
     distance_only: bool = False     # the course's distance-only mode: the angle is reported, not required
 
     def __post_init__(self):
-        for f in fields(self):
-            if not getattr(self, f.name) > 0:
-                raise ConfigError(f"{f.name} must be above 0, got {getattr(self, f.name)}")
+        for name in ("distance_threshold_m", "angle_threshold_deg"):
+            if not getattr(self, name) > 0:
+                raise ConfigError(f"{name} must be above 0, got {getattr(self, name)}")
 
 
 @dataclass(frozen=True)

@@ -27,6 +27,7 @@ class Profile(ABC):
     """A throw model: how a throw is drawn from ``throw``'s ranges, and the errors a tool pose gets."""
 
     name: ClassVar[str] = "profile"
+    hand_is_tool_z: ClassVar[bool] = True   # the hand is tool0's +z: wrist 3 turns the tool about it, freely
     throw: ThrowConfig = field(default_factory=ThrowConfig)
 
     @abstractmethod
@@ -42,9 +43,10 @@ class Profile(ABC):
         """Distance errors (M x N, m) and angular errors (M x N, deg) of M throws at N tool poses."""
 
     @abstractmethod
-    def flight_targets(self, throw: Throw, count: int) -> tuple:
-        """About ``count`` flight times (n, s), points on the flight there (n x 3, m) and the direction this
-        profile measures there (n x 3): where a hand along that direction has both errors zero."""
+    def flight_targets(self, throw: Throw, count: int, min_height_m: float = 0.0) -> tuple:
+        """About ``count`` flight times (n, s) from the launch down to ``min_height_m`` above the floor, the
+        points on the flight there (n x 3, m) and the direction this profile measures there (n x 3): where a
+        hand along that direction has both errors zero."""
 
     @abstractmethod
     def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
@@ -92,8 +94,9 @@ class ExactProfile(Profile):
     def errors(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
         return exact_errors(launch_points, velocities, gravity_mps2, points, hands)
 
-    def flight_targets(self, throw: Throw, count: int) -> tuple:
-        times = np.linspace(0.0, throw.flight_time_s, count)
+    def flight_targets(self, throw: Throw, count: int, min_height_m: float = 0.0) -> tuple:
+        t_end = fall_time(throw.launch_point[2], throw.launch_velocity[2], throw.gravity_mps2, min_height_m)
+        times = np.linspace(0.0, float(t_end), count)
         return times, throw.position(times), throw.velocity(times)
 
     def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
@@ -117,6 +120,7 @@ class CourseworkProfile(Profile):
     """
 
     name: ClassVar[str] = "coursework"
+    hand_is_tool_z: ClassVar[bool] = False   # -R^T z: turning wrist 3 turns the hand too
     throw: ThrowConfig = field(default_factory=coursework_throw)
     sample_dt_s: float = 0.01
 
@@ -167,9 +171,10 @@ class CourseworkProfile(Profile):
             angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
         return distance, angle
 
-    def flight_targets(self, throw: Throw, count: int) -> tuple:
+    def flight_targets(self, throw: Throw, count: int, min_height_m: float = 0.0) -> tuple:
         s, counts = self.samples(throw.launch_point, throw.launch_velocity, throw.gravity_mps2)
-        pick = np.unique(np.linspace(0, counts[0] - 1, count).round().astype(int))
+        last = counts[0] - 1 if min_height_m <= 0.0 else max(int(np.sum(s[0, :counts[0], 2] >= min_height_m)) - 1, 0)
+        pick = np.unique(np.linspace(0, last, count).round().astype(int))
         return pick * self.sample_dt_s, s[0, pick], self.chords(s, counts)[0, pick]
 
     def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:

@@ -18,7 +18,7 @@ def make_strategy(name: str, log=print, profile: Profile = EXACT, **options) -> 
     if name == "greedy":
         return GreedyStrategy(GreedyConfig.for_profile(profile.name, **options), log=log)
     if name == "model":
-        return ModelStrategy(ModelConfig(**options), log=log)
+        return ModelStrategy(ModelConfig(profile=profile, **options), log=log)
     return STRATEGIES[name](log=log, **options)
 
 

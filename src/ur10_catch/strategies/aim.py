@@ -16,9 +16,9 @@ from ..bullet import BulletScene
 from ..config import MotionConfig
 from ..kinematics import Ur10Model
 from ..motion import sampled_segment
+from ..profiles import EXACT, Profile
 from ..reach import manipulability
-from ..throws import Throw, fall_time
-from ..transforms import frame_with_z
+from ..throws import Throw
 
 
 @dataclass(frozen=True)
@@ -51,27 +51,34 @@ class Target:
 class Aim:
     """Finds joint targets that the arm reaches from where it is without collision.
 
-    Only tool0's position and hand vector matter to the feedback, and neither depends on wrist 3 (its
-    axis is the hand vector), so every target keeps wrist 3 where it is: the roll costs no motion.
+    Only tool0's position and hand vector matter to the feedback. Where the hand is tool0's +z (profile
+    exact), neither depends on wrist 3, so every target keeps wrist 3 where it is: the roll costs no motion.
+    Where it is not (coursework's -R^T z), the rolls that keep the hand are tried (``rolls`` of them).
     """
 
-    def __init__(self, scene: BulletScene, model: Ur10Model = kinematics.UR10, config: AimConfig = AimConfig()):
+    def __init__(self, scene: BulletScene, model: Ur10Model = kinematics.UR10, config: AimConfig = AimConfig(),
+                 profile: Profile = EXACT, rolls: int = 8):
         self.scene = scene
         self.model = model
         self.config = config
+        self.profile = profile
+        self._rolls = [0.0] if profile.hand_is_tool_z else np.linspace(0.0, 2 * np.pi, rolls, endpoint=False)
         self._lower, self._upper = np.array(model.lower), np.array(model.upper)
 
     def solutions(self, position, hand, q_now) -> list:
         """In-limit IK solutions for tool0 at ``position`` with the hand along ``hand``, cheapest move first."""
         q_now = np.asarray(q_now, dtype=float)
         T = np.eye(4)
-        T[:3, :3], T[:3, 3] = frame_with_z(hand), position
+        T[:3, 3] = position
         found = []
-        for q in kinematics.inverse_all(T, self.model):
-            q[5] = q_now[5]
-            q = kinematics.unwrap_near(q, q_now, self._lower, self._upper)
-            if q is not None:
-                found.append(q)
+        for roll in self._rolls:
+            T[:3, :3] = self.profile.catch_rotation(hand, roll)
+            for q in kinematics.inverse_all(T, self.model):
+                if self.profile.hand_is_tool_z:
+                    q[5] = q_now[5]
+                q = kinematics.unwrap_near(q, q_now, self._lower, self._upper)
+                if q is not None:
+                    found.append(q)
         return sorted(found, key=lambda q: _travel(q, q_now))
 
     def path_free(self, q_now, q_goal) -> bool:
@@ -88,10 +95,10 @@ class Aim:
     def catch_target(self, throw: Throw, q_now) -> Target | None:
         """A collision-free, well-conditioned target on ``throw`` with the hand along the flight: short move."""
         q_now = np.asarray(q_now, dtype=float)
-        times = _times_above(throw, self.config.min_height_m, self.config.samples)
+        times, points, directions = self.profile.flight_targets(throw, self.config.samples, self.config.min_height_m)
+        near = kinematics.in_reach(points, self.model)
         candidates = []
-        for t in times[kinematics.in_reach(throw.position(times), self.model)]:
-            position, hand = throw.position(t), throw.velocity(t)
+        for t, position, hand in zip(times[near], points[near], directions[near]):
             candidates.extend(Target(position, hand, q, float(t)) for q in self.solutions(position, hand, q_now))
         return self._first_good(candidates, q_now, conditioned=True)
 
@@ -112,9 +119,3 @@ class Aim:
 def _travel(q, q_now) -> float:
     """The largest joint change (rad): what a movej's duration follows."""
     return float(np.max(np.abs(q - q_now)))
-
-
-def _times_above(throw: Throw, height_m: float, n: int) -> np.ndarray:
-    """n flight times (s) from the launch to where the object is ``height_m`` above the floor."""
-    t_end = fall_time(throw.launch_point[2], throw.launch_velocity[2], throw.gravity_mps2, height_m)
-    return np.linspace(0.0, float(t_end), n)

@@ -13,7 +13,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from ..throws import Throw
-from .forward import Reading, ThrowSpace, predict
+from .forward import Reading, ThrowSpace
 
 
 @dataclass(frozen=True)
@@ -89,7 +89,7 @@ class TrajectoryFit:
         readings = self.readings if readings is None else readings
         q = np.array([r.position for r in readings])
         h = np.array([r.hand for r in readings])
-        d, a = predict(theta, q, h, self.space.gravity_mps2)
+        d, a = self.space.predict(theta, q, h)
         c = self.config
         rd = (d - np.array([r.distance_m for r in readings])) / c.sigma_distance_m
         ra = (a - np.array([r.angle_deg for r in readings])) / c.sigma_angle_deg
@@ -172,7 +172,7 @@ class TrajectoryFit:
         if positions is None:
             r = self.residuals(batch)
         else:
-            d, a = predict(batch, positions, hands, self.space.gravity_mps2)
+            d, a = self.space.predict(batch, positions, hands)
             r = np.concatenate([d / c.sigma_distance_m, a / c.sigma_angle_deg], axis=1)
         return ((r[1:] - r[0]) / step[:, None]).T
 

@@ -1,8 +1,8 @@
 """The model strategy's forward model: what feedback a candidate throw would give, exactly and vectorised.
 
-A reading is a tool pose with the feedback measured there. ``predict`` gives what ``feedback.measure``
-reports, for many candidate throws and poses at once (it is the simulation's own vectorised
-``feedback.errors``), so that a fit costs milliseconds rather than seconds.
+A reading is a tool pose with the feedback measured there. ``ThrowSpace.predict`` gives what the
+simulation reports, for many candidate throws and poses at once (it is the profile's own vectorised
+``errors``), so that a fit costs milliseconds rather than seconds.
 A throw is parametrised by launch point (m), speed (m/s), down angle and lateral angle (deg): the
 simulation draws each uniformly from a range, so the ranges are a box, the fit's bounds and its prior.
 """
@@ -14,15 +14,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import ThrowConfig
-from ..feedback import Feedback, errors
-from ..throws import Throw, launch_velocity
+from ..feedback import Feedback
+from ..profiles import EXACT, Profile
+from ..throws import Throw
 from ..transforms import Pose
 
 
 @dataclass(frozen=True)
 class Reading:
-    """One move's evidence: tool0 position (m) and hand vector (unit), both base_link, and its feedback."""
+    """One move's evidence: tool0 position (m) and hand vector (unit, as the profile defines it), both in
+    base, and its feedback."""
 
     position: np.ndarray
     hand: np.ndarray
@@ -30,8 +31,8 @@ class Reading:
     angle_deg: float
 
     @staticmethod
-    def of(pose: Pose, feedback: Feedback) -> Reading:
-        return Reading(np.array(pose.position, dtype=float), np.array(pose.hand, dtype=float),
+    def of(pose: Pose, feedback: Feedback, profile: Profile = EXACT) -> Reading:
+        return Reading(np.array(pose.position, dtype=float), np.array(profile.hand(pose), dtype=float),
                        float(feedback.distance_error_m), float(feedback.angular_error_deg))
 
 
@@ -41,9 +42,12 @@ PHYSICAL_UPPER = np.array([np.inf, np.inf, np.inf, np.inf, 89.0, 180.0])
 
 
 class ThrowSpace:
-    """The box of throw parameters (x0, y0, z0 m, speed m/s, down deg, lateral deg) and maps from [0, 1]^6."""
+    """The box of throw parameters (x0, y0, z0 m, speed m/s, down deg, lateral deg) and maps from [0, 1]^6,
+    for a profile's throw model (its ranges, velocity convention and errors)."""
 
-    def __init__(self, config: ThrowConfig):
+    def __init__(self, profile: Profile = EXACT):
+        self.profile = profile
+        config = profile.throw
         self.gravity_mps2 = config.gravity_mps2
         ranges = (config.x_range_m, config.y_range_m, config.z_range_m, config.speed_range_mps,
                   config.down_angle_range_deg, config.lateral_angle_range_deg)
@@ -73,27 +77,23 @@ class ThrowSpace:
 
     def throw(self, theta) -> Throw:
         """The Throw of one parameter vector."""
-        p0, v0 = launch_state(np.asarray(theta, dtype=float)[None, :])
+        p0, v0 = self.launch_state(np.asarray(theta, dtype=float)[None, :])
         return Throw(p0[0], v0[0], self.gravity_mps2)
+
+    def launch_state(self, theta: np.ndarray) -> tuple:
+        """Launch points (M x 3, m) and velocities (M x 3, m/s) of parameter rows theta (M x 6), in the
+        profile's convention."""
+        return theta[:, :3], self.profile.launch_velocity(theta[:, 3], theta[:, 4], theta[:, 5])
+
+    def predict(self, theta, positions, hands) -> tuple:
+        """Distance (M x N, m) and angle (M x N, deg) that throws theta (M x 6) give at N tool poses.
+
+        Tool positions (N x 3, m) and hand vectors (N x 3, unit), base: the simulation's own feedback (the
+        profile's errors), for many candidate throws at once.
+        """
+        p0, v0 = self.launch_state(np.atleast_2d(theta))
+        return self.profile.errors(p0, v0, self.gravity_mps2, positions, hands)
 
     def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
         """n free-coordinate vectors drawn uniformly, as the simulation draws its throws."""
         return rng.uniform(0.0, 1.0, size=(n, int(self.free.sum())))
-
-
-def launch_state(theta: np.ndarray) -> tuple:
-    """Launch points (M x 3, m) and velocities (M x 3, m/s) of parameter rows theta (M x 6).
-
-    The simulation's own convention (throws.launch_velocity): heading about +z from +y, angle below horizontal.
-    """
-    return theta[:, :3], launch_velocity(theta[:, 3], theta[:, 4], theta[:, 5])
-
-
-def predict(theta, positions, hands, gravity_mps2: float) -> tuple:
-    """Distance (M x N, m) and angle (M x N, deg) that throws theta (M x 6) give at N tool poses.
-
-    Tool positions (N x 3, m) and hand vectors (N x 3, unit), base_link: the simulation's own feedback
-    (feedback.errors), for many candidate throws at once.
-    """
-    p0, v0 = launch_state(np.atleast_2d(theta))
-    return errors(p0, v0, gravity_mps2, positions, hands)

@@ -17,8 +17,8 @@ import numpy as np
 
 from ..arm import Arm
 from ..bullet import BulletScene
-from ..config import ThrowConfig
 from ..feedback import MoveResult
+from ..profiles import EXACT, Profile
 from .aim import Aim, AimConfig, Target
 from .base import Log, Strategy, ThrowCaught
 from .fit import FitConfig, TrajectoryFit
@@ -29,7 +29,7 @@ from .search import LocalSearch, SearchConfig
 
 @dataclass(frozen=True)
 class ModelConfig:
-    """The model strategy's settings. ``throw`` must be the ranges the simulation draws from (the bounds).
+    """The model strategy's settings. ``profile`` must be the simulation's (its ranges are the fit's bounds).
 
     After ``poor_fits`` poor fits in a row (see FitConfig.poor_rms), or ``max_attempts`` catch attempts,
     the local search takes over; every ``refit_every`` of its moves a refit gets a catch attempt (while
@@ -37,7 +37,7 @@ class ModelConfig:
     (TrackedArm) may end it sooner.
     """
 
-    throw: ThrowConfig = field(default_factory=ThrowConfig)
+    profile: Profile = EXACT    # the simulation's: its throw ranges bound the fit, its errors are the forward model
     fit: FitConfig = field(default_factory=FitConfig)
     aim: AimConfig = field(default_factory=AimConfig)
     probes: ProbeConfig = field(default_factory=ProbeConfig)
@@ -57,8 +57,8 @@ class ModelStrategy(Strategy):
         super().__init__(log)
         self.config = config
         self.scene = BulletScene()     # the robot's own model, for collision checks of planned moves
-        self.aim = Aim(self.scene, config=config.aim)
-        self.fit = TrajectoryFit(ThrowSpace(config.throw), config.fit)
+        self.aim = Aim(self.scene, config=config.aim, profile=config.profile)
+        self.fit = TrajectoryFit(ThrowSpace(config.profile), config.fit)
         self.probes = Probes(config.probes)
         self.search = LocalSearch(config.search)
         self.fallbacks = 0             # throws on which the local search was taken, over this instance's life
@@ -91,7 +91,7 @@ class ModelStrategy(Strategy):
         self._moves = self._attempts = self._poor = 0
         self._searching = False
         start = arm.feedback()
-        self.fit.add(Reading.of(self._pose, start))
+        self.fit.add(Reading.of(self._pose, start, self.config.profile))
         self.log(f"START: d={start.distance_error_m:.3f} m a={start.angular_error_deg:.1f} deg")
 
     def _next_target(self) -> tuple:
@@ -142,7 +142,7 @@ class ModelStrategy(Strategy):
         if result.success:
             self._pose = result.pose
             self._joints = np.asarray(arm.joints(), dtype=float)
-            reading = Reading.of(result.pose, f)
+            reading = Reading.of(result.pose, f, self.config.profile)
             self.fit.add(reading)
             if self._searching:
                 self.search.observe(reading)
