@@ -20,6 +20,10 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs)
 
+# LD_PRELOAD shim that keeps roscpp nodes (robot_state_publisher) on loopback: see native/loopback_bind.c.
+add_library(ur10_catch_loopback SHARED native/loopback_bind.c)
+target_link_libraries(ur10_catch_loopback ${CMAKE_DL_LIBS})
+
 catkin_install_python(PROGRAMS scripts/throw_sim.py scripts/catch_controller.py
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch urdf srv DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

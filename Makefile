@@ -14,7 +14,7 @@ SEED ?= 7
 THROWS ?= 3
 STRATEGY ?= greedy
 
-APT_PACKAGES := ros-core ros-environment catkin cmake g++ python3-dev python3-venv \
+APT_PACKAGES := ros-core ros-environment catkin cmake gcc g++ python3-dev python3-venv \
 	python3-rospy python3-roslaunch python3-rostest python3-rosservice python3-rostopic \
 	python3-rosnode python3-rosmsg python3-std-msgs python3-geometry-msgs python3-sensor-msgs \
 	python3-std-srvs python3-genmsg python3-genpy python3-catkin-pkg rospack-tools \
@@ -25,8 +25,11 @@ APT_PACKAGES := ros-core ros-environment catkin cmake g++ python3-dev python3-ve
 # Opened deliberately from the command line only: make demo ROS_IP=192.168.1.10 ROS_MASTER_URI=http://...
 ROS_IP := 127.0.0.1
 ROS_MASTER_URI := http://127.0.0.1:11311
+# roscpp nodes bind their XML-RPC server to every interface; on loopback the launch files preload a shim
+# (native/loopback_bind.c) into them that binds 127.0.0.1 instead.
+LOOPBACK_PRELOAD := $(if $(filter 127.%,$(ROS_IP)),$(WS)/devel/lib/libur10_catch_loopback.so)
 ROSENV := source $(WS)/devel/setup.bash && export ROS_HOME=$(BUILD)/ros_home ROS_IP=$(ROS_IP) \
-	ROS_HOSTNAME=$(ROS_IP) ROS_MASTER_URI=$(ROS_MASTER_URI) &&
+	ROS_HOSTNAME=$(ROS_IP) ROS_MASTER_URI=$(ROS_MASTER_URI) UR10_CATCH_LOOPBACK_PRELOAD=$(LOOPBACK_PRELOAD) &&
 
 .PHONY: help setup apt venv workspace demo test lint unit rostest bench clean
 
@@ -52,7 +55,7 @@ $(BUILD)/.venv.stamp: requirements.txt $(BUILD)/.apt.stamp
 	@touch $@
 
 workspace: $(BUILD)/.ws.stamp
-$(BUILD)/.ws.stamp: $(BUILD)/.venv.stamp CMakeLists.txt package.xml setup.py $(wildcard srv/*.srv env-hooks/*) \
+$(BUILD)/.ws.stamp: $(BUILD)/.venv.stamp CMakeLists.txt package.xml setup.py $(wildcard srv/*.srv env-hooks/* native/*) \
 		$(wildcard compat/*/package.xml compat/*/CMakeLists.txt compat/*/srv/*.srv)
 	@# The package in the workspace links to each top-level entry of the repository but build/ itself
 	@# (a link to the whole root would make roslaunch's file search walk build/ws/... forever); each

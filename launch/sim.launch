@@ -22,7 +22,11 @@
   <arg name="gravity" default="" doc="Gravity (m/s^2), no drag; empty: the profile's (9.81)."/>
 
   <param name="robot_description" textfile="$(find ur10_catch)/urdf/ur10.urdf"/>
-  <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher"/>
+  <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
+    <!-- On loopback (make demo, the tests), a shim keeps this roscpp node's XML-RPC server off other
+         interfaces: README, "Network". Empty otherwise. -->
+    <env name="LD_PRELOAD" value="$(optenv UR10_CATCH_LOOPBACK_PRELOAD)"/>
+  </node>
 
   <node name="throw_sim" pkg="ur10_catch" type="throw_sim.py" output="screen" required="true">
     <param name="profile" value="$(arg profile)"/>

@@ -14,6 +14,7 @@ from ur10_catch import kinematics
 from ur10_catch.arm import InProcessArm
 from ur10_catch.config import SimConfig
 from ur10_catch.exceptions import SimulationUnavailable
+from ur10_catch.ros import params
 from ur10_catch.ros.arm_client import RosArm
 from ur10_catch.runner import run_throw
 from ur10_catch.strategies import make_strategy
@@ -29,10 +30,13 @@ class RosArmChecks(unittest.TestCase):
         cls.ros_arm = RosArm(timeout_s=30.0)
 
     def test_1_greedy_moves_match_in_process_move_for_move(self):
-        in_process = InProcessArm(World(SimConfig(seed=SEED)))
+        profile = params.profile("/throw_sim/")     # the simulation's, as the controller reads it
+        in_process = InProcessArm(World(SimConfig(seed=SEED, profile=profile)))
         over_ros_log, in_process_log = [], []
-        over_ros = run_throw(make_strategy("greedy", log=over_ros_log.append), self.ros_arm, max_moves=40)
-        local = run_throw(make_strategy("greedy", log=in_process_log.append), in_process, max_moves=40)
+        over_ros = run_throw(make_strategy("greedy", log=over_ros_log.append, profile=profile), self.ros_arm,
+                             max_moves=40)
+        local = run_throw(make_strategy("greedy", log=in_process_log.append, profile=profile), in_process,
+                          max_moves=40)
         self.assertEqual(over_ros.moves, local.moves)
         np.testing.assert_allclose(np.array(over_ros.trace), np.array(local.trace), atol=1e-9)
         self.assertEqual(over_ros_log, in_process_log)

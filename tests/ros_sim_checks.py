@@ -15,7 +15,7 @@ from ur10_catch.srv import MoveJoints, MovePose
 from ur10_catch import kinematics
 from ur10_catch.bullet import BulletScene
 from ur10_catch.reach import Reach
-from ur10_catch.ros import conversions
+from ur10_catch.ros import conversions, params
 from ur10_catch.throws import Throw
 
 TIMEOUT_S = 20.0
@@ -137,7 +137,8 @@ class SimServices(unittest.TestCase):
         revealed = self.topics.latest("debug/throw").data
         throw = Throw.from_array(revealed)
         scene = BulletScene()
-        options = Reach(scene).options(throw, q_ref=self.topics.next("joint_states").position)
+        profile = params.profile("/throw_sim/")
+        options = Reach(scene, profile=profile).options(throw, q_ref=self.topics.next("joint_states").position)
         scene.close()
         self.assertTrue(options, "the simulation handed out a throw with no catch configuration")
         response, mark = None, self.topics.mark()

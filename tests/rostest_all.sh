@@ -7,6 +7,7 @@ set -u
 logs=${1:?usage: rostest_all.sh LOG_DIR}
 mkdir -p "$logs"
 export ROS_IP=127.0.0.1 ROS_HOSTNAME=localhost
+# (make rostest also sets UR10_CATCH_LOOPBACK_PRELOAD, which keeps robot_state_publisher on loopback.)
 passed=0 failed=0 status=0
 for t in "$(dirname "$0")"/*.test; do
   name=$(basename "$t" .test)

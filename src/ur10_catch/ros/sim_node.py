@@ -202,7 +202,7 @@ class ThrowSimNode:
                                                                          rospy.Time.now()))
                     next_joints = max(next_joints + joint_period, now)
             except rospy.ROSException:    # the topics close as rospy shuts down (Ctrl-C): end quietly
-                if rospy.is_shutdown():
+                if rospy.is_shutdown() or rospy.core.is_shutdown_requested():
                     return
                 raise
 
