@@ -85,12 +85,13 @@ unit: $(BUILD)/.venv.stamp
 rostest: setup
 	$(ROSENV) tests/rostest_all.sh $(BUILD)
 
-# The default suite (200 throws, seed 2026) for every strategy and a second suite (seed 7), the report
+# The default suite (200 throws, seed 2026, profile exact) for every strategy, a second suite (seed 7) and
+# the same on the course's model (profile coursework), the report
 # with its plots and a recording, the first 10 throws again through the real nodes (--ros), every record
 # in build/bench.json.
 BENCH_ARGS ?=
 bench: setup
-	$(PY) -m ur10_catch.bench --also-seed 7 --report docs/ --record docs/img/throw.gif --ros --json build/bench.json $(BENCH_ARGS)
+	$(PY) -m ur10_catch.bench --also-seed 7 --also-profile coursework --report docs/ --record docs/img/throw.gif --ros --json build/bench.json $(BENCH_ARGS)
 
 clean:
 	rm -rf $(BUILD)
