@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import kinematics
+from . import kinematics, workspace
 from .config import MotionConfig
 from .exceptions import MoveRefused
 from .kinematics import Ur10Model
@@ -135,7 +135,8 @@ def plan_linear_move(q0, start: Pose, target: Pose, config: MotionConfig, model:
     """A movel: tool0 on a straight line (orientation slerped), IK at each sample from the last one.
 
     Refused where a sample has no IK solution (the line leaves the workspace) or the joints jump between
-    samples (a wrist flip or a change of arm configuration).
+    samples (a wrist flip or a change of arm configuration). Lines certain to leave the workspace are refused
+    before the per-sample IK (``_refuse_unsolvable``): the same refusals, only sooner.
     """
     scale = check_speed_scale(speed_scale, config)
     timing = check_timing(timing)
@@ -144,11 +145,12 @@ def plan_linear_move(q0, start: Pose, target: Pose, config: MotionConfig, model:
     length = float(np.linalg.norm(target.position - start.position))
     turn = rotation_angle(start.matrix()[:3, :3], target.matrix()[:3, :3])
     n = max(1, int(np.ceil(max(length / config.line_step_m, turn / config.line_step_rad))))
+    fractions = np.linspace(0.0, 1.0, n + 1)[1:]
+    matrices = [line_pose(start, target, s).matrix() for s in fractions]
+    _refuse_unsolvable(matrices, fractions, model)
     path = [np.asarray(q0, dtype=float)]
-    for s in np.linspace(0.0, 1.0, n + 1)[1:]:
-        pose = Pose(start.position + s * (target.position - start.position),
-                    slerp(start.orientation, target.orientation, s))
-        q = kinematics.nearest_solution(pose.matrix(), path[-1], model)
+    for s, T in zip(fractions, matrices):
+        q = kinematics.nearest_solution(T, path[-1], model)
         if q is None:
             raise MoveRefused(f"the line leaves the workspace at {100 * s:.0f}% of the way")
         if np.max(np.abs(q - path[-1])) > config.max_line_joint_step_rad:
@@ -156,6 +158,29 @@ def plan_linear_move(q0, start: Pose, target: Pose, config: MotionConfig, model:
         path.append(q)
     path = densified(np.array(path), config.check_step_rad)
     return Plan(path, _linear_duration(length, turn, path, config, model, scale, timing))
+
+
+def line_pose(start: Pose, target: Pose, s: float) -> Pose:
+    """The pose ``s`` (0..1) of the way along movel's line: position interpolated, orientation slerped."""
+    position = start.position + s * (target.position - start.position)
+    return Pose(position, slerp(start.orientation, target.orientation, s))
+
+
+def _refuse_unsolvable(matrices: list, fractions: np.ndarray, model: Ur10Model) -> None:
+    """Refuses a line some sample of which (4x4 tool0 transforms at ``fractions`` of the way) has no IK
+    solution at all, found without following the line: the target's own IK first, then
+    ``workspace.may_have_ik`` on every sample at once. The per-sample IK would refuse such a line too, at
+    that sample or before it, after solving every sample up to there.
+    """
+    if len(kinematics.inverse_all(matrices[-1], model)) == 0:
+        raise MoveRefused("the line leaves the workspace at its end: the pose is unreachable "
+                          "(no inverse-kinematics solution)")
+    stacked = np.array(matrices)
+    solvable = workspace.may_have_ik(stacked[:, :3, 3], stacked[:, :3, 2], model)
+    if not np.all(solvable):
+        first = int(np.argmin(solvable))
+        raise MoveRefused(f"the line leaves the workspace by {100 * fractions[first]:.0f}% of the way "
+                          "(out of the arm's reach there)")
 
 
 def _linear_duration(length_m: float, turn_rad: float, path: np.ndarray, config: MotionConfig,

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import kinematics
+from . import kinematics, workspace
 from .bullet import BulletScene
 from .config import CatchConfig, ReachConfig
 from .kinematics import Ur10Model
@@ -71,10 +71,10 @@ class Reach:
         """Catch options along the flight (evenly spread, launch to the floor), each checked with the
         profile's own errors at the joints' forward kinematics."""
         targets = self.profile.flight_targets(throw, self.config.samples_along_flight)
-        near = kinematics.in_reach(targets[1], self.model)
+        near = self._points_may_be_caught(targets[1], targets[2])
         found = []
         for t, point, direction in zip(*(a[near] for a in targets)):
-            for pose in self.catch_poses(point, direction):
+            for pose in self._solvable(self.catch_poses(point, direction)):
                 for q in self.free_solutions(pose, q_ref):
                     if not self._catches(throw, q):
                         continue
@@ -82,6 +82,25 @@ class Reach:
                     if first_only:
                         return found
         return found
+
+    def _points_may_be_caught(self, points, directions) -> np.ndarray:
+        """Per flight point (n x 3, m) and direction (n x 3): False where no catch pose has an IK solution.
+
+        Where the hand is tool0's +z, every roll shares the wrist centre, so the whole point is ruled out at
+        once; otherwise only points too far for any orientation are.
+        """
+        if not self.profile.hand_is_tool_z:
+            return workspace.point_may_be_reached(points, self.model)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            tool_z = np.asarray(directions, dtype=float) / np.linalg.norm(directions, axis=1)[:, None]
+        undefined = ~np.all(np.isfinite(tool_z), axis=1)     # a zero direction: leave it to the IK
+        return workspace.may_have_ik(points, tool_z, self.model) | undefined
+
+    def _solvable(self, poses: list) -> list:
+        """The poses not ruled out by ``workspace.may_have_ik``: the others have no IK solution to try."""
+        matrices = [pose.matrix() for pose in poses]
+        keep = workspace.may_have_ik([T[:3, 3] for T in matrices], [T[:3, 2] for T in matrices], self.model)
+        return [pose for pose, k in zip(poses, keep) if k]
 
     def _catches(self, throw: Throw, q) -> bool:
         return self.profile.measure(throw, Pose.from_matrix(kinematics.forward(q, self.model)), CatchConfig()).caught
