@@ -69,7 +69,8 @@ class Reach:
 
     def options(self, throw: Throw, q_ref=None, first_only: bool = False) -> list:
         """Catch options along the flight (evenly spread, launch to the floor), each checked with the
-        profile's own errors at the joints' forward kinematics."""
+        profile's own errors at the joints' forward kinematics. Points and poses that certainly have no IK
+        solution (``workspace``) are skipped without solving: they would add no option."""
         targets = self.profile.flight_targets(throw, self.config.samples_along_flight)
         near = self._points_may_be_caught(targets[1], targets[2])
         found = []
