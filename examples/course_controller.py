@@ -10,12 +10,13 @@ the rotation loop about roll, pitch, yaw; THE BALL HAS BEEN CAUGHT; then the nex
 
 import argparse
 import math
+import sys
 import time
 
 import numpy as np
 import rospy
 import tf2_ros
-from geometry_msgs.msg import Pose
+from geometry_msgs.msg import Point, Pose, Quaternion
 from robot_control_simulation.srv import ball_traj
 from std_msgs.msg import String
 
@@ -30,11 +31,11 @@ STALL_TIME = 1.5        # s: a refused move never starts, so tool0 stops changin
 
 
 class Caught(Exception):
-    pass
+    """ball_traj answered ball_caught: the next throw is drawn already."""
 
 
 class Stuck(Exception):
-    pass
+    """MOVES_PER_TRY moves without a catch, or both loops content and still not caught."""
 
 
 def quat_mul(a, b):
@@ -77,20 +78,17 @@ class Controller:
                          t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w])
 
     def read_errors(self):
-        """Ask ball_traj about the pose tf shows now; a catching call draws the next throw at once."""
-        x, y, z, qx, qy, qz, qw = self.get_pose()
-        pose = Pose()
-        pose.position.x, pose.position.y, pose.position.z = x, y, z
-        pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = qx, qy, qz, qw
-        answer = self.ball_traj(pose)
-        self.distance, self.angle = answer.ee_trans_error, answer.ee_rot_error
-        if answer.ball_caught:
-            raise Caught()
+        """Ask ball_traj about the pose tf shows now; a catching call draws the next throw at once (so
+        the next call, at the same pose, answers about that throw)."""
+        pose = self.get_pose()
+        answer = self.ball_traj(Pose(Point(*pose[:3]), Quaternion(*pose[3:])))
+        self.distance, self.angle, self.caught = answer.ee_trans_error, answer.ee_rot_error, answer.ball_caught
 
     def move(self, command, target=None):
         """Run one URScript command and poll tf until tool0 is at ``target`` or has stopped short of it (a
         refused move); then read the errors. Returns whether it got there (``target`` None: it stopped)."""
-        self.script.publish(String("def myProg():\n\t%s\nend" % command.replace("\n", "\n\t")))
+        program = command.replace("\n", "\n\t")
+        self.script.publish(String(f"def myProg():\n\t{program}\nend"))
         last, last_change, arrived = None, time.time(), target is None
         while time.time() - last_change < STALL_TIME and not rospy.is_shutdown():
             pose = self.get_pose()
@@ -104,32 +102,38 @@ class Controller:
         self.read_errors()
         if not arrived:
             print("REFUSED: tool0 did not get there; counted as 'the error grew'")
+        return arrived
+
+    def report(self, line):
+        """Print the move's error line; end the search at a catch, or when this try's moves are spent."""
+        print(line)
+        if self.caught:
+            raise Caught()
         if self.moves - self.try_start >= MOVES_PER_TRY:
             raise Stuck()
-        return arrived
 
     def translate(self, axis, distance):
         """Move tool0 ``distance`` m along base ``axis``, orientation kept."""
-        print("MOVE:\tAxis:", axis, "\tDistance:", distance)
+        print(f"MOVE:\tAxis: {axis}\tDistance: {distance}")
         target = self.get_pose()
         target["xyz".index(axis)] += distance
-        pose = ", ".join("%.6f" % v for v in list(target[:3]) + rotvec(target[3:]))
-        arrived = self.move("movej(p[%s], a=1.0, v=1.0, t=0, r=0)" % pose, target)
-        print("Distance Error:\t", self.distance)
+        pose = ", ".join(f"{v:.6f}" for v in list(target[:3]) + rotvec(target[3:]))
+        arrived = self.move(f"movej(p[{pose}], a=1.0, v=1.0, t=0, r=0)", target)
+        self.report(f"Distance Error:\t{self.distance}")
         return arrived
 
     def rotate(self, dimension, angle):
         """Turn tool0 ``angle`` rad about its own roll, pitch or yaw axis, position kept."""
-        print("MOVE:\tDimension:", dimension, "\tDeviation:", angle)
+        print(f"MOVE:\tDimension: {dimension}\tDeviation: {angle}")
         i = ["roll", "pitch", "yaw"].index(dimension)
         step, turn = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0, math.cos(angle / 2)]
         step[i], turn[i] = angle, math.sin(angle / 2)
         target = self.get_pose()
         target[3:] = quat_mul(target[3:], turn)
-        arrived = self.move("global pose_wrt_tool = p[0, 0, 0, %s, %s, %s]\n"
+        arrived = self.move(f"global pose_wrt_tool = p[0, 0, 0, {step[0]}, {step[1]}, {step[2]}]\n"
                             "global pose_wrt_base = pose_trans(get_forward_kin(), pose_wrt_tool)\n"
-                            "movel(pose_wrt_base, a=1.0, v=1.0)" % tuple(step), target)
-        print("Rotational Error:\t", self.angle)
+                            "movel(pose_wrt_base, a=1.0, v=1.0)", target)
+        self.report(f"Rotational Error:\t{self.angle}")
         return arrived
 
     def search(self):
@@ -152,19 +156,21 @@ class Controller:
                 raise Stuck()
 
     def catch_one(self):
-        """Home 3, then search; if the search gets stuck, start again from the next home. Returns the tries."""
+        """Home 3, then search; if the search gets stuck, start again from the next home (twice round the
+        four at most: there is no way to skip a throw). Returns the restarts it took."""
         self.moves = 0
-        for tries in range(1000):
+        for tries in range(2 * len(HOMES)):
             try:
                 self.try_start = self.moves
                 joints = ", ".join(map(str, HOMES[tries % len(HOMES)]))
-                self.move("movej([%s], a=1.0, v=1.0, t=0, r=0)" % joints)
+                self.move(f"movej([{joints}], a=1.0, v=1.0, t=0, r=0)")
+                self.report(f"HOME:\tDistance Error: {self.distance}\tRotational Error: {self.angle}")
                 self.search()
             except Caught:
                 print("THE BALL HAS BEEN CAUGHT")
                 return tries
             except Stuck:
-                print("STUCK after %d moves: starting again from home %d" % (self.moves, (1, 2, 4, 3)[tries % 4]))
+                print(f"STUCK after {self.moves} moves: starting again from home {(1, 2, 4, 3)[tries % 4]}")
         raise Stuck()
 
 
@@ -172,23 +178,29 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--throws", type=int, default=0, help="throws to catch, then a summary (0: forever)")
     args = parser.parse_args(rospy.myargv()[1:])
+    if args.throws < 0:
+        parser.error(f"--throws must be 0 (forever) or more, got {args.throws}")
     rospy.init_node("course_controller")
-    controller, moves, times, restarted = Controller(), [], [], 0
+    controller, moves, times, restarted, status = Controller(), [], [], 0, 0
     try:
         while args.throws == 0 or len(moves) < args.throws:
             start = time.time()
             restarted += controller.catch_one() > 0
             moves.append(controller.moves)
             times.append(time.time() - start)
-            print("throw %d caught in %d moves, %.1f s" % (len(moves), moves[-1], times[-1]))
+            print(f"throw {len(moves)} caught in {moves[-1]} moves, {times[-1]:.1f} s")
     except (KeyboardInterrupt, rospy.ROSException, rospy.ServiceException) as stop:
         print("interrupted:", type(stop).__name__, stop)
-    summary = "caught %d throws (%d after a restart from another home)" % (len(moves), restarted)
+    except Stuck:
+        print("GAVE UP: no home found this throw, and only a catch brings the next one")
+        status = 1
+    summary = f"caught {len(moves)} throws ({restarted} after a restart from another home)"
     if moves:
-        summary += "; moves per throw median %d, max %d; wall time per throw median %.1f s" % (
-            np.median(moves), max(moves), np.median(times))
+        summary += (f"; moves per throw median {np.median(moves):.0f}, max {max(moves)}; "
+                    f"wall time per throw median {np.median(times):.1f} s")
     print(summary)
+    return status
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
