@@ -14,6 +14,7 @@
     <arg name="profile" value="coursework"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="distance_only" value="$(arg distance_only)"/>
+    <arg name="move_catches" value="false"/>   <!-- as with the staff node: a throw is caught through ball_traj -->
     <arg name="real_time" value="$(arg real_time)"/>
     <arg name="gui" value="$(arg gui)"/>
     <arg name="reveal_throw" value="$(arg reveal_throw)"/>

@@ -13,6 +13,7 @@
   <arg name="distance_threshold" default="0.05" doc="Caught when the distance error (m) is below this ..."/>
   <arg name="angle_threshold" default="5.0" doc="... and the angular error (deg) is below this, at once."/>
   <arg name="distance_only" default="false" doc="The course's distance-only mode: caught on the distance alone (the angle is still reported)."/>
+  <arg name="move_catches" default="true" doc="A move that ends caught counts the catch and the next throw follows after catch_pause; false: only /ball_traj catches (the staff node's rule)."/>
   <arg name="throw_x_range" default="" doc="Launch point x range [low, high] (m, base); empty: the profile's."/>
   <arg name="throw_y_range" default="" doc="Launch point y range (m, forward); empty: the profile's."/>
   <arg name="throw_z_range" default="" doc="Launch point z range (m, up); empty: the profile's."/>
@@ -40,6 +41,7 @@
     <param name="distance_threshold" value="$(arg distance_threshold)"/>
     <param name="angle_threshold" value="$(arg angle_threshold)"/>
     <param name="distance_only" value="$(arg distance_only)"/>
+    <param name="move_catches" value="$(arg move_catches)"/>
     <param if="$(eval gravity != '')" name="gravity" value="$(arg gravity)"/>
     <rosparam if="$(eval throw_x_range != '')" param="throw_x_range" subst_value="true">$(arg throw_x_range)</rosparam>
     <rosparam if="$(eval throw_y_range != '')" param="throw_y_range" subst_value="true">$(arg throw_y_range)</rosparam>

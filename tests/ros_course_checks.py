@@ -96,6 +96,7 @@ class CourseController(unittest.TestCase):
             pose6 = ", ".join(f"{float(v):.6f}" for v in (*xyz, rx, ry, rz))
             self.send(f"movej(p[{pose6}], a=1.0, v=1.0, t=0, r=0)")
             pose = self.wait_until_at(np.round(xyz, 6))
+            rospy.sleep(1.5 * s)    # longer than catch_pause: with the staff's rule the throw waits for ball_traj
             response = self.ball_traj(pose)
             errors.append(response.ee_trans_error)
         self.assertLess(errors[1], errors[0])

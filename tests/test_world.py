@@ -9,7 +9,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from ur10_catch import kinematics
-from ur10_catch.config import SimConfig
+from ur10_catch.config import CatchConfig, SimConfig
 from ur10_catch.exceptions import MoveRefused
 from ur10_catch.motion import trapezoid_time
 from ur10_catch.transforms import Pose
@@ -227,3 +227,13 @@ def test_evaluate_pose_is_the_staff_rule_counting_each_throw_once(make_world):
     assert again.caught and world.catches == 1 and world.throws == first + 1   # re-thrown at once, not recounted
     with pytest.raises(MoveRefused):
         world.evaluate_pose([np.nan, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0])
+
+
+def test_with_catches_on_move_off_only_evaluate_pose_catches(make_world):
+    world = make_world(seed=5, catch=CatchConfig(on_move=False))
+    option = world.reach.options(world.throw, world.joints, first_only=True)[0]
+    first = world.throws
+    result = world.move_joints(option.joints)
+    assert result.caught and world.catches == 0 and world.throws == first   # reported, not counted
+    assert world.evaluate_pose(result.pose.position, result.pose.orientation).caught
+    assert world.catches == 1 and world.throws == first + 1

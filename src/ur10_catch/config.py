@@ -44,6 +44,8 @@ class CatchConfig:
     distance_threshold_m: float = 0.05
     angle_threshold_deg: float = 5.0
     distance_only: bool = False     # the course's distance-only mode: the angle is reported, not required
+    on_move: bool = True            # a move that ends caught counts the catch; False: only ball_traj does (the
+                                    # staff node's rule: a throw is caught when the controller asks about it)
 
     def __post_init__(self):
         for name in ("distance_threshold_m", "angle_threshold_deg"):

@@ -129,7 +129,7 @@ class World:
         self.scene.set_joints(self.joints)
         self.sim_time_s += chosen.duration_s
         self.feedback = self.measure(self.pose)
-        if self.feedback.caught and not self._throw_caught:   # a throw is caught once, however often touched
+        if self.feedback.caught and self.config.catch.on_move and not self._throw_caught:   # caught once
             self.catches += 1
             self._throw_caught = True
         return self._result(True, "caught" if self.feedback.caught else "moved", chosen.duration_s)

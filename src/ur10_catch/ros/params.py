@@ -114,7 +114,7 @@ def catch_config(ns: str = "~") -> CatchConfig:
     c = CatchConfig()
     return CatchConfig(_number("distance_threshold", c.distance_threshold_m, ns),
                        _number("angle_threshold", c.angle_threshold_deg, ns),
-                       _flag("distance_only", c.distance_only, ns))
+                       _flag("distance_only", c.distance_only, ns), _flag("move_catches", c.on_move, ns))
 
 
 def catch_pause_s(ns: str = "~") -> float:
