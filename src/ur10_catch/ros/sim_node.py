@@ -63,7 +63,7 @@ class ThrowSimNode:
     Parameters: ~profile (coursework | exact), ~seed (int, -1 random), ~gui, ~real_time, ~publish_rate
         (Hz), ~joint_state_rate (Hz), ~catch_pause (s), ~reveal_throw, ~throw_x_range, ~throw_y_range,
         ~throw_z_range (m), ~speed_range (m/s), ~down_angle_range, ~lateral_angle_range (deg), ~gravity
-        (m/s^2), ~distance_threshold (m), ~angle_threshold (deg), ~distance_only.
+        (m/s^2), ~distance_threshold (m), ~angle_threshold (deg), ~distance_only, ~move_catches.
     """
 
     def __init__(self):
@@ -73,7 +73,12 @@ class ThrowSimNode:
             rospy.logwarn("~gui is set but there is no DISPLAY: running headless")
         self.world = World(params.sim_config(), BulletScene(gui=gui), animate=self.options.real_time)
         self._lock = threading.Lock()
+        self._wake = threading.Event()
+        self._rethrow = None          # (due monotonic s, caught throw id, catches) after a catch
+        self._rethrow_logged = False
         self._pubs = self._advertise()
+        with self._lock:
+            self._changed()           # the state exists before any request can come in
         rospy.Service("move_j_pose", MovePose, lambda req: self._move_pose(req, self.world.move_j_pose))
         rospy.Service("move_l", MovePose, lambda req: self._move_pose(req, self.world.move_l))
         rospy.Service("move_joints", MoveJoints, self._move_joints)
@@ -82,11 +87,6 @@ class ThrowSimNode:
         self._scripts = ProgramRunner.for_world(self.world, self._lock, self.options.real_time, report=_rosout,
                                                 serve=self._serve)
         rospy.Subscriber(SCRIPT_TOPIC, String, lambda msg: self._scripts.submit(msg.data), queue_size=10)
-        self._wake = threading.Event()
-        self._rethrow = None          # (due monotonic s, caught throw id, catches) after a catch
-        self._rethrow_logged = False
-        with self._lock:
-            self._changed()
         threading.Thread(target=self._publish_loop, name="state_publisher", daemon=True).start()
         rospy.loginfo("throw_sim ready: profile %s, throw %d, distance error %.3f m, angular error %.1f deg",
                       self.world.profile.name, self.world.throws, self.world.feedback.distance_error_m,
