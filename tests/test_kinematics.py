@@ -159,3 +159,117 @@ def test_pose_inside_the_shoulder_cylinder_has_no_solution():
     T = np.diag([1.0, -1.0, -1.0, 1.0])
     T[:3, 3] = (0.0, 0.0, 0.8)
     assert kinematics.nearest_solution(T, np.zeros(6)) is None
+
+
+# Issue "hardening": the wrist singularity (wrist 2 at 0 or +-pi, and just off it), the elbow's (straight or
+# folded) and the shoulder's (wrist centre at d4 from the base axis: both pan solutions coincide).
+WRIST_2_CASES = {"random": None, "0": 0.0, "pi": np.pi, "-pi": -np.pi, "1e-8": 1e-8, "-1e-8": -1e-8,
+                 "1e-12": 1e-12, "-1e-12": -1e-12}
+
+
+def shoulder_singular(rng: np.random.Generator, n: int) -> np.ndarray:
+    """n joint vectors with the wrist centre exactly d4 from the base axis (its reach in the arm plane 0)."""
+    q = random_joints(rng, n)
+    a2, a3, d5 = -0.612, -0.5723, 0.1157
+    q[:, 1] = rng.uniform(-np.pi / 2 - 0.05, -np.pi / 2 + 0.05, n)   # upper arm about vertical ...
+    q[:, 2] = rng.uniform(-0.1, 0.1, n)                              # ... and the forearm along it
+    reach = a2 * np.cos(q[:, 1]) + a3 * np.cos(q[:, 1] + q[:, 2])
+    q[:, 3] = np.arcsin(-reach / d5) - q[:, 1] - q[:, 2]   # wrist 1 cancels the remaining reach
+    return q
+
+
+def joint_cases(rng: np.random.Generator, wrist_2, n: int) -> np.ndarray:
+    """n random joint vectors; a third of them with the elbow at 0 or +-pi, a third shoulder-singular."""
+    q = random_joints(rng, n)
+    third = n // 3
+    q[:third, 2] = rng.choice([0.0, np.pi, -np.pi], third)
+    q[third:2 * third] = shoulder_singular(rng, third)
+    if wrist_2 is not None:
+        q[:, 4] = wrist_2
+    return q
+
+
+def assert_same_pose(got: np.ndarray, expected: np.ndarray, what) -> None:
+    """Within 1e-9 m and 1e-7 rad (the angle from the rotation vector: accurate near zero, unlike arccos)."""
+    assert np.linalg.norm(got[:3, 3] - expected[:3, 3]) < 1e-9, what
+    assert Rotation.from_matrix(got[:3, :3].T @ expected[:3, :3]).magnitude() < 1e-7, what
+
+
+def test_shoulder_singular_cases_are_shoulder_singular(rng):
+    for q in shoulder_singular(rng, 50):
+        T = kinematics.forward(q)
+        p5 = T[:3, 3] - 0.0922 * T[:3, 2]
+        assert np.hypot(p5[0], p5[1]) == pytest.approx(0.163941, abs=1e-12)
+
+
+@pytest.mark.parametrize("wrist_2", WRIST_2_CASES.values(), ids=WRIST_2_CASES.keys())
+def test_ik_round_trip_keeps_the_pose_at_and_near_singularities(rng, wrist_2):
+    for q, q_ref in zip(joint_cases(rng, wrist_2, 150), random_joints(rng, 150)):
+        T = kinematics.forward(q)
+        for reference in (q, q_ref):
+            solution = kinematics.nearest_solution(T, reference)
+            assert solution is not None, (q, reference)
+            assert_same_pose(kinematics.forward(solution), T, (q, reference))
+            assert kinematics.UR10.within_limits(solution)
+
+
+@pytest.mark.parametrize("wrist_2", WRIST_2_CASES.values(), ids=WRIST_2_CASES.keys())
+def test_ik_nearest_the_generating_joints_is_those_joints(rng, wrist_2):
+    # At (and within 1e-9 of) the singularity q's own wrist 3 is tried first, so q comes back to rounding.
+    # Just off it (1e-8) wrist 3 is arctan2 of rounding over sin(wrist 2): q comes back within a small
+    # move along the near-family (up to ~1e-4 rad where the shoulder is near-singular as well).
+    tolerance = 1e-3 if wrist_2 in (1e-8, -1e-8) else 1e-6
+    for q in joint_cases(rng, wrist_2, 200):
+        solution = kinematics.nearest_solution(kinematics.forward(q), q)
+        np.testing.assert_allclose(solution, q, atol=tolerance, err_msg=str(q.tolist()))
+
+
+@pytest.mark.parametrize("wrist_2", [0.0, np.pi, -np.pi])
+def test_singular_ik_picks_the_family_member_nearest_the_reference(rng, wrist_2):
+    # Against members of the same family found from other references, and against q itself (one of them).
+    for q, q_ref in zip(joint_cases(rng, wrist_2, 40), random_joints(rng, 40)):
+        T = kinematics.forward(q)
+        solution = kinematics.nearest_solution(T, q_ref)
+        cost = np.sum(np.abs(solution - q_ref))
+        others = [kinematics.nearest_solution(T, r) for r in random_joints(rng, 10)]
+        assert cost <= min(l1_to_nearest_shift(s, q_ref) for s in [q, *others]) + 1e-6
+
+
+def test_ik_reaches_the_pose_the_issue_found_refused():
+    q = np.array([1.2715017700173172, -0.7299156698475548, 0.04011211531509096, -0.6546276886933673, 0.0,
+                  0.588047060029719])
+    solution = kinematics.nearest_solution(kinematics.forward(q), q)
+    np.testing.assert_allclose(solution, q, atol=1e-9)
+
+
+def test_joint_limits_hold_exactly():
+    m = kinematics.UR10
+    at_upper, at_lower = np.array(m.upper), np.array(m.lower)
+    assert m.within_limits(at_upper) and m.within_limits(at_lower)
+    for j in range(6):
+        over, under = at_upper.copy(), at_lower.copy()
+        over[j] = np.nextafter(over[j], np.inf)
+        under[j] = np.nextafter(under[j], -np.inf)
+        assert not m.within_limits(over), j
+        assert not m.within_limits(under), j
+    assert not m.within_limits(np.array([6.283185308179586, 0, 0, 0, 0, 0]))   # the issue's value
+
+
+def test_unwrap_puts_rounding_past_a_limit_onto_it_and_shifts_more():
+    lower, upper = np.array(kinematics.UR10.lower), np.array(kinematics.UR10.upper)
+    q = np.zeros(6)
+    q[0], q[1] = 2 * np.pi + 5e-13, -2 * np.pi - 5e-13
+    snapped = kinematics.unwrap_near(q, np.array([6.0, -6.0, 0, 0, 0, 0]), lower, upper)
+    assert snapped[0] == 2 * np.pi and snapped[1] == -2 * np.pi
+    q[0], q[1] = 2 * np.pi + 1e-9, -2 * np.pi - 1e-9   # more than rounding: a turn back inside, not a clip
+    shifted = kinematics.unwrap_near(q, np.array([6.0, -6.0, 0, 0, 0, 0]), lower, upper)
+    assert shifted[:2] == pytest.approx([1e-9, -1e-9], abs=1e-15)
+
+
+@pytest.mark.parametrize("limit", [2 * np.pi, -2 * np.pi])
+def test_ik_finds_solutions_at_plus_minus_two_pi(rng, limit):
+    for q in random_joints(rng, 50):
+        q[[0, 1, 3, 5]] = limit
+        solution = kinematics.nearest_solution(kinematics.forward(q), q)
+        assert solution is not None and kinematics.UR10.within_limits(solution), q
+        np.testing.assert_allclose(solution, q, atol=1e-6)

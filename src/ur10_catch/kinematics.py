@@ -42,8 +42,8 @@ class Ur10Model:
         return abs(self.a2) + abs(self.a3) + self.d4 + self.d5 + self.d6
 
     def within_limits(self, q: np.ndarray) -> bool:
-        """Whether joint vector q (rad) lies inside the position limits."""
-        return bool(np.all(q >= np.array(self.lower) - 1e-9) and np.all(q <= np.array(self.upper) + 1e-9))
+        """Whether joint vector q (rad) lies inside the position limits, exactly (a limit itself is inside)."""
+        return bool(np.all(q >= np.array(self.lower)) and np.all(q <= np.array(self.upper)))
 
 
 UR10 = Ur10Model()
@@ -74,68 +74,163 @@ def forward(q, model: Ur10Model = UR10) -> np.ndarray:
     return T
 
 
-def inverse_all(T: np.ndarray, model: Ur10Model = UR10) -> np.ndarray:
-    """Every analytic IK solution (n x 6, rad, each in (-pi, pi]) for the tool0 transform T; may be empty."""
-    d1, a2, a3, d4, d5, d6 = model.d1, model.a2, model.a3, model.d4, model.d5, model.d6
+@dataclass(frozen=True)
+class WristSingularity:
+    """How IK treats wrist 2 at or near 0 or pi, where wrist 3's axis is parallel to the shoulder-lift,
+    elbow and wrist-1 axes and the solutions of a branch become a one-parameter family (over wrist 3).
+
+    Below ``near_sin`` of |sin(wrist 2)| wrist 3 from arctan2 is rounding over sin(wrist 2) (about
+    1e-16 / |sin| rad), which can put the arm just out of reach at a straight or folded elbow. There wrist 3
+    is searched instead, within the turn that changes the pose by at most ``pose_tolerance_rad`` (a full
+    turn at the singularity): on a grid of ``samples`` around the arctan2 value (q_ref's own wrist 3 at the
+    singularity), then on ``zoom`` points around the best, ``rounds`` times; the member nearest q_ref (L1)
+    within the limits wins. Each round narrows the spacing by (zoom - 1) / 2: 73, 61, 6 reach 1e-10 rad.
+    """
+
+    near_sin: float = 1e-6
+    pose_tolerance_rad: float = 1e-10
+    samples: int = 73
+    zoom: int = 61
+    rounds: int = 4
+
+
+WRIST_SINGULARITY = WristSingularity()
+# How far (m) a point may seem out of reach by rounding (the wrist centre inside the shoulder's cylinder
+# of radius d4, the planar arm's target beyond its straight or folded length), and still be reached.
+REACH_ROUNDING_M = 1e-10
+
+
+def inverse_all(T: np.ndarray, model: Ur10Model = UR10, q_ref=None,
+                wrist: WristSingularity = WRIST_SINGULARITY) -> np.ndarray:
+    """Every analytic IK solution (n x 6, rad, each in (-pi, pi]) for the tool0 transform T; may be empty.
+
+    At the wrist singularity (wrist 2 at 0 or pi) a branch's solutions are a one-parameter family; the
+    member within the limits nearest ``q_ref`` (rad, default zeros) stands for it (see WristSingularity).
+    """
     R, p = T[:3, :3], T[:3, 3]
-    p5 = p - d6 * R[:, 2]
-    r = np.hypot(p5[0], p5[1])
-    if r < abs(d4):
-        return np.empty((0, 6))
-    phi = np.arctan2(p5[1], p5[0])
-    psi = np.arccos(np.clip(d4 / r, -1.0, 1.0))
+    q_ref = np.zeros(6) if q_ref is None else np.asarray(q_ref, dtype=float)
     solutions = []
-    for t1 in (phi + psi + np.pi / 2, phi - psi + np.pi / 2):
-        s1, c1 = np.sin(t1), np.cos(t1)
-        c5 = (p[0] * s1 - p[1] * c1 - d4) / d6
-        if abs(c5) > 1.0 + 1e-9:
+    for t1 in _shoulder_pans(p - model.d6 * R[:, 2], model):
+        T1 = _dh_inverse(t1, model.d1, 0.0, np.pi / 2) @ T    # tool0 in frame 1
+        # Along frame 1's z (the shoulder-lift axis) tool0's axes read z: cos(wrist 2), and (x, y):
+        # sin(wrist 2) times (cos, -sin)(wrist 3).
+        xn, yn, zn = T1[2, 0], T1[2, 1], T1[2, 2]
+        s5_abs = np.hypot(xn, yn)   # |sin(wrist 2)|: well conditioned near 0 and pi, where arccos is not
+        signs = np.array([1.0, -1.0])   # wrist 2 on either side, wrist 3 turned to match
+        t5, t6 = np.arctan2(signs * s5_abs, zn), np.arctan2(-signs * yn, signs * xn)
+        if s5_abs >= wrist.near_sin:
+            rows = _arm_rows(T1, t1, t5, t6, model)
+            solutions.extend(rows[~np.isnan(rows[:, 1])])
             continue
-        for t5 in (np.arccos(np.clip(c5, -1, 1)), -np.arccos(np.clip(c5, -1, 1))):
-            s5 = np.sin(t5)
-            if abs(s5) < 1e-9:
-                t6 = 0.0  # wrist singularity: wrist 1 and 3 align; any split works, take wrist 3 = 0
-            else:
-                t6 = np.arctan2((-R[0, 1] * s1 + R[1, 1] * c1) / s5, (R[0, 0] * s1 - R[1, 0] * c1) / s5)
-            T01 = _dh_matrix(t1, d1, 0.0, np.pi / 2)
-            T45 = _dh_matrix(t5, d5, 0.0, -np.pi / 2)
-            T56 = _dh_matrix(t6, d6, 0.0, 0.0)
-            T14 = np.linalg.inv(T01) @ T @ np.linalg.inv(T45 @ T56)
-            px, pz = T14[0, 3], T14[1, 3]
-            # In frame 1 the shoulder-elbow plane is x-y (z1 is the shoulder axis): planar 2R + wrist 1.
-            c3 = (px * px + pz * pz - a2 * a2 - a3 * a3) / (2 * a2 * a3)
-            if abs(c3) > 1.0 + 1e-9:
-                continue
-            for t3 in (np.arccos(np.clip(c3, -1, 1)), -np.arccos(np.clip(c3, -1, 1))):
-                t2 = np.arctan2(pz, px) - np.arctan2(a3 * np.sin(t3), a2 + a3 * np.cos(t3))
-                phi4 = np.arctan2(T14[1, 0], T14[0, 0])
-                t4 = phi4 - t2 - t3
-                solutions.append((t1, t2, t3, t4, t5, t6))
+        half_turn = wrist.pose_tolerance_rad / s5_abs if s5_abs > 0.0 else np.inf
+        if half_turn >= np.pi:   # the singularity: one family (both signs give it), wrist 3 free
+            t5, t6, half_turn = t5[:1], np.array([q_ref[5]]), np.pi
+        for t5_i, t6_i in zip(t5, t6):
+            solutions.extend(_nearest_in_family(T1, t1, t5_i, t6_i, half_turn, q_ref, model, wrist))
     if not solutions:
         return np.empty((0, 6))
     return np.angle(np.exp(1j * np.array(solutions)))
 
 
+def _dh_inverse(theta: float, d: float, a: float, alpha: float) -> np.ndarray:
+    """The inverse of _dh_matrix (a rigid transform: transposed rotation, rotated negated translation)."""
+    M = _dh_matrix(theta, d, a, alpha)
+    inv = np.eye(4)
+    inv[:3, :3] = M[:3, :3].T
+    inv[:3, 3] = -M[:3, :3].T @ M[:3, 3]
+    return inv
+
+
+def _shoulder_pans(p5: np.ndarray, model: Ur10Model) -> tuple:
+    """The two shoulder-pan angles (rad) that put the wrist centre p5 (m) at offset d4 from the arm plane."""
+    r = np.hypot(p5[0], p5[1])
+    if r < abs(model.d4) - REACH_ROUNDING_M:
+        return ()
+    phi = np.arctan2(p5[1], p5[0])
+    psi = np.arccos(np.clip(model.d4 / r, -1.0, 1.0))
+    return (phi + psi + np.pi / 2, phi - psi + np.pi / 2)
+
+
+def _arm_rows(T1: np.ndarray, t1: float, t5, t6, model: Ur10Model) -> np.ndarray:
+    """Solutions (2k x 6, rad) for tool0 at T1 (in frame 1) with shoulder pan t1 and wrists 2 and 3 at each
+    pair of t5, t6 (k,): elbow up in the first k rows, elbow down in the rest; NaN where it cannot reach."""
+    a2, a3 = model.a2, model.a3
+    t5, t6 = np.broadcast_arrays(np.atleast_1d(t5), np.atleast_1d(t6))
+    c5, s5, c6, s6 = np.cos(t5), np.sin(t5), np.cos(t6), np.sin(t6)
+    # Frame 4 = T1 inv(T56) inv(T45), written out: its x axis and origin are all the planar arm needs.
+    x, y, z = T1[:3, 0, None], T1[:3, 1, None], T1[:3, 2, None]
+    x4 = (x * c6 - y * s6) * c5 - z * s5
+    o4 = (x * s6 + y * c6) * model.d5 + (T1[:3, 3] - model.d6 * T1[:3, 2])[:, None]
+    px, pz = np.concatenate([o4[0], o4[0]]), np.concatenate([o4[1], o4[1]])
+    # In frame 1 the shoulder-elbow plane is x-y (z1 is the shoulder axis): planar 2R + wrist 1.
+    c3 = (px * px + pz * pz - a2 * a2 - a3 * a3) / (2 * a2 * a3)
+    slack = np.hypot(px, pz) * REACH_ROUNDING_M / (a2 * a3)   # c3's change for REACH_ROUNDING_M of reach
+    t3 = np.where(np.abs(c3) > 1.0 + slack, np.nan, np.arccos(np.clip(c3, -1, 1)))
+    t3[len(t5):] *= -1.0
+    t2 = np.arctan2(pz, px) - np.arctan2(a3 * np.sin(t3), a2 + a3 * np.cos(t3))
+    phi4 = np.arctan2(x4[1], x4[0])
+    t4 = np.concatenate([phi4, phi4]) - t2 - t3
+    return np.column_stack([np.full_like(t2, t1), t2, t3, t4, np.concatenate([t5, t5]), np.concatenate([t6, t6])])
+
+
+def _nearest_in_family(T1: np.ndarray, t1: float, t5: float, t6: float, half_turn: float, q_ref: np.ndarray,
+                       model: Ur10Model, wrist: WristSingularity) -> list:
+    """Per elbow branch, the solution with wrist 3 within ``half_turn`` (rad) of t6 nearest q_ref (L1) in
+    the limits (see WristSingularity)."""
+    lower, upper = np.array(model.lower), np.array(model.upper)
+    offsets = np.concatenate([[0.0], np.linspace(-half_turn, half_turn, wrist.samples)])
+    step = 2 * half_turn / (wrist.samples - 1)
+    grid = np.concatenate([t6 + offsets] * 2)   # wrist 3 samples: the first half for elbow up, the rest down
+    best, best_cost = [None, None], [np.inf, np.inf]
+    for _ in range(wrist.rounds + 1):
+        k = len(grid) // 2
+        rows = _arm_rows(T1, t1, t5, grid, model)
+        candidates = np.concatenate([rows[:k], rows[3 * k:]])
+        unwrapped, ok = unwrap_rows(candidates, q_ref, lower, upper)
+        cost = np.where(ok, np.sum(np.abs(unwrapped - q_ref), axis=1), np.inf)
+        centres = []
+        for b in (0, 1):
+            i = b * k + int(np.argmin(cost[b * k:(b + 1) * k]))
+            if cost[i] <= best_cost[b]:
+                best[b], best_cost[b] = candidates[i], cost[i]
+            centres.append(best[b][5] if best[b] is not None else grid[i])
+        zoom = np.linspace(-step, step, wrist.zoom)
+        grid = np.clip(np.concatenate([centres[0] + zoom, centres[1] + zoom]), t6 - half_turn, t6 + half_turn)
+        step = 2 * step / (wrist.zoom - 1)
+    return [q for q in best if q is not None]
+
+
 def nearest_solution(T: np.ndarray, q_ref, model: Ur10Model = UR10) -> np.ndarray | None:
     """The IK solution for T inside the limits nearest q_ref (each joint shifted by 2 pi as allowed)."""
     q_ref = np.asarray(q_ref, dtype=float)
-    best, best_cost = None, np.inf
-    lower, upper = np.array(model.lower), np.array(model.upper)
-    for q in inverse_all(T, model):
-        q = unwrap_near(q, q_ref, lower, upper)
-        if q is None:
-            continue
-        cost = float(np.sum(np.abs(q - q_ref)))
-        if cost < best_cost:
-            best, best_cost = q, cost
-    return best
+    solutions = inverse_all(T, model, q_ref)
+    if not len(solutions):
+        return None
+    unwrapped, ok = unwrap_rows(solutions, q_ref, np.array(model.lower), np.array(model.upper))
+    cost = np.where(ok, np.sum(np.abs(unwrapped - q_ref), axis=1), np.inf)
+    best = int(np.argmin(cost))
+    return unwrapped[best] if ok[best] else None
+
+
+# A joint (rad) this little outside a limit after the 2 pi shifts is rounding (of a solution at +-2 pi),
+# and is put onto the limit; the pose moves by at most about this times the arm's length (1.5 m).
+_UNWRAP_SNAP_RAD = 1e-12
 
 
 def unwrap_near(q, q_ref, lower, upper) -> np.ndarray | None:
-    """q with each joint moved by multiples of 2 pi to lie nearest q_ref within [lower, upper]; None if not."""
-    out = q_ref + np.angle(np.exp(1j * (q - q_ref)))
-    too_low, too_high = out < lower - 1e-9, out > upper + 1e-9
-    out = np.where(too_low, out + 2 * np.pi, out)
-    out = np.where(too_high, out - 2 * np.pi, out)
-    if np.any(out < lower - 1e-9) or np.any(out > upper + 1e-9):
-        return None
-    return out
+    """q with each joint moved by multiples of 2 pi to lie nearest q_ref within [lower, upper]; None if not.
+
+    A joint within 1e-12 rad outside a limit (rounding of a solution at +-2 pi) is clipped onto it, so the
+    result lies exactly inside the limits.
+    """
+    out, ok = unwrap_rows(np.atleast_2d(q), q_ref, lower, upper)
+    return out[0] if ok[0] else None
+
+
+def unwrap_rows(Q: np.ndarray, q_ref, lower, upper) -> tuple:
+    """(unwrap_near of each row of Q (n x 6, rad), whether it fits the limits (n,)); NaN rows do not fit."""
+    out = q_ref + np.angle(np.exp(1j * (Q - q_ref)))
+    out = np.where(out < lower - _UNWRAP_SNAP_RAD, out + 2 * np.pi, out)
+    out = np.where(out > upper + _UNWRAP_SNAP_RAD, out - 2 * np.pi, out)
+    ok = np.all((out >= lower - _UNWRAP_SNAP_RAD) & (out <= upper + _UNWRAP_SNAP_RAD), axis=1)
+    return np.clip(out, lower, upper), ok

@@ -67,7 +67,7 @@ class Aim:
         T = np.eye(4)
         T[:3, :3], T[:3, 3] = frame_with_z(hand), position
         found = []
-        for q in kinematics.inverse_all(T, self.model):
+        for q in kinematics.inverse_all(T, self.model, q_now):
             q[5] = q_now[5]
             q = kinematics.unwrap_near(q, q_now, self._lower, self._upper)
             if q is not None:
