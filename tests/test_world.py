@@ -213,3 +213,45 @@ def test_moving_onto_the_trajectory_is_caught(world):
     # Touching the same throw again is not a second catch.
     again = world.move_j_pose(Pose(option.pose.position + [0.0, 0.0, 0.001], option.pose.orientation))
     assert again.success and again.caught and world.catches == 1
+
+
+# Issue "hardening": quaternions far from unit length are normalised without overflow or underflow, or
+# refused; limits hold exactly.
+def _expected_turn(quaternion) -> Rotation:
+    """The rotation asked for, normalised by hand (exact for these: equal components or one)."""
+    q = np.asarray(quaternion, dtype=float)
+    return Rotation.from_quat(np.sign(q) * (np.abs(q) == np.max(np.abs(q))))
+
+
+@pytest.mark.parametrize("quaternion", [(1e200, 1e200, 0.0, 0.0), (1e154, 0.0, 1e154, 0.0),
+                                        (1e-300, 1e-300, 0.0, 0.0), (0.0, 1e-300, 0.0, 0.0)])
+def test_huge_and_tiny_quaternions_move_to_the_orientation_asked_for(world, quaternion):
+    target = Pose(np.array([0.0, 0.6, 0.7]), np.array(quaternion))
+    result = world.move_j_pose(target)
+    assert result.success, result.message
+    got = Rotation.from_quat(world.pose.orientation)
+    assert (got.inv() * _expected_turn(quaternion)).magnitude() < 1e-9
+    np.testing.assert_allclose(world.pose.position, target.position, atol=1e-9)
+
+
+@pytest.mark.parametrize("quaternion", [(0.0, 0.0, 0.0, 0.0), (1e-310, 0.0, 0.0, 0.0), (0.0, -5e-324, 0.0, 0.0)])
+def test_zero_and_subnormal_quaternions_are_refused_with_a_reason(world, quaternion):
+    before = world.joints.copy()
+    result = world.move_j_pose(Pose(np.array([0.0, 0.6, 0.7]), np.array(quaternion)))
+    assert not result.success
+    assert "quaternion" in result.message
+    np.testing.assert_array_equal(world.joints, before)
+
+
+def test_joint_targets_exactly_at_a_limit_are_accepted_and_one_ulp_past_refused(world):
+    at_limit = world.joints.copy()
+    at_limit[0] = 2 * np.pi
+    assert world.move_joints(at_limit).success
+    past = at_limit.copy()
+    past[0] = np.nextafter(2 * np.pi, np.inf)
+    result = world.move_joints(past)
+    assert not result.success and "limits" in result.message
+    np.testing.assert_array_equal(world.joints, at_limit)
+    issue = at_limit.copy()
+    issue[0] = 6.283185308179586          # the issue's value, 1e-9 past 2 pi
+    assert not world.move_joints(issue).success

@@ -39,17 +39,25 @@ class Pose:
 
 
 def checked_pose(position, orientation) -> Pose:
-    """A Pose from raw numbers, normalising the quaternion; refuses NaN/inf and a zero quaternion."""
+    """A Pose from raw numbers, normalising the quaternion; refuses NaN/inf and a zero or subnormal quaternion.
+
+    The quaternion is scaled by its largest |component| before its norm is taken, so that neither 1e200
+    (the squares overflow) nor 1e-300 (they underflow) lose the direction asked for.
+    """
     p = np.asarray(position, dtype=float).reshape(-1)
     q = np.asarray(orientation, dtype=float).reshape(-1)
     if p.shape != (3,) or q.shape != (4,):
         raise MoveRefused("a pose needs 3 position values and 4 quaternion values")
     if not (np.all(np.isfinite(p)) and np.all(np.isfinite(q))):
         raise MoveRefused("the pose contains NaN or infinite values")
-    norm = np.linalg.norm(q)
-    if norm < 1e-9:
+    largest = float(np.max(np.abs(q)))
+    if largest == 0.0:
         raise MoveRefused("the orientation quaternion is zero")
-    return Pose(p, q / norm)
+    if largest < np.finfo(float).tiny:
+        raise MoveRefused(f"the orientation quaternion is too small to give a direction (largest |component| "
+                          f"{largest:.3g} is subnormal)")
+    q = q / largest
+    return Pose(p, q / np.linalg.norm(q))
 
 
 def quat_to_matrix(q) -> np.ndarray:
