@@ -171,3 +171,71 @@ def test_probes_chosen_by_information_gain_come_first_when_asked(make_world):
     assert first == ["START", "PROBE 1", "PROBE 2", "FIT"]
     gain = strategy.fit.information_gain(strategy.probes.positions, strategy.probes.hands)
     assert np.all(np.isfinite(gain)) and np.all(gain >= 0.0)   # a reading never adds uncertainty
+
+
+# Issue "hardening": the bench made a model strategy, and with it a physics client, per throw.
+def live_connections() -> int:
+    """PyBullet clients connected in this process (client ids are reused from 0 on, so 256 covers them)."""
+    import pybullet
+    return sum(pybullet.getConnectionInfo(physicsClientId=i)["isConnected"] for i in range(256))
+
+
+@pytest.fixture(scope="module")
+def bench_tasks():
+    """20 one-move model-strategy tasks on the first 4 throws of a seeded suite (what counts is the tasks)."""
+    from ur10_catch.bench import worker
+    from ur10_catch.bench.suite import make_suite, throw_to_list
+    from ur10_catch.config import SimConfig
+    sim = SimConfig()
+    throws = [throw_to_list(t) for t in make_suite(4, 3, sim)]
+    yield worker, [worker.Task("model", i, throws[i % 4], 1, sim) for i in range(20)]
+    worker.close_strategies()
+
+
+def test_bench_worker_reuses_one_model_strategy_and_client_over_20_throws(bench_tasks, monkeypatch):
+    from ur10_catch.strategies import model
+    worker, tasks = bench_tasks
+    made = []
+
+    class CountedScene(model.BulletScene):
+        def __init__(self, *args, **kwargs):
+            made.append(self)
+            super().__init__(*args, **kwargs)
+
+    monkeypatch.setattr(model, "BulletScene", CountedScene)
+    worker.close_strategies()
+    counts = []
+    for task in tasks:
+        worker.run_task(task)
+        counts.append(live_connections())
+    assert len(made) == 1
+    assert counts == [counts[0]] * len(tasks)
+    worker.close_strategies()
+    assert live_connections() == counts[0] - 1   # closing the strategy disconnects its client
+
+
+def test_a_reused_strategy_gives_the_records_fresh_ones_give(bench_tasks):
+    # What a record holds but the wall clock: fresh and reused strategies must agree on all of it.
+    worker, tasks = bench_tasks
+    def comparable(record) -> dict:
+        return {k: v for k, v in record.as_dict().items() if k not in ("wall_time_s", "move_wall_time_s")}
+    worker.close_strategies()
+    reused = [comparable(worker.run_task(replace(task, max_moves=30))) for task in tasks[:4]]
+    fresh = []
+    for task in tasks[:4]:
+        with ModelStrategy(log=lambda line: None) as strategy:
+            world = worker.fresh_world(task.sim, worker.throw_from_list(task.throw, task.sim.throw.gravity_mps2))
+            record = run_throw(strategy, InProcessArm(world), 30, task.index)
+            record.throw = list(task.throw)
+            fresh.append(comparable(record))
+    assert reused == fresh
+
+
+def test_strategies_close_as_context_managers():
+    before = live_connections()
+    with make_strategy("model", log=lambda line: None) as strategy:
+        assert live_connections() == before + 1
+    assert live_connections() == before
+    with make_strategy("greedy", log=lambda line: None) as greedy:   # nothing to release: close is a no-op
+        greedy.close()
+    assert strategy.name == "model"

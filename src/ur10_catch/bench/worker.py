@@ -1,12 +1,15 @@
 """Running strategies in-process over a suite, one throw per task, in parallel worker processes.
 
-Every run starts from a fresh World at the configured start joints with the suite's throw, and a fresh
-strategy, so a record depends only on (strategy, throw), never on which worker ran it or in what order.
+Every run starts from a fresh World at the configured start joints with the suite's throw. Each worker
+process makes one instance per strategy and reuses it for every throw it runs (a strategy starts each throw
+afresh: its own physics client is made once, not per throw), closing them when the worker ends; so a record
+depends only on (strategy, throw), never on which worker ran it or in what order.
 """
 
 from __future__ import annotations
 
 import multiprocessing
+import multiprocessing.util
 from dataclasses import dataclass
 
 from tqdm import tqdm
@@ -15,12 +18,13 @@ from ..arm import InProcessArm
 from ..bullet import BulletScene
 from ..config import SimConfig, replace
 from ..runner import ThrowRecord, run_throw
-from ..strategies import make_strategy
+from ..strategies import Strategy, make_strategy
 from ..world import World
 from .options import BenchOptions
 from .suite import throw_from_list, throw_to_list
 
 _SCENE: BulletScene | None = None  # one PyBullet client per process, reused by every task
+_STRATEGIES: dict = {}              # this process's strategy instances by name, reused by every task
 
 
 def quiet(_line: str) -> None:
@@ -45,6 +49,24 @@ def _scene() -> BulletScene:
     return _SCENE
 
 
+def worker_strategy(name: str) -> Strategy:
+    """This process's instance of strategy ``name``, made on its first task."""
+    if name not in _STRATEGIES:
+        _STRATEGIES[name] = make_strategy(name, log=quiet)
+    return _STRATEGIES[name]
+
+
+def close_strategies() -> None:
+    """Close this process's strategy instances (a model strategy holds a physics client)."""
+    while _STRATEGIES:
+        _STRATEGIES.popitem()[1].close()
+
+
+def _start_worker() -> None:
+    """Pool initializer: close the worker's strategies as it exits (after the pool is closed and joined)."""
+    multiprocessing.util.Finalize(None, close_strategies, exitpriority=10)
+
+
 def fresh_world(sim: SimConfig, throw, scene: BulletScene | None = None, **world_options) -> World:
     """A World at the start joints holding ``throw`` (a Throw)."""
     return World(replace(sim, seed=0), scene=scene or _scene(), first_throw=throw, **world_options)
@@ -53,7 +75,7 @@ def fresh_world(sim: SimConfig, throw, scene: BulletScene | None = None, **world
 def run_task(task: Task) -> ThrowRecord:
     """Run one task and return its record, with the throw's parameters filled in after the fact."""
     world = fresh_world(task.sim, throw_from_list(task.throw, task.sim.throw.gravity_mps2))
-    record = run_throw(make_strategy(task.strategy, log=quiet), InProcessArm(world), task.max_moves, task.index)
+    record = run_throw(worker_strategy(task.strategy), InProcessArm(world), task.max_moves, task.index)
     record.throw = list(task.throw)
     return record
 
@@ -67,7 +89,8 @@ def tasks_for(options: BenchOptions, suite: list) -> list:
 def check_strategies(names) -> None:
     """Make each strategy once, so that an unknown name fails (ValueError) before any process starts."""
     for name in names:
-        make_strategy(name, log=quiet)
+        with make_strategy(name, log=quiet):
+            pass
 
 
 def run_suite(options: BenchOptions, suite: list) -> list:
@@ -77,10 +100,15 @@ def run_suite(options: BenchOptions, suite: list) -> list:
     workers = min(options.worker_count, len(tasks))
     bar = dict(total=len(tasks), disable=not options.progress, desc="bench", unit="throw", smoothing=0.1)
     if workers == 1:
-        records = [run_task(t) for t in tqdm(tasks, **bar)]
+        try:
+            records = [run_task(t) for t in tqdm(tasks, **bar)]
+        finally:
+            close_strategies()
     else:
         # spawn, not fork: each worker gets a clean PyBullet client rather than a copy of the parent's state.
-        with multiprocessing.get_context("spawn").Pool(workers) as pool:
+        with multiprocessing.get_context("spawn").Pool(workers, initializer=_start_worker) as pool:
             records = list(tqdm(pool.imap_unordered(run_task, tasks), **bar))
+            pool.close()   # let the workers exit (and close their strategies) rather than be terminated
+            pool.join()
     order = {name: k for k, name in enumerate(options.strategies)}
     return sorted(records, key=lambda r: (order[r.strategy], r.index))

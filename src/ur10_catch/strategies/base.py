@@ -105,3 +105,13 @@ class Strategy(ABC):
     @abstractmethod
     def catch(self, arm: Arm) -> None:
         """Move the arm until the throw is caught (the arm's moves raise ThrowOver when it is over)."""
+
+    def close(self) -> None:  # noqa: B027 (a hook with a default: most strategies hold nothing)
+        """Release what the strategy holds (e.g. its own physics client); nothing here. One instance serves
+        many throws, so close it once, when done with it."""
+
+    def __enter__(self) -> Strategy:
+        return self
+
+    def __exit__(self, *_exc) -> None:
+        self.close()
