@@ -255,3 +255,17 @@ def test_joint_targets_exactly_at_a_limit_are_accepted_and_one_ulp_past_refused(
     issue = at_limit.copy()
     issue[0] = 6.283185308179586          # the issue's value, 1e-9 past 2 pi
     assert not world.move_joints(issue).success
+
+
+@pytest.mark.xfail(strict=True, reason="motion.sampled_segment ends at q0 + 1.0 * (q1 - q0), which can round an "
+                                       "ulp past q1 (and past a limit); fix: set path[-1] = q1 (motion.py)")
+def test_a_joint_move_ends_exactly_at_its_target_even_at_a_limit(world):
+    # Found by tests/ros_fuzz_checks.py: /joint_states reported 2 pi + 8.9e-16 after a move to 2 pi.
+    start = world.joints.copy()
+    start[5] = -5.801668373657651   # from here, q0 + (2 pi - q0) rounds to 2 pi + 8.9e-16
+    assert world.move_joints(start).success
+    goal = start.copy()
+    goal[5] = 2 * np.pi
+    assert world.move_joints(goal).success
+    np.testing.assert_array_equal(world.joints, goal)
+    assert world.model.within_limits(world.joints)
