@@ -179,10 +179,11 @@ def shoulder_singular(rng: np.random.Generator, n: int) -> np.ndarray:
 
 
 def joint_cases(rng: np.random.Generator, wrist_2, n: int) -> np.ndarray:
-    """n random joint vectors; a third of them with the elbow at 0 or +-pi, a third shoulder-singular."""
+    """n random joint vectors; a third of them with the elbow at or near 0 or +-pi (straight, folded), a third
+    shoulder-singular."""
     q = random_joints(rng, n)
     third = n // 3
-    q[:third, 2] = rng.choice([0.0, np.pi, -np.pi], third)
+    q[:third, 2] = rng.choice([0.0, np.pi, -np.pi, 1e-3, -1e-3, np.pi - 1e-3, 1e-9 - np.pi], third)
     q[third:2 * third] = shoulder_singular(rng, third)
     if wrist_2 is not None:
         q[:, 4] = wrist_2

@@ -83,8 +83,9 @@ class WristSingularity:
     1e-16 / |sin| rad), which can put the arm just out of reach at a straight or folded elbow. There wrist 3
     is searched instead, within the turn that changes the pose by at most ``pose_tolerance_rad`` (a full
     turn at the singularity): on a grid of ``samples`` around the arctan2 value (q_ref's own wrist 3 at the
-    singularity), then on ``zoom`` points around the best, ``rounds`` times; the member nearest q_ref (L1)
-    within the limits wins. Each round narrows the spacing by (zoom - 1) / 2: 73, 61, 6 reach 1e-10 rad.
+    singularity), then on ``zoom`` points around each of the ``starts`` most promising samples (the best,
+    and where reach begins or ends), ``rounds`` times; the member nearest q_ref (L1) within the limits wins.
+    Each round narrows the spacing by (zoom - 1) / 2: 73, 61 and 4 reach 1e-7 rad.
     """
 
     near_sin: float = 1e-6
@@ -92,6 +93,7 @@ class WristSingularity:
     samples: int = 73
     zoom: int = 61
     rounds: int = 4
+    starts: int = 4
 
 
 WRIST_SINGULARITY = WristSingularity()
@@ -178,26 +180,63 @@ def _nearest_in_family(T1: np.ndarray, t1: float, t5: float, t6: float, half_tur
     """Per elbow branch, the solution with wrist 3 within ``half_turn`` (rad) of t6 nearest q_ref (L1) in
     the limits (see WristSingularity)."""
     lower, upper = np.array(model.lower), np.array(model.upper)
-    offsets = np.concatenate([[0.0], np.linspace(-half_turn, half_turn, wrist.samples)])
     step = 2 * half_turn / (wrist.samples - 1)
-    grid = np.concatenate([t6 + offsets] * 2)   # wrist 3 samples: the first half for elbow up, the rest down
+    edges = t6 + np.angle(np.exp(1j * (_reach_edges(T1, model) - t6)))   # nearest t6 by whole turns
+    edges = edges[np.abs(edges - t6) <= half_turn]
+    first = np.sort(np.concatenate([[t6], t6 + np.linspace(-half_turn, half_turn, wrist.samples), edges]))
+    grids = [[first], [first]]          # per elbow branch (up, down): the wrist-3 sub-grids to evaluate
     best, best_cost = [None, None], [np.inf, np.inf]
+    zoom = np.linspace(-1.0, 1.0, wrist.zoom)
     for _ in range(wrist.rounds + 1):
-        k = len(grid) // 2
-        rows = _arm_rows(T1, t1, t5, grid, model)
-        candidates = np.concatenate([rows[:k], rows[3 * k:]])
-        unwrapped, ok = unwrap_rows(candidates, q_ref, lower, upper)
-        cost = np.where(ok, np.sum(np.abs(unwrapped - q_ref), axis=1), np.inf)
-        centres = []
-        for b in (0, 1):
-            i = b * k + int(np.argmin(cost[b * k:(b + 1) * k]))
+        flat = [np.concatenate(g) if g else np.empty(0) for g in grids]
+        if not len(flat[0]) + len(flat[1]):
+            break   # nothing within reach on either branch
+        rows = _arm_rows(T1, t1, t5, np.concatenate(flat), model)
+        n0, n = len(flat[0]), len(flat[0]) + len(flat[1])
+        for b, candidates in enumerate((rows[:n0], rows[n + n0:])):   # elbow up on grid 0, down on grid 1
+            unwrapped, ok = unwrap_rows(candidates, q_ref, lower, upper)
+            cost = np.where(ok, np.sum(np.abs(unwrapped - q_ref), axis=1), np.inf)
+            i = int(np.argmin(cost))
             if cost[i] <= best_cost[b]:
                 best[b], best_cost[b] = candidates[i], cost[i]
-            centres.append(best[b][5] if best[b] is not None else grid[i])
-        zoom = np.linspace(-step, step, wrist.zoom)
-        grid = np.clip(np.concatenate([centres[0] + zoom, centres[1] + zoom]), t6 - half_turn, t6 + half_turn)
+            centres = flat[b][_promising(cost, [len(g) for g in grids[b]], wrist.starts)]
+            grids[b] = [np.clip(c + step * zoom, t6 - half_turn, t6 + half_turn) for c in centres]
         step = 2 * step / (wrist.zoom - 1)
     return [q for q in best if q is not None]
+
+
+def _reach_edges(T1: np.ndarray, model: Ur10Model) -> np.ndarray:
+    """Wrist-3 angles (rad) where a singular wrist's planar arm is exactly straight or folded: where the
+    family's reach begins or ends (a reachable stretch can be narrower than the grid's spacing).
+
+    Frame 4's origin in frame 1's x-y plane is o5 + d5 (x s6 + y c6), with tool0's x and y in that plane;
+    its distance from the shoulder-lift axis is |a2 + a3| (straight) or |a2 - a3| (folded) where
+    o5 . (x s6 + y c6) = rho sin(t6 + phi) equals k below.
+    """
+    o5 = T1[:2, 3] - model.d6 * T1[:2, 2]
+    a, b = o5 @ T1[:2, 0], o5 @ T1[:2, 1]
+    rho, phi = np.hypot(a, b), np.arctan2(b, a)
+    edges = []
+    for reach in (abs(model.a2 + model.a3), abs(model.a2 - model.a3)):
+        k = (reach * reach - o5 @ o5 - model.d5 * model.d5) / (2 * model.d5)
+        if rho > 0.0 and abs(k) <= rho + reach * REACH_ROUNDING_M / model.d5:   # a tangent, to rounding
+            s = np.arcsin(np.clip(k / rho, -1.0, 1.0))
+            edges += [s - phi, np.pi - s - phi]
+    return np.array(edges)
+
+
+def _promising(cost: np.ndarray, sizes: list, starts: int) -> np.ndarray:
+    """Indices of costs worth refining: each sub-grid's least cost, and where reach begins or ends in it (the
+    nearest member often lies at such an edge, where the elbow is straight); the ``starts`` cheapest."""
+    picks, offset = [], 0
+    for size in sizes:
+        c = cost[offset:offset + size]
+        finite = np.isfinite(c)
+        edges = finite & ~(np.roll(finite, 1) & np.roll(finite, -1))
+        picks.extend(offset + i for i in {int(np.argmin(c)), *np.flatnonzero(edges).tolist()} if finite[i])
+        offset += size
+    picks.sort(key=lambda i: cost[i])
+    return np.array(picks[:starts], dtype=int)
 
 
 def nearest_solution(T: np.ndarray, q_ref, model: Ur10Model = UR10) -> np.ndarray | None:
