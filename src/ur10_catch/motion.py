@@ -93,10 +93,13 @@ def _or_default(value: float | None, default: float) -> float:
 
 
 def sampled_segment(q0: np.ndarray, q1: np.ndarray, step_rad: float) -> np.ndarray:
-    """Straight joint-space samples from q0 to q1, no joint changing more than ``step_rad`` per step."""
+    """Straight joint-space samples from q0 to q1, no joint changing more than ``step_rad`` per step; the last
+    is q1 itself (q0 + 1.0 (q1 - q0) can round an ulp past it, and so past a joint limit)."""
     n = max(1, int(np.ceil(np.max(np.abs(q1 - q0)) / step_rad)))
     s = np.linspace(0.0, 1.0, n + 1)[:, None]
-    return q0 + s * (q1 - q0)
+    path = q0 + s * (q1 - q0)
+    path[-1] = q1
+    return path
 
 
 def densified(path: np.ndarray, step_rad: float) -> np.ndarray:

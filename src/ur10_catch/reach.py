@@ -56,7 +56,7 @@ class Reach:
         q_ref = np.zeros(6) if q_ref is None else np.asarray(q_ref, dtype=float)
         lower, upper = np.array(self.model.lower), np.array(self.model.upper)
         found = []
-        for q in kinematics.inverse_all(pose.matrix(), self.model):
+        for q in kinematics.inverse_all(pose.matrix(), self.model, q_ref):
             q = kinematics.unwrap_near(q, q_ref, lower, upper)
             if q is not None and self.scene.is_free(q):
                 found.append(q)

@@ -73,7 +73,7 @@ class Aim:
         found = []
         for roll in self._rolls:
             T[:3, :3] = self.profile.catch_rotation(hand, roll)
-            for q in kinematics.inverse_all(T, self.model):
+            for q in kinematics.inverse_all(T, self.model, q_now):
                 if self.profile.hand_is_tool_z:
                     q[5] = q_now[5]
                 q = kinematics.unwrap_near(q, q_now, self._lower, self._upper)
