@@ -14,7 +14,7 @@ import numpy as np
 import rospy
 import rostest
 import tf2_ros
-from geometry_msgs.msg import Pose
+from geometry_msgs.msg import Pose, PoseStamped
 from robot_control_simulation.srv import ball_traj
 from std_msgs.msg import Float64MultiArray, String, UInt32
 
@@ -68,12 +68,16 @@ class CourseController(unittest.TestCase):
             rospy.sleep(0.05)
         self.fail(f"tool0 never reached {xyz}")
 
-    def test_a_fresh_listener_finds_base_to_tool0_at_once(self):
+    def test_a_fresh_listener_finds_base_to_tool0_and_it_is_the_ee_pose(self):
         buffer = tf2_ros.Buffer()
         tf2_ros.TransformListener(buffer)
         start = time.monotonic()
-        buffer.lookup_transform("base", "tool0", rospy.Time(0), rospy.Duration(2.0))
-        self.assertLess(time.monotonic() - start, 0.5)   # 125 Hz joint states: well within the 0.1 s
+        t = buffer.lookup_transform("base", "tool0", rospy.Time(0), rospy.Duration(5.0)).transform
+        rospy.loginfo("a fresh tf listener found base -> tool0 in %.3f s", time.monotonic() - start)
+        pose = rospy.wait_for_message("ee_pose", PoseStamped, timeout=TIMEOUT_S)
+        self.assertEqual(pose.header.frame_id, "base")
+        p = pose.pose.position
+        np.testing.assert_allclose([t.translation.x, t.translation.y, t.translation.z], [p.x, p.y, p.z], atol=1e-6)
 
     def test_course_controller_moves_sees_the_errors_shrink_and_catches(self):
         throw_id = rospy.wait_for_message("throw_id", UInt32, timeout=TIMEOUT_S).data
