@@ -89,8 +89,9 @@ class BulletScene:
             self._p = BulletClient(connection_mode=mode)
         plane = self._p.createCollisionShape(pybullet.GEOM_PLANE)
         self.floor = self._p.createMultiBody(baseMass=0, baseCollisionShapeIndex=plane)
-        self.robot = self._p.loadURDF(str(urdf_path), useFixedBase=True, baseOrientation=ROOT_IN_BASE,
-                                      flags=pybullet.URDF_USE_SELF_COLLISION)
+        with _c_output_discarded():   # the loader warns that base_link has no inertia: on purpose, for KDL
+            self.robot = self._p.loadURDF(str(urdf_path), useFixedBase=True, baseOrientation=ROOT_IN_BASE,
+                                          flags=pybullet.URDF_USE_SELF_COLLISION)
         self._link_index = {ROOT: -1}
         self._joint_index = {}
         for j in range(self._p.getNumJoints(self.robot)):
