@@ -26,11 +26,11 @@ class Arm(ABC):
 
     @abstractmethod
     def move_j_pose(self, pose: Pose, speed_scale: float = 0.0) -> MoveResult:
-        """IK to the tool0 pose (base_link), then a joint move."""
+        """IK to the tool0 pose (base), then a joint move."""
 
     @abstractmethod
     def move_l(self, pose: Pose, speed_scale: float = 0.0) -> MoveResult:
-        """tool0 along a straight line to the pose (base_link)."""
+        """tool0 along a straight line to the pose (base)."""
 
     @abstractmethod
     def move_joints(self, positions, speed_scale: float = 0.0) -> MoveResult:
@@ -42,7 +42,7 @@ class Arm(ABC):
 
     @abstractmethod
     def tool_pose(self) -> Pose:
-        """tool0 in base_link now."""
+        """tool0 in base now."""
 
     @abstractmethod
     def joints(self) -> np.ndarray:

@@ -19,7 +19,7 @@ def _check_range(name: str, bounds: tuple) -> None:
 
 @dataclass(frozen=True)
 class ThrowConfig:
-    """Ranges the hidden throw is drawn from (uniformly), base_link frame."""
+    """Ranges the hidden throw is drawn from (uniformly), base frame."""
 
     x_range_m: tuple = (-0.2, 0.2)
     y_range_m: tuple = (0.3, 0.7)

@@ -58,7 +58,7 @@ def cubic_real_roots(a, b, c) -> np.ndarray:
 def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> tuple:
     """For M throws and N points: the closest times (M x N, s) and distances (M x N, m), exactly.
 
-    Launch points (M x 3, m) and velocities (M x 3, m/s) in base_link, points N x 3 (m). d/dt |p(t) - q|^2 = 0
+    Launch points (M x 3, m) and velocities (M x 3, m/s) in base, points N x 3 (m). d/dt |p(t) - q|^2 = 0
     is a cubic in t; its real roots in (0, flight time) and both end points are the candidates.
     """
     g = gravity_mps2
@@ -83,7 +83,7 @@ def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> 
 def errors(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
     """Distance errors (M x N, m) and angular errors (M x N, deg) of M throws at N tool poses.
 
-    Tool positions and hand vectors (unit) are N x 3, base_link; the angle is the hand's to the flight
+    Tool positions and hand vectors (unit) are N x 3, base; the angle is the hand's to the flight
     direction at the closest point.
     """
     t, distance = closest_approach(launch_points, velocities, gravity_mps2, points)

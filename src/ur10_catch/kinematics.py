@@ -1,4 +1,4 @@
-"""The UR10's numbers and its closed-form kinematics (standard DH, base_link frame, angles in rad).
+"""The UR10's numbers and its closed-form kinematics (standard DH, base frame, angles in rad).
 
 Forward kinematics is the DH chain; inverse kinematics is the UR family's analytic solution (up to eight
 configurations per pose), from which the one nearest the current joints and inside the limits is chosen.
@@ -54,7 +54,7 @@ UR10 = Ur10Model()
 
 
 def in_reach(points, model: Ur10Model = UR10) -> np.ndarray:
-    """Per point (n x 3, m, base_link): whether it lies within the arm's length of the shoulder point.
+    """Per point (n x 3, m, base): whether it lies within the arm's length of the shoulder point.
 
     A cheap necessary condition for tool0 to get there, which spares IK on points too far away.
     """
@@ -71,7 +71,7 @@ def _dh_matrix(theta: float, d: float, a: float, alpha: float) -> np.ndarray:
 
 
 def forward(q, model: Ur10Model = UR10) -> np.ndarray:
-    """4x4 transform base_link -> tool0 for joint angles q (rad)."""
+    """4x4 transform base -> tool0 for joint angles q (rad)."""
     T = np.eye(4)
     for theta, (d, a, alpha) in zip(q, model.dh):
         T = T @ _dh_matrix(theta, d, a, alpha)

@@ -12,7 +12,7 @@ from .exceptions import Ur10CatchError
 
 @dataclass(frozen=True)
 class Throw:
-    """Launch point (m) and velocity (m/s) in base_link; the flight ends at z = 0."""
+    """Launch point (m) and velocity (m/s) in base; the flight ends at z = 0."""
 
     launch_point: np.ndarray
     launch_velocity: np.ndarray

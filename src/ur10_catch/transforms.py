@@ -11,7 +11,7 @@ from .exceptions import MoveRefused
 
 @dataclass(frozen=True)
 class Pose:
-    """A tool0 pose in base_link: ``position`` (x, y, z) in m, ``orientation`` quaternion (x, y, z, w)."""
+    """A tool0 pose in base: ``position`` (x, y, z) in m, ``orientation`` quaternion (x, y, z, w)."""
 
     position: np.ndarray
     orientation: np.ndarray
@@ -30,7 +30,7 @@ class Pose:
 
     @property
     def hand(self) -> np.ndarray:
-        """The hand vector: tool0's +z axis in base_link (unit)."""
+        """The hand vector: tool0's +z axis in base (unit)."""
         return quat_to_matrix(self.orientation)[:, 2]
 
     def as_list(self) -> list:

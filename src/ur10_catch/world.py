@@ -51,7 +51,7 @@ class World:
 
     @property
     def pose(self) -> Pose:
-        """tool0 in base_link at the current joints."""
+        """tool0 in base at the current joints."""
         return Pose.from_matrix(kinematics.forward(self.joints, self.model))
 
     @property

@@ -14,7 +14,7 @@ The JSON file (``ur10_catch.bench.results``, schema ``ur10_catch.bench/1``): top
 ``strategies``, ``summary`` (the table's figures per strategy), ``records`` and ``ros`` (null, or
 {throws, records, comparison}). A record: ``index`` (in the suite), ``strategy``, ``caught``, ``moves``
 (refused ones included), ``refused``, ``sim_time_s``, ``wall_time_s``, ``distance_error_m`` and
-``angular_error_deg`` after the last move, ``throw`` [x0, y0, z0 m, vx, vy, vz m/s] (base_link, revealed
+``angular_error_deg`` after the last move, ``throw`` [x0, y0, z0 m, vx, vy, vz m/s] (base, revealed
 after the fact) and ``trace`` (after each move: distance m, angle deg, tool0 x, y, z m).
 
 Modules: options (settings), suite (seeded throws), worker (runs), table, results (JSON), plots,

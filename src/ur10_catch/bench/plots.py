@@ -96,7 +96,7 @@ def errors_by_move(records: list, strategies, path: Path, sim: SimConfig = SimCo
 
 def throw_3d(records: list, strategies, index: int, path: Path, sim: SimConfig = SimConfig(),
              options: PlotOptions = PlotOptions()) -> Path:
-    """One throw in 3D (base_link, m): its trajectory, each strategy's tool path and catch point."""
+    """One throw in 3D (base, m): its trajectory, each strategy's tool path and catch point."""
     mine = [r for r in records if r["index"] == index]
     throw = throw_from_list(throw_of(records, index), sim.throw.gravity_mps2)
     flight = throw.position(np.linspace(0.0, throw.flight_time_s, options.trajectory_samples))
@@ -117,7 +117,7 @@ def throw_3d(records: list, strategies, index: int, path: Path, sim: SimConfig =
                            label=f"{name}: catch point")
     _to_scale(ax, np.vstack(paths))
     ax.set(xlabel="x (m)", ylabel="y (m, forward)", zlabel="z (m, up)",
-           title=f"Throw {index}, base_link frame (to scale)")
+           title=f"Throw {index}, base frame (to scale)")
     ax.legend(loc="upper left", fontsize=7)
     return _save(fig, path, options)
 

@@ -19,7 +19,7 @@ from .fit import TrajectoryFit
 
 @dataclass(frozen=True)
 class ProbeConfig:
-    """Probe candidates: each position of the grid xs x ys x zs (m, base_link) with each hand direction.
+    """Probe candidates: each position of the grid xs x ys x zs (m, base) with each hand direction.
 
     ``initial`` probes are taken before the first catch attempt (0: the start reading is enough to aim
     at, and each failed catch attempt is itself a reading near the flight); later ones are taken when a
