@@ -44,7 +44,7 @@ RECORD_FIELDS = (
                                   "work, and over ROS the round trips"),
     ("distance_error_m", "float", "distance error after the last move (m)"),
     ("angular_error_deg", "float", "angular error after the last move (deg)"),
-    ("throw", "list[6]", "the throw, revealed after the fact: [x0, y0, z0] m and [vx, vy, vz] m/s, base_link"),
+    ("throw", "list[6]", "the throw, revealed after the fact: [x0, y0, z0] m and [vx, vy, vz] m/s, base"),
     ("trace", "list[moves][5]", "after each move: [distance error m, angular error deg, tool0 x, y, z m]"),
 )
 RECORD_KEYS = tuple(name for name, _, _ in RECORD_FIELDS)

@@ -25,7 +25,7 @@ def make_suite(throws: int, seed: int, sim: SimConfig = SimConfig()) -> list:
 
 
 def throw_to_list(throw: Throw) -> list:
-    """[x0, y0, z0, vx, vy, vz] as plain floats: launch point (m) and velocity (m/s), base_link."""
+    """[x0, y0, z0, vx, vy, vz] as plain floats: launch point (m) and velocity (m/s), base."""
     return [float(v) for v in throw.as_array()]
 
 
