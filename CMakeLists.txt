@@ -1,7 +1,8 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(ur10_catch)
 
-# Debian's ROS 1 ships genmsg (no message_generation wrapper), so services are generated with it directly.
+# Debian's ROS 1 ships genmsg (no message_generation wrapper), so messages and services are generated with it
+# directly.
 find_package(catkin REQUIRED COMPONENTS genmsg std_msgs geometry_msgs)
 
 catkin_python_setup()
@@ -15,6 +16,7 @@ if(UR10_CATCH_VENV)
   catkin_add_env_hooks(50.ur10_catch_venv SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
 endif()
 
+add_message_files(FILES Feedback.msg)
 add_service_files(FILES MovePose.srv MoveJoints.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
@@ -26,4 +28,4 @@ target_link_libraries(ur10_catch_loopback ${CMAKE_DL_LIBS})
 
 catkin_install_python(PROGRAMS scripts/throw_sim.py scripts/catch_controller.py
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY launch urdf srv DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch urdf msg srv rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -20,6 +20,7 @@
   <arg name="down_angle_range" default="" doc="Launch angle below horizontal (deg); empty: the profile's (0-45)."/>
   <arg name="lateral_angle_range" default="" doc="Lateral heading angle (deg); empty: the profile's (-15 to 15)."/>
   <arg name="gravity" default="" doc="Gravity (m/s^2), no drag; empty: the profile's (9.81)."/>
+  <arg name="rviz" default="false" doc="Open RViz with rviz/catch.rviz: the arm, /tf and /catch_markers (needs a DISPLAY)."/>
 
   <arg name="strategy" default="greedy" doc="Catch strategy: greedy (the coursework's) or model."/>
   <arg name="throws" default="0" doc="Throws to catch before the controller prints its summary and exits; 0: forever."/>

@@ -9,6 +9,7 @@
   <arg name="real_time" default="false" doc="Play each move (and URScript sleeps) at wall speed, shown in the GUI if it is open."/>
   <arg name="gui" default="false" doc="Open PyBullet's GUI (needs a DISPLAY; headless otherwise)."/>
   <arg name="reveal_throw" default="false" doc="Publish the hidden throw on /debug/throw (teaching and tests only)."/>
+  <arg name="rviz" default="false" doc="Open RViz with rviz/catch.rviz: the arm, /tf and /catch_markers (needs a DISPLAY)."/>
 
   <include file="$(find ur10_catch)/launch/sim.launch">
     <arg name="profile" value="coursework"/>
@@ -18,5 +19,6 @@
     <arg name="real_time" value="$(arg real_time)"/>
     <arg name="gui" value="$(arg gui)"/>
     <arg name="reveal_throw" value="$(arg reveal_throw)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
   </include>
 </launch>

@@ -21,6 +21,7 @@
   <arg name="down_angle_range" default="" doc="Launch angle below horizontal (deg); empty: the profile's (0-45)."/>
   <arg name="lateral_angle_range" default="" doc="Lateral heading angle (deg); empty: the profile's (-15 to 15)."/>
   <arg name="gravity" default="" doc="Gravity (m/s^2), no drag; empty: the profile's (9.81)."/>
+  <arg name="rviz" default="false" doc="Open RViz with rviz/catch.rviz: the arm, /tf and /catch_markers (needs a DISPLAY)."/>
 
   <param name="robot_description" textfile="$(find ur10_catch)/urdf/ur10.urdf"/>
   <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
@@ -49,5 +50,8 @@
     <rosparam if="$(eval speed_range != '')" param="speed_range" subst_value="true">$(arg speed_range)</rosparam>
     <rosparam if="$(eval down_angle_range != '')" param="down_angle_range" subst_value="true">$(arg down_angle_range)</rosparam>
     <rosparam if="$(eval lateral_angle_range != '')" param="lateral_angle_range" subst_value="true">$(arg lateral_angle_range)</rosparam>
+  </node>
+  <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(find ur10_catch)/rviz/catch.rviz">
+    <env name="LD_PRELOAD" value="$(optenv UR10_CATCH_LOOPBACK_PRELOAD)"/>   <!-- roscpp: README, "Network" -->
   </node>
 </launch>

@@ -4,6 +4,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 LAUNCH = Path(__file__).resolve().parents[1] / "launch"
+LAUNCH_ONLY = {"rviz"}   # sim.launch's args for other nodes than throw_sim
 
 
 def args(name: str) -> dict:
@@ -28,4 +29,12 @@ def test_catch_launch_declares_every_sim_arg_with_the_same_default_and_passes_th
 def test_every_sim_arg_becomes_a_node_param():
     node = ET.parse(LAUNCH / "sim.launch").getroot().find("node[@name='throw_sim']")
     params = {p.get("name") for p in node.findall("param")} | {p.get("param") for p in node.findall("rosparam")}
-    assert set(args("sim.launch")) == params
+    assert set(args("sim.launch")) - LAUNCH_ONLY == params
+
+
+def test_rviz_opens_catch_rviz_on_loopback_from_every_launch_file():
+    node = ET.parse(LAUNCH / "sim.launch").getroot().find("node[@name='rviz']")
+    assert node.get("if") == "$(arg rviz)" and "rviz/catch.rviz" in node.get("args")
+    assert node.find("env").get("value") == "$(optenv UR10_CATCH_LOOPBACK_PRELOAD)"
+    passed = ET.parse(LAUNCH / "coursework.launch").getroot().find("include/arg[@name='rviz']")
+    assert passed.get("value") == "$(arg rviz)" and args("coursework.launch")["rviz"].get("default") == "false"

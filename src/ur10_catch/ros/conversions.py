@@ -8,6 +8,8 @@ from geometry_msgs.msg import Pose as PoseMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Header
 
+from ur10_catch.msg import Feedback as FeedbackMsg
+
 from ..feedback import Feedback, MoveResult
 from ..kinematics import BASE_FRAME, JOINT_NAMES
 from ..throws import Throw
@@ -62,3 +64,10 @@ def result_from_response(response) -> MoveResult:
 def throw_msg(throw: Throw) -> Float64MultiArray:
     """/debug/throw: [x0, y0, z0, vx, vy, vz], launch point in m and velocity in m/s, base."""
     return Float64MultiArray(data=[float(v) for v in throw.as_array()])
+
+
+def feedback_msg(throw_id: int, feedback: Feedback, pose: Pose, stamp) -> FeedbackMsg:
+    """/feedback: the errors (m, deg), caught and tool0's pose in base, stamped with the change's time."""
+    return FeedbackMsg(header=Header(stamp=stamp, frame_id=FRAME), throw_id=int(throw_id),
+                       distance_error=float(feedback.distance_error_m), angular_error=float(feedback.angular_error_deg),
+                       caught=bool(feedback.caught), tool_pose=pose_to_msg(pose))

@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import threading
 import time
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,7 +15,9 @@ from robot_control_simulation.srv import ball_traj, ball_trajResponse
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, String, UInt32
 from std_srvs.srv import Trigger, TriggerResponse
+from visualization_msgs.msg import MarkerArray
 
+from ur10_catch.msg import Feedback as FeedbackMsg
 from ur10_catch.srv import MoveJoints, MoveJointsResponse, MovePose, MovePoseResponse
 
 from ..bullet import BulletScene
@@ -24,9 +27,11 @@ from ..script_runner import ProgramRunner
 from ..throws import Throw
 from ..transforms import Pose
 from ..world import World
-from . import conversions, params
+from . import conversions, markers, params
 
 SCRIPT_TOPIC = "/ur_hardware_interface/script_command"   # the UR ROS driver's URScript topic
+MARKER_PERIOD_S = 0.05     # /catch_markers at most this often (s); the last change always goes out
+CHANGES_KEPT = 1000        # changes waiting for /feedback (a bound, never reached at any real move rate)
 _ROSOUT = {"info": rospy.loginfo, "warn": rospy.logwarn, "error": rospy.logerr}
 
 
@@ -43,6 +48,7 @@ class _State:
     pose: Pose
     throw_id: int
     throw: Throw
+    stamp: rospy.Time = None    # when the change was made (ROS time): /feedback's header stamp
 
 
 class ThrowSimNode:
@@ -53,6 +59,9 @@ class ThrowSimNode:
         /caught (std_msgs/Bool), /throw_id (std_msgs/UInt32: throws drawn so far),
         /ee_pose (geometry_msgs/PoseStamped, base),
         /debug/throw (std_msgs/Float64MultiArray [x0, y0, z0, vx, vy, vz]; only with ~reveal_throw);
+        /feedback (ur10_catch/Feedback: the errors, caught, throw id and tool pose, stamped, in base): once
+        per change, not republished; /catch_markers (visualization_msgs/MarkerArray, base): the readings of
+        the current throw for RViz (ur10_catch.ros.markers), while someone subscribes;
         and /joint_states (sensor_msgs/JointState, rad, stamped) at ~joint_state_rate, from which
         robot_state_publisher makes /tf.
     Subscribes: /ur_hardware_interface/script_command (std_msgs/String): URScript programs, run as the UR
@@ -74,6 +83,10 @@ class ThrowSimNode:
         self.world = World(params.sim_config(), BulletScene(gui=gui), animate=self.options.real_time)
         self._lock = threading.Lock()
         self._pubs = self._advertise()
+        self._changes = deque(maxlen=CHANGES_KEPT)   # states for /feedback, appended under the lock
+        self._readings = markers.ThrowReadings()      # the publisher thread's own
+        self._drawn = None                            # the last state in self._readings
+        self._markers_stale, self._next_markers = False, 0.0
         rospy.Service("move_j_pose", MovePose, lambda req: self._move_pose(req, self.world.move_j_pose))
         rospy.Service("move_l", MovePose, lambda req: self._move_pose(req, self.world.move_l))
         rospy.Service("move_joints", MoveJoints, self._move_joints)
@@ -97,7 +110,8 @@ class ThrowSimNode:
             return rospy.Publisher(topic, kind, queue_size=1, latch=True)
         pubs = {"distance": latched("distance_error", Float64), "angle": latched("angular_error", Float64),
                 "caught": latched("caught", Bool), "throw_id": latched("throw_id", UInt32),
-                "joints": latched("joint_states", JointState), "pose": latched("ee_pose", PoseStamped)}
+                "joints": latched("joint_states", JointState), "pose": latched("ee_pose", PoseStamped),
+                "feedback": latched("feedback", FeedbackMsg), "markers": latched("catch_markers", MarkerArray)}
         if self.options.reveal_throw:
             pubs["throw"] = latched("debug/throw", Float64MultiArray)
         return pubs
@@ -176,7 +190,8 @@ class ThrowSimNode:
     def _changed(self) -> None:
         """Capture the state for the topics and wake the publisher (call with the lock held)."""
         w = self.world
-        self._state = _State(w.feedback, w.pose, w.throws, w.throw)
+        self._state = _State(w.feedback, w.pose, w.throws, w.throw, rospy.Time.now())
+        self._changes.append(self._state)
         self._wake.set()
 
     def _publish_loop(self) -> None:
@@ -194,6 +209,8 @@ class ThrowSimNode:
             self._rethrow_if_due()
             state, now = self._state, time.monotonic()
             try:
+                self._publish_changes()
+                self._publish_markers(now)
                 if changed or now >= next_state:
                     self._publish(state, reveal=state.throw_id != published_throw)
                     published_throw, next_state = state.throw_id, now + state_period
@@ -216,6 +233,25 @@ class ThrowSimNode:
         self._pubs["pose"].publish(conversions.pose_stamped(state.pose, now))
         if reveal and "throw" in self._pubs:
             self._pubs["throw"].publish(conversions.throw_msg(state.throw))
+
+    def _publish_changes(self) -> None:
+        """/feedback once for every change captured since the last call, in order; each is a reading."""
+        while self._changes:
+            state = self._changes.popleft()
+            self._pubs["feedback"].publish(conversions.feedback_msg(state.throw_id, state.feedback, state.pose,
+                                                                    state.stamp))
+            self._readings.add(markers.Reading(state.throw_id, state.pose, state.feedback))
+            self._drawn, self._markers_stale = state, True
+
+    def _publish_markers(self, now: float) -> None:
+        """/catch_markers after changes, at most every MARKER_PERIOD_S, and only while someone listens (the
+        next change or republishing tick after a subscriber comes sends the picture)."""
+        if not self._markers_stale or now < self._next_markers or not self._pubs["markers"].get_num_connections():
+            return
+        drawn = self._drawn
+        throw = drawn.throw if self.options.reveal_throw else None
+        self._pubs["markers"].publish(markers.catch_markers(self._readings, self.world.profile, drawn.stamp, throw))
+        self._markers_stale, self._next_markers = False, now + MARKER_PERIOD_S
 
     def spin(self) -> None:
         rospy.spin()
