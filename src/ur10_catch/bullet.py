@@ -80,13 +80,22 @@ class CameraView:
     far_m: float = 10.0
 
 
+# The GUI's camera: the arm and the region where throws are caught (about 0.3-1.4 m forward, 0-1.6 m up),
+# seen from the side, so a throw's flight along +y is seen across the picture.
+GUI_VIEW = CameraView(target=(0.0, 0.5, 0.9), distance=1.7, yaw_deg=70.0, pitch_deg=-18.0, width=1200, height=720)
+
+
 class BulletScene:
     """The UR10 (self-collision on) and a floor plane at z = 0, in one private BulletClient."""
 
-    def __init__(self, urdf_path: Path = URDF_PATH, gui: bool = False):
+    def __init__(self, urdf_path: Path = URDF_PATH, gui: bool = False, gui_view: CameraView = GUI_VIEW):
+        """With ``gui``, PyBullet's window (``gui_view``'s width and height, px) opens framed on ``gui_view``,
+        its side panels off."""
         mode = pybullet.GUI if gui else pybullet.DIRECT
         with _c_output_discarded():
-            self._p = BulletClient(connection_mode=mode)
+            self._p = BulletClient(connection_mode=mode, options=f"--width={gui_view.width} --height={gui_view.height}"
+                                   if gui else "")
+        self.gui = gui
         plane = self._p.createCollisionShape(pybullet.GEOM_PLANE)
         self.floor = self._p.createMultiBody(baseMass=0, baseCollisionShapeIndex=plane)
         self.robot = self._p.loadURDF(str(urdf_path), useFixedBase=True, baseOrientation=ROOT_IN_BASE,
@@ -105,6 +114,8 @@ class BulletScene:
         # the base rests on the floor, so that pair is filtered too.
         self._p.setCollisionFilterPair(self.robot, self.robot, -1, self._link_index["shoulder_link"], 0)
         self._p.setCollisionFilterPair(self.robot, self.floor, -1, -1, 0)
+        if gui:
+            self.frame_gui(gui_view)
 
     def close(self) -> None:
         """Disconnect the physics client."""
@@ -168,6 +179,35 @@ class BulletScene:
         """A small visual-only sphere at ``position`` (m), e.g. a revealed catch point."""
         shape = self._p.createVisualShape(pybullet.GEOM_SPHERE, radius=radius, rgbaColor=list(rgba))
         self._p.createMultiBody(baseMass=0, baseVisualShapeIndex=shape, basePosition=list(position))
+
+    def frame_gui(self, view: CameraView = GUI_VIEW) -> None:
+        """Point the GUI's camera at ``view`` (target, distance, yaw, pitch) and hide its side panels."""
+        self._p.configureDebugVisualizer(pybullet.COV_ENABLE_GUI, 0)
+        self._p.resetDebugVisualizerCamera(view.distance, view.yaw_deg, view.pitch_deg, list(view.target))
+
+    def debug_line(self, start, end, rgb, width_px: float = 2.0, replace: int = -1) -> int:
+        """A GUI line from ``start`` to ``end`` (m, base); ``replace``: the id of one to move. Its id (-1 headless)."""
+        return self._p.addUserDebugLine(list(map(float, start)), list(map(float, end)), list(rgb),
+                                        lineWidth=width_px, replaceItemUniqueId=replace)
+
+    def debug_points(self, points, rgb, size_px: float = 3.0) -> int:
+        """GUI dots at ``points`` (n x 3, m, base), all of colour ``rgb`` (0-1); its id (-1 headless)."""
+        points = np.asarray(points, dtype=float).reshape(-1, 3)
+        return self._p.addUserDebugPoints(points.tolist(), [list(rgb)] * len(points), pointSize=size_px)
+
+    def debug_text(self, text: str, position, rgb, size: float = 1.3, replace: int = -1) -> int:
+        """GUI text at ``position`` (m, base), facing the camera; its id (-1 headless)."""
+        return self._p.addUserDebugText(text, list(map(float, position)), list(rgb), textSize=size,
+                                        replaceItemUniqueId=replace)
+
+    def remove_debug(self, item: int) -> None:
+        """Remove one GUI debug item (ids below 0, as headless ones are, are ignored)."""
+        if item >= 0:
+            self._p.removeUserDebugItem(item)
+
+    def clear_debug(self) -> None:
+        """Remove every GUI debug item."""
+        self._p.removeAllUserDebugItems()
 
     def render(self, view: CameraView = CameraView()) -> np.ndarray:
         """An RGB image (height x width x 3, uint8) from PyBullet's software renderer (no display needed)."""

@@ -10,7 +10,6 @@ values: no master is needed.
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,19 +18,17 @@ from geometry_msgs.msg import Pose as PoseMsg
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
-from ..feedback import Feedback
 from ..profiles import Profile
+from ..readings import Reading, ThrowReadings, angle_colour, closest_on_flight
 from ..throws import Throw
-from ..transforms import Pose
 from .conversions import FRAME
 
 
 @dataclass(frozen=True)
 class MarkerOptions:
-    """Readings kept per throw (the latest; bounds the markers of a long throw), sizes (m), alphas (0-1),
-    the angle (deg) drawn fully red, and the samples of the flight and of the closest-point search."""
+    """Sizes (m), alphas (0-1), the angle (deg) drawn fully red, and the samples of the flight and of the
+    closest-point search."""
 
-    max_readings: int = 200
     path_width_m: float = 0.008
     tool_dot_m: float = 0.02
     sphere_alpha: float = 0.08
@@ -44,58 +41,12 @@ class MarkerOptions:
     closest_samples: int = 4000
 
 
-@dataclass(frozen=True)
-class Reading:
-    """One change of the simulation: throw id, the tool pose (base) and the feedback there."""
-
-    throw_id: int
-    pose: Pose
-    feedback: Feedback
-
-
-class ThrowReadings:
-    """The readings of the current throw (the last ``max_readings``) and its catch point; a new throw id
-    starts afresh, which is what clears the previous throw's markers."""
-
-    def __init__(self, options: MarkerOptions = MarkerOptions()):
-        self.options = options
-        self.throw_id = None
-        self.readings: deque = deque(maxlen=options.max_readings)
-        self.catch_point = None
-
-    def add(self, reading: Reading) -> None:
-        """Keep ``reading``; the first caught one of a throw is its catch point (m, base)."""
-        if reading.throw_id != self.throw_id:
-            self.throw_id, self.catch_point = reading.throw_id, None
-            self.readings.clear()
-        self.readings.append(reading)
-        if reading.feedback.caught and self.catch_point is None:
-            self.catch_point = np.array(reading.pose.position, dtype=float)
-
-
-def angle_colour(angle_deg: float, worst_angle_deg: float = 90.0) -> tuple:
-    """(r, g, b) in 0-1: green at 0 deg, yellow half way, red at ``worst_angle_deg`` and beyond; grey for NaN."""
-    if not np.isfinite(angle_deg):
-        return 0.5, 0.5, 0.5
-    t = float(np.clip(angle_deg / worst_angle_deg, 0.0, 1.0))
-    return min(1.0, 2.0 * t), min(1.0, 2.0 * (1.0 - t)), 0.0
-
-
-def closest_on_flight(profile: Profile, throw: Throw, point, samples: int = 4000) -> tuple:
-    """The flight's point (m) nearest ``point`` among about ``samples`` of the profile's flight targets,
-    and the profile's direction of flight there (unit): the coursework profile's samples all, the exact
-    one's to about a millimetre."""
-    _, points, directions = profile.flight_targets(throw, samples)
-    i = int(np.argmin(np.sum((points - np.asarray(point, dtype=float)) ** 2, axis=1)))
-    direction = directions[i] / max(float(np.linalg.norm(directions[i])), 1e-12)
-    return points[i], direction
-
-
-def catch_markers(state: ThrowReadings, profile: Profile, stamp, throw: Throw | None = None) -> MarkerArray:
+def catch_markers(state: ThrowReadings, profile: Profile, stamp, throw: Throw | None = None,
+                  o: MarkerOptions = MarkerOptions()) -> MarkerArray:
     """The whole picture of the current throw: a DELETEALL first (the last throw's markers go), then the
     reading spheres, tool dots, path, hand arrow, catch marker and, with ``throw`` (reveal_throw), the flight,
     its closest point and the direction there. Ids are stable per namespace within a throw."""
-    o, header = state.options, Header(stamp=stamp, frame_id=FRAME)
+    header = Header(stamp=stamp, frame_id=FRAME)
     markers = [Marker(header=header, action=Marker.DELETEALL)]
     readings = list(state.readings)
     for i, r in enumerate(readings):

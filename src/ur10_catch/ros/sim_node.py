@@ -23,6 +23,8 @@ from ur10_catch.srv import MoveJoints, MoveJointsResponse, MovePose, MovePoseRes
 from ..bullet import BulletScene
 from ..exceptions import MoveRefused
 from ..feedback import Feedback, MoveResult
+from ..gui_drawing import GuiDrawing
+from ..readings import Reading, ThrowReadings
 from ..script_runner import ProgramRunner
 from ..throws import Throw
 from ..transforms import Pose
@@ -83,8 +85,9 @@ class ThrowSimNode:
         self.world = World(params.sim_config(), BulletScene(gui=gui), animate=self.options.real_time)
         self._lock = threading.Lock()
         self._pubs = self._advertise()
+        self._drawing = GuiDrawing(self.world.scene, self.world.profile) if gui else None   # the readings in the GUI
         self._changes = deque(maxlen=CHANGES_KEPT)   # states for /feedback, appended under the lock
-        self._readings = markers.ThrowReadings()      # the publisher thread's own
+        self._readings = ThrowReadings()      # the publisher thread's own
         self._drawn = None                            # the last state in self._readings
         self._markers_stale, self._next_markers = False, 0.0
         rospy.Service("move_j_pose", MovePose, lambda req: self._move_pose(req, self.world.move_j_pose))
@@ -192,6 +195,8 @@ class ThrowSimNode:
         w = self.world
         self._state = _State(w.feedback, w.pose, w.throws, w.throw, rospy.Time.now())
         self._changes.append(self._state)
+        if self._drawing is not None:   # PyBullet is not thread-safe: drawn here, under the lock, by the mover
+            self._drawing.show(Reading(w.throws, w.pose, w.feedback), w.throw if self.options.reveal_throw else None)
         self._wake.set()
 
     def _publish_loop(self) -> None:
@@ -240,7 +245,7 @@ class ThrowSimNode:
             state = self._changes.popleft()
             self._pubs["feedback"].publish(conversions.feedback_msg(state.throw_id, state.feedback, state.pose,
                                                                     state.stamp))
-            self._readings.add(markers.Reading(state.throw_id, state.pose, state.feedback))
+            self._readings.add(Reading(state.throw_id, state.pose, state.feedback))
             self._drawn, self._markers_stale = state, True
 
     def _publish_markers(self, now: float) -> None:

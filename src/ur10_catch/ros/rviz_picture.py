@@ -1,0 +1,72 @@
+"""The docs' RViz picture: a throw being worked on, seen in RViz (rviz/catch.rviz) on a private X server.
+
+``python -m ur10_catch.ros.rviz_picture [OUT.png]`` (in a sourced workspace) starts Xvfb, a ROS master on a
+free loopback port (no rosout, as the bench does), ``sim.launch rviz:=true reveal_throw:=true`` on it, then
+makes a few moves of the greedy strategy from this process and writes a screenshot, docs/img/rviz.png by
+default. Everything it starts is stopped in a ``finally``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+import time
+from pathlib import Path
+
+import rospy
+
+from ..bench.ros_bench import Processes, RosOptions, free_port, ros_environment, wait_for_master
+from ..pictures import REPO, PictureOptions, screenshot, xvfb
+from ..profiles import COURSEWORK
+from ..runner import run_throw
+from ..strategies import make_strategy
+from .arm_client import RosArm
+
+LOOPBACK_SHIM = REPO / "build" / "ws" / "devel" / "lib" / "libur10_catch_loopback.so"
+
+
+def rviz_picture(path: Path, options: PictureOptions | None = None, ros: RosOptions | None = None) -> Path:
+    """RViz after ``options.moves`` greedy moves of one coursework throw (seed ``options.seed``), as a PNG."""
+    options, ros = options or PictureOptions(), ros or RosOptions()
+    with xvfb(options.width, options.height, options.timeout_s) as display, tempfile.TemporaryDirectory() as tmp:
+        port = free_port()
+        env = ros_environment(ros.setup_bash, port, Path(tmp))
+        env.update(DISPLAY=display, UR10_CATCH_LOOPBACK_PRELOAD=str(LOOPBACK_SHIM if LOOPBACK_SHIM.exists() else ""))
+        procs = Processes(env, Path(tmp), ros.stop_timeout_s)
+        try:
+            core = procs.start("rosmaster", ["rosmaster", "--core", "-p", str(port)])
+            wait_for_master(env["ROS_MASTER_URI"], core, ros.timeout_s)
+            procs.start("sim", ["roslaunch", "ur10_catch", "sim.launch", "rviz:=true", "reveal_throw:=true",
+                                f"seed:={options.seed}", "profile:=coursework"])
+            _work_on_a_throw(env, options)
+            time.sleep(options.settle_s)
+            return screenshot(display, path)
+        finally:
+            procs.stop_all()
+
+
+def _work_on_a_throw(env: dict, options: PictureOptions) -> None:
+    """Greedy moves on the simulation's throw, from this process (rospy reads the master from the environment)."""
+    for key in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOSTNAME"):
+        os.environ[key] = env[key]
+    rospy.init_node("rviz_picture", disable_signals=True)
+    arm = RosArm(timeout_s=options.timeout_s * 3)
+    time.sleep(options.settle_s)      # RViz comes up meanwhile: it then sees every reading drawn
+    strategy = make_strategy(options.strategy, log=lambda line: None, profile=COURSEWORK)
+    run_throw(strategy, arm, max_moves=options.moves)
+    rospy.signal_shutdown("picture taken")
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("out", nargs="?", type=Path, default=REPO / "docs" / "img" / "rviz.png")
+    parser.add_argument("--seed", type=int, default=PictureOptions.seed)
+    parser.add_argument("--moves", type=int, default=PictureOptions.moves)
+    args = parser.parse_args(argv)
+    print(rviz_picture(args.out, PictureOptions(seed=args.seed, moves=args.moves)))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
