@@ -1,0 +1,74 @@
+"""Speed without changing a single outcome: a short default-suite bench, recorded once from main 57ee01d as
+tests/data/bench_outcomes.json, must come out the same (suites, moves, catches, errors and traces to 1e-9).
+
+Regenerate (only when an outcome changes on purpose, and say so in the commit):
+``build/venv/bin/python tests/test_outcomes_fixture.py``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from ur10_catch.bench.options import BenchOptions
+from ur10_catch.bench.suite import make_suite, throw_to_list
+from ur10_catch.bench.worker import run_suite
+from ur10_catch.config import SimConfig
+from ur10_catch.profiles import profile_named
+
+FIXTURE = Path(__file__).parent / "data" / "bench_outcomes.json"
+SUITES = {"exact": 12, "coursework": 6}   # profile: throws (seed 2026, both strategies)
+SEED = 2026
+TOLERANCE = 1e-9
+WALL_TIMES = ("wall_time_s", "move_wall_time_s")
+
+
+def bench_outcomes(profile: str) -> dict:
+    """The suite and every per-throw record (wall times left out) of the bench on ``profile``, one process."""
+    options = BenchOptions(throws=SUITES[profile], seed=SEED, workers=1, progress=False,
+                           sim=SimConfig(profile=profile_named(profile)))
+    suite = make_suite(options.throws, options.seed, options.sim)
+    records = run_suite(options, suite)
+    return {"suite": [throw_to_list(t) for t in suite],
+            "records": [{k: v for k, v in r.as_dict().items() if k not in WALL_TIMES} for r in records]}
+
+
+def assert_close(got, want, where: str) -> None:
+    """Equal structure; bools, ints and strings exactly, floats to TOLERANCE."""
+    if isinstance(want, dict):
+        assert list(got) == list(want), where
+        for k in want:
+            assert_close(got[k], want[k], f"{where}.{k}")
+    elif isinstance(want, list):
+        assert len(got) == len(want), f"{where}: {len(got)} items, expected {len(want)}"
+        for i, (g, w) in enumerate(zip(got, want)):
+            assert_close(g, w, f"{where}[{i}]")
+    elif isinstance(want, float) and not isinstance(want, bool):
+        assert abs(got - want) <= TOLERANCE, f"{where}: {got!r} != {want!r}"
+    else:
+        assert got == want and type(got) is type(want), f"{where}: {got!r} != {want!r}"
+
+
+@pytest.mark.parametrize("profile", sorted(SUITES))
+def test_the_bench_reproduces_the_recorded_outcomes(profile):
+    want = json.loads(FIXTURE.read_text())[profile]
+    got = json.loads(json.dumps(bench_outcomes(profile)))
+    assert_close(got, want, profile)
+
+
+def test_the_comparison_can_fail():
+    want = {"records": [{"caught": True, "moves": 3, "trace": [[0.1, 2.0]]}]}
+    for bad in ({"records": [{"caught": False, "moves": 3, "trace": [[0.1, 2.0]]}]},
+                {"records": [{"caught": True, "moves": 4, "trace": [[0.1, 2.0]]}]},
+                {"records": [{"caught": True, "moves": 3, "trace": [[0.1 + 1e-8, 2.0]]}]}):
+        with pytest.raises(AssertionError):
+            assert_close(bad, want, "doc")
+    assert_close({"records": [{"caught": True, "moves": 3, "trace": [[0.1 + 1e-12, 2.0]]}]}, want, "doc")
+
+
+if __name__ == "__main__":
+    FIXTURE.parent.mkdir(exist_ok=True)
+    FIXTURE.write_text(json.dumps({p: bench_outcomes(p) for p in sorted(SUITES)}, indent=1) + "\n")
+    print(f"wrote {FIXTURE}")
