@@ -6,6 +6,7 @@ configurations per pose), from which the one nearest the current joints and insi
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -113,29 +114,60 @@ def inverse_all(T: np.ndarray, model: Ur10Model = UR10, q_ref=None,
     At the wrist singularity (wrist 2 at 0 or pi) a branch's solutions are a one-parameter family; the
     member within the limits nearest ``q_ref`` (rad, default zeros) stands for it (see WristSingularity).
     """
+    solutions = _solutions(T, model, q_ref, wrist)
+    return np.array(solutions) if solutions else np.empty((0, 6))
+
+
+def _solutions(T: np.ndarray, model: Ur10Model, q_ref, wrist: WristSingularity) -> list:
+    """inverse_all's solutions as a list of 6-lists of floats (rad, wrapped into (-pi, pi]).
+
+    Scalar ``math`` for the 6x6 work (far cheaper so than in numpy), bit for bit the numpy formulas: the same
+    IEEE operations in the same order, numpy's own hypot (math.hypot rounds differently) and frame 1's
+    transform from numpy's matmul (its FMA kernels cannot be reproduced in scalar Python). Bit for bit,
+    because a strategy comparing errors (greedy's ``after <= before``) turns an ulp into another throw.
+    Only the wrist singularity's family search (``_nearest_in_family``) works on arrays.
+    """
+    T = np.asarray(T, dtype=float)
     R, p = T[:3, :3], T[:3, 3]
-    q_ref = np.zeros(6) if q_ref is None else np.asarray(q_ref, dtype=float)
+    p5 = (p - model.d6 * R[:, 2]).tolist()
     solutions = []
-    for t1 in _shoulder_pans(p - model.d6 * R[:, 2], model):
-        T1 = _dh_inverse(t1, model.d1, 0.0, np.pi / 2) @ T    # tool0 in frame 1
+    for t1 in _shoulder_pans(p5[0], p5[1], model):
+        T1 = (_dh_inverse(t1, model.d1, 0.0, np.pi / 2) @ T).tolist()
         # Along frame 1's z (the shoulder-lift axis) tool0's axes read z: cos(wrist 2), and (x, y):
         # sin(wrist 2) times (cos, -sin)(wrist 3).
-        xn, yn, zn = T1[2, 0], T1[2, 1], T1[2, 2]
-        s5_abs = np.hypot(xn, yn)   # |sin(wrist 2)|: well conditioned near 0 and pi, where arccos is not
-        signs = np.array([1.0, -1.0])   # wrist 2 on either side, wrist 3 turned to match
-        t5, t6 = np.arctan2(signs * s5_abs, zn), np.arctan2(-signs * yn, signs * xn)
-        if s5_abs >= wrist.near_sin:
-            rows = _arm_rows(T1, t1, t5, t6, model)
-            solutions.extend(rows[~np.isnan(rows[:, 1])])
+        xn, yn, zn = T1[2][0], T1[2][1], T1[2][2]
+        s5_abs = _hypot(xn, yn)   # |sin(wrist 2)|: well conditioned near 0 and pi, where arccos is not
+        if s5_abs < wrist.near_sin:
+            solutions.extend(_wrapped(q.tolist()) for q in _singular_solutions(T, t1, q_ref, model, wrist))
             continue
-        half_turn = wrist.pose_tolerance_rad / s5_abs if s5_abs > 0.0 else np.inf
-        if half_turn >= np.pi:   # the singularity: one family (both signs give it), wrist 3 free
-            t5, t6, half_turn = t5[:1], np.array([q_ref[5]]), np.pi
-        for t5_i, t6_i in zip(t5, t6):
-            solutions.extend(_nearest_in_family(T1, t1, t5_i, t6_i, half_turn, q_ref, model, wrist))
-    if not solutions:
-        return np.empty((0, 6))
-    return np.angle(np.exp(1j * np.array(solutions)))
+        # wrist 2 on either side (sign +-1), wrist 3 turned to match: atan2(+-s5, zn), atan2(-+yn, +-xn)
+        solutions.extend(_arm_rows_scalar(T1, t1, math.atan2(s5_abs, zn), math.atan2(-yn, xn),
+                                          math.atan2(-s5_abs, zn), math.atan2(yn, -xn), model))
+    return solutions
+
+
+def _hypot(x: float, y: float) -> float:
+    """numpy's hypot (the C library's) of two floats: math.hypot can differ from it by an ulp."""
+    return float(np.hypot(x, y))
+
+
+def _singular_solutions(T: np.ndarray, t1: float, q_ref, model: Ur10Model, wrist: WristSingularity) -> list:
+    """The solutions with shoulder pan t1 at or near the wrist singularity (the family search), in numpy: an
+    ulp in frame 1's transform moves these ill-conditioned solutions by more than 1e-9 rad, so it is formed
+    exactly as it always was."""
+    q_ref = np.zeros(6) if q_ref is None else np.asarray(q_ref, dtype=float)
+    T1 = _dh_inverse(t1, model.d1, 0.0, np.pi / 2) @ T
+    xn, yn, zn = T1[2, 0], T1[2, 1], T1[2, 2]
+    s5_abs = np.hypot(xn, yn)
+    signs = np.array([1.0, -1.0])
+    t5, t6 = np.arctan2(signs * s5_abs, zn), np.arctan2(-signs * yn, signs * xn)
+    half_turn = wrist.pose_tolerance_rad / s5_abs if s5_abs > 0.0 else np.inf
+    if half_turn >= np.pi:   # the singularity: one family (both signs give it), wrist 3 free
+        t5, t6, half_turn = t5[:1], np.array([q_ref[5]]), np.pi
+    found = []
+    for t5_i, t6_i in zip(t5, t6):
+        found.extend(_nearest_in_family(T1, t1, t5_i, t6_i, half_turn, q_ref, model, wrist))
+    return found
 
 
 def _dh_inverse(theta: float, d: float, a: float, alpha: float) -> np.ndarray:
@@ -147,14 +179,48 @@ def _dh_inverse(theta: float, d: float, a: float, alpha: float) -> np.ndarray:
     return inv
 
 
-def _shoulder_pans(p5: np.ndarray, model: Ur10Model) -> tuple:
-    """The two shoulder-pan angles (rad) that put the wrist centre p5 (m) at offset d4 from the arm plane."""
-    r = np.hypot(p5[0], p5[1])
+def _wrapped(q) -> list:
+    """Each angle (rad) wrapped into (-pi, pi] as np.angle(np.exp(1j * angle)) does it."""
+    return [math.atan2(math.sin(a), math.cos(a)) for a in q]
+
+
+def _arm_rows_scalar(T1, t1: float, t5a: float, t6a: float, t5b: float, t6b: float, model: Ur10Model) -> list:
+    """_arm_rows for the two wrist pairs (t5a, t6a), (t5b, t6b) in scalar math, wrapped: the reachable rows
+    in its order (elbow up for a then b, elbow down for a then b)."""
+    a2, a3, d5, d6 = model.a2, model.a3, model.d5, model.d6
+    arms = []
+    for t5, t6 in ((t5a, t6a), (t5b, t6b)):
+        c5, s5, c6, s6 = math.cos(t5), math.sin(t5), math.cos(t6), math.sin(t6)
+        x0, x1 = T1[0][0], T1[1][0]
+        y0, y1 = T1[0][1], T1[1][1]
+        z0, z1 = T1[0][2], T1[1][2]
+        x4_0 = (x0 * c6 - y0 * s6) * c5 - z0 * s5
+        x4_1 = (x1 * c6 - y1 * s6) * c5 - z1 * s5
+        px = (x0 * s6 + y0 * c6) * d5 + (T1[0][3] - d6 * z0)
+        pz = (x1 * s6 + y1 * c6) * d5 + (T1[1][3] - d6 * z1)
+        arms.append((t5, t6, px, pz, math.atan2(x4_1, x4_0)))
+    rows = []
+    for elbow in (1.0, -1.0):
+        for t5, t6, px, pz, phi4 in arms:
+            c3 = (px * px + pz * pz - a2 * a2 - a3 * a3) / (2 * a2 * a3)
+            slack = _hypot(px, pz) * REACH_ROUNDING_M / (a2 * a3)
+            if abs(c3) > 1.0 + slack:
+                continue
+            t3 = elbow * math.acos(min(max(c3, -1.0), 1.0))
+            t2 = math.atan2(pz, px) - math.atan2(a3 * math.sin(t3), a2 + a3 * math.cos(t3))
+            rows.append(_wrapped((t1, t2, t3, phi4 - t2 - t3, t5, t6)))
+    return rows
+
+
+def _shoulder_pans(p5x: float, p5y: float, model: Ur10Model) -> tuple:
+    """The two shoulder-pan angles (rad) that put the wrist centre (p5x, p5y, .) (m) at offset d4 from the
+    arm plane."""
+    r = _hypot(p5x, p5y)
     if r < abs(model.d4) - REACH_ROUNDING_M:
         return ()
-    phi = np.arctan2(p5[1], p5[0])
-    psi = np.arccos(np.clip(model.d4 / r, -1.0, 1.0))
-    return (phi + psi + np.pi / 2, phi - psi + np.pi / 2)
+    phi = math.atan2(p5y, p5x)
+    psi = math.acos(min(max(model.d4 / r, -1.0), 1.0))
+    return (phi + psi + math.pi / 2, phi - psi + math.pi / 2)
 
 
 def _arm_rows(T1: np.ndarray, t1: float, t5, t6, model: Ur10Model) -> np.ndarray:
@@ -245,14 +311,33 @@ def _promising(cost: np.ndarray, sizes: list, starts: int) -> np.ndarray:
 
 def nearest_solution(T: np.ndarray, q_ref, model: Ur10Model = UR10) -> np.ndarray | None:
     """The IK solution for T inside the limits nearest q_ref (each joint shifted by 2 pi as allowed)."""
-    q_ref = np.asarray(q_ref, dtype=float)
-    solutions = inverse_all(T, model, q_ref)
-    if not len(solutions):
-        return None
-    unwrapped, ok = unwrap_rows(solutions, q_ref, np.array(model.lower), np.array(model.upper))
-    cost = np.where(ok, np.sum(np.abs(unwrapped - q_ref), axis=1), np.inf)
-    best = int(np.argmin(cost))
-    return unwrapped[best] if ok[best] else None
+    q_ref = [float(v) for v in np.asarray(q_ref, dtype=float).reshape(-1)]
+    best, best_cost = None, math.inf
+    lower, upper = model.lower, model.upper
+    for q in _solutions(T, model, q_ref, WRIST_SINGULARITY):
+        unwrapped = _unwrap_scalar(q, q_ref, lower, upper)
+        if unwrapped is None:
+            continue
+        cost = sum(abs(u - r) for u, r in zip(unwrapped, q_ref))
+        if cost < best_cost:   # the first of equal costs, as argmin picks it
+            best, best_cost = unwrapped, cost
+    return None if best is None else np.array(best)
+
+
+def _unwrap_scalar(q, q_ref, lower, upper) -> list | None:
+    """unwrap_near for one solution (6 floats, rad) in scalar math: None if it does not fit the limits."""
+    out = []
+    for a, r, lo, hi in zip(q, q_ref, lower, upper):
+        d = a - r
+        u = r + math.atan2(math.sin(d), math.cos(d))
+        if u < lo - _UNWRAP_SNAP_RAD:
+            u += 2 * math.pi
+        if u > hi + _UNWRAP_SNAP_RAD:
+            u -= 2 * math.pi
+        if not lo - _UNWRAP_SNAP_RAD <= u <= hi + _UNWRAP_SNAP_RAD:
+            return None
+        out.append(min(max(u, lo), hi))
+    return out
 
 
 # A joint (rad) this little outside a limit after the 2 pi shifts is rounding (of a solution at +-2 pi),

@@ -1,13 +1,22 @@
 """Speed of the in-process simulation, one process: moves, IK solves, collision checks, feedback per second.
 
 Seeded and headless; each figure is a count divided by the wall time (perf_counter) of one loop. Part of
-every ``--report``; on its own: ``python -m ur10_catch.bench.speed``.
+every ``--report``; on its own: ``python -m ur10_catch.bench.speed [--json FILE]``. ``--compare TREE ...``
+measures checkouts side by side (each ``TREE/src`` on the path, in its own process, rounds interleaved,
+medians), so a speed-up is measured against the same machine load.
 """
 
 from __future__ import annotations
 
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
 import time
 from dataclasses import asdict, dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -107,5 +116,52 @@ def speed_lines(figures: SpeedFigures) -> list:
             f"feedback evaluations/s (exact closest point and angle): {f.feedbacks_per_s:.0f}"]
 
 
+# Run inside another checkout's interpreter: its measure_speed as JSON on stdout (older trees have no --json).
+_CHILD = ("import json; from ur10_catch.bench.speed import measure_speed; "
+          "print(json.dumps(measure_speed().as_dict()))")
+
+
+def measure_tree(tree: Path) -> dict:
+    """The SpeedFigures (as a dict) of the checkout at ``tree``, measured in a fresh process."""
+    env = {**os.environ, "PYTHONPATH": str(Path(tree).resolve() / "src")}
+    out = subprocess.run([sys.executable, "-c", _CHILD], env=env, check=True, capture_output=True, text=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def compare_trees(trees: list, rounds: int = 3) -> dict:
+    """Per tree, the median of each figure over ``rounds`` interleaved rounds (tree 1, 2, ..., 1, 2, ...)."""
+    runs = {str(t): [] for t in trees}
+    for _ in range(rounds):
+        for tree in trees:
+            runs[str(tree)].append(measure_tree(tree))
+    return {tree: {k: statistics.median(r[k] for r in rs) for k in rs[0]} for tree, rs in runs.items()}
+
+
+def comparison_lines(medians: dict) -> list:
+    """A line per tree: moves/s, IK solves/s, collision checks/s, feedback/s, and moves/s against the first."""
+    first = next(iter(medians.values()))["moves_per_s"]
+    return [f"{tree}: moves/s {m['moves_per_s']:.0f} ({m['moves_per_s'] / first:.2f}x the first), IK/s "
+            f"{m['ik_solves_per_s']:.0f}, checks/s {m['collision_checks_per_s']:.0f}, "
+            f"feedback/s {m['feedbacks_per_s']:.0f}" for tree, m in medians.items()]
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m ur10_catch.bench.speed", description=__doc__.split("\n")[0])
+    p.add_argument("--json", metavar="FILE", help="also write the figures (or the comparison) as JSON")
+    p.add_argument("--compare", nargs="+", metavar="TREE", help="checkouts to measure side by side")
+    p.add_argument("--rounds", type=int, default=3, help="interleaved rounds of --compare (default 3)")
+    args = p.parse_args(argv)
+    if args.compare:
+        doc = {"rounds": args.rounds, "medians": compare_trees(args.compare, args.rounds)}
+        lines = comparison_lines(doc["medians"])
+    else:
+        doc = measure_speed().as_dict()
+        lines = speed_lines(SpeedFigures(**doc))
+    print("speed of the simulation, one process:\n  " + "\n  ".join(lines))
+    if args.json:
+        Path(args.json).write_text(json.dumps(doc, indent=1) + "\n")
+    return 0
+
+
 if __name__ == "__main__":
-    print("speed of the simulation, one process:\n  " + "\n  ".join(speed_lines(measure_speed())))
+    sys.exit(main())

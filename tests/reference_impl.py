@@ -1,0 +1,110 @@
+"""The straightforward implementations that the fast paths replaced, kept as references for their tests:
+kinematics (numpy, main 57ee01d), and what else the tests compare against."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ur10_catch import kinematics
+from ur10_catch.kinematics import Ur10Model, WristSingularity
+
+
+def _dh_matrix(theta: float, d: float, a: float, alpha: float) -> np.ndarray:
+    ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
+    return np.array([[ct, -st * ca, st * sa, a * ct],
+                     [st, ct * ca, -ct * sa, a * st],
+                     [0.0, sa, ca, d],
+                     [0.0, 0.0, 0.0, 1.0]])
+
+
+def forward(q, model: Ur10Model = kinematics.UR10) -> np.ndarray:
+    """4x4 transform base_link -> tool0 for joint angles q (rad)."""
+    T = np.eye(4)
+    for theta, (d, a, alpha) in zip(q, model.dh):
+        T = T @ _dh_matrix(theta, d, a, alpha)
+    return T
+
+
+def inverse_all(T: np.ndarray, model: Ur10Model = kinematics.UR10, q_ref=None,
+                wrist: WristSingularity = kinematics.WRIST_SINGULARITY) -> np.ndarray:
+    """Every analytic IK solution (n x 6, rad, each in (-pi, pi]) for the tool0 transform T; may be empty.
+
+    At the wrist singularity (wrist 2 at 0 or pi) a branch's solutions are a one-parameter family; the
+    member within the limits nearest ``q_ref`` (rad, default zeros) stands for it (see WristSingularity).
+    """
+    R, p = T[:3, :3], T[:3, 3]
+    q_ref = np.zeros(6) if q_ref is None else np.asarray(q_ref, dtype=float)
+    solutions = []
+    for t1 in _shoulder_pans(p - model.d6 * R[:, 2], model):
+        T1 = _dh_inverse(t1, model.d1, 0.0, np.pi / 2) @ T    # tool0 in frame 1
+        # Along frame 1's z (the shoulder-lift axis) tool0's axes read z: cos(wrist 2), and (x, y):
+        # sin(wrist 2) times (cos, -sin)(wrist 3).
+        xn, yn, zn = T1[2, 0], T1[2, 1], T1[2, 2]
+        s5_abs = np.hypot(xn, yn)   # |sin(wrist 2)|: well conditioned near 0 and pi, where arccos is not
+        signs = np.array([1.0, -1.0])   # wrist 2 on either side, wrist 3 turned to match
+        t5, t6 = np.arctan2(signs * s5_abs, zn), np.arctan2(-signs * yn, signs * xn)
+        if s5_abs >= wrist.near_sin:
+            rows = _arm_rows(T1, t1, t5, t6, model)
+            solutions.extend(rows[~np.isnan(rows[:, 1])])
+            continue
+        half_turn = wrist.pose_tolerance_rad / s5_abs if s5_abs > 0.0 else np.inf
+        if half_turn >= np.pi:   # the singularity: one family (both signs give it), wrist 3 free
+            t5, t6, half_turn = t5[:1], np.array([q_ref[5]]), np.pi
+        for t5_i, t6_i in zip(t5, t6):
+            solutions.extend(kinematics._nearest_in_family(T1, t1, t5_i, t6_i, half_turn, q_ref, model, wrist))
+    if not solutions:
+        return np.empty((0, 6))
+    return np.angle(np.exp(1j * np.array(solutions)))
+
+
+def _dh_inverse(theta: float, d: float, a: float, alpha: float) -> np.ndarray:
+    """The inverse of _dh_matrix (a rigid transform: transposed rotation, rotated negated translation)."""
+    M = _dh_matrix(theta, d, a, alpha)
+    inv = np.eye(4)
+    inv[:3, :3] = M[:3, :3].T
+    inv[:3, 3] = -M[:3, :3].T @ M[:3, 3]
+    return inv
+
+
+def _shoulder_pans(p5: np.ndarray, model: Ur10Model) -> tuple:
+    """The two shoulder-pan angles (rad) that put the wrist centre p5 (m) at offset d4 from the arm plane."""
+    r = np.hypot(p5[0], p5[1])
+    if r < abs(model.d4) - kinematics.REACH_ROUNDING_M:
+        return ()
+    phi = np.arctan2(p5[1], p5[0])
+    psi = np.arccos(np.clip(model.d4 / r, -1.0, 1.0))
+    return (phi + psi + np.pi / 2, phi - psi + np.pi / 2)
+
+
+def _arm_rows(T1: np.ndarray, t1: float, t5, t6, model: Ur10Model) -> np.ndarray:
+    """Solutions (2k x 6, rad) for tool0 at T1 (in frame 1) with shoulder pan t1 and wrists 2 and 3 at each
+    pair of t5, t6 (k,): elbow up in the first k rows, elbow down in the rest; NaN where it cannot reach."""
+    a2, a3 = model.a2, model.a3
+    t5, t6 = np.broadcast_arrays(np.atleast_1d(t5), np.atleast_1d(t6))
+    c5, s5, c6, s6 = np.cos(t5), np.sin(t5), np.cos(t6), np.sin(t6)
+    # Frame 4 = T1 inv(T56) inv(T45), written out: its x axis and origin are all the planar arm needs.
+    x, y, z = T1[:3, 0, None], T1[:3, 1, None], T1[:3, 2, None]
+    x4 = (x * c6 - y * s6) * c5 - z * s5
+    o4 = (x * s6 + y * c6) * model.d5 + (T1[:3, 3] - model.d6 * T1[:3, 2])[:, None]
+    px, pz = np.concatenate([o4[0], o4[0]]), np.concatenate([o4[1], o4[1]])
+    # In frame 1 the shoulder-elbow plane is x-y (z1 is the shoulder axis): planar 2R + wrist 1.
+    c3 = (px * px + pz * pz - a2 * a2 - a3 * a3) / (2 * a2 * a3)
+    slack = np.hypot(px, pz) * kinematics.REACH_ROUNDING_M / (a2 * a3)   # c3 change for REACH_ROUNDING_M of reach
+    t3 = np.where(np.abs(c3) > 1.0 + slack, np.nan, np.arccos(np.clip(c3, -1, 1)))
+    t3[len(t5):] *= -1.0
+    t2 = np.arctan2(pz, px) - np.arctan2(a3 * np.sin(t3), a2 + a3 * np.cos(t3))
+    phi4 = np.arctan2(x4[1], x4[0])
+    t4 = np.concatenate([phi4, phi4]) - t2 - t3
+    return np.column_stack([np.full_like(t2, t1), t2, t3, t4, np.concatenate([t5, t5]), np.concatenate([t6, t6])])
+
+
+def nearest_solution(T: np.ndarray, q_ref, model: Ur10Model = kinematics.UR10) -> np.ndarray | None:
+    """The IK solution for T inside the limits nearest q_ref (each joint shifted by 2 pi as allowed)."""
+    q_ref = np.asarray(q_ref, dtype=float)
+    solutions = inverse_all(T, model, q_ref)
+    if not len(solutions):
+        return None
+    unwrapped, ok = kinematics.unwrap_rows(solutions, q_ref, np.array(model.lower), np.array(model.upper))
+    cost = np.where(ok, np.sum(np.abs(unwrapped - q_ref), axis=1), np.inf)
+    best = int(np.argmin(cost))
+    return unwrapped[best] if ok[best] else None

@@ -1,0 +1,135 @@
+"""Every fast path against the straightforward implementation it replaced (tests/reference_impl.py), on
+thousands of seeded random inputs with the singular and limit cases mixed in."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import reference_impl as ref
+
+from ur10_catch import kinematics
+from ur10_catch.transforms import axis_rotation
+
+TOL = 1e-9
+LOWER, UPPER = np.array(kinematics.UR10.lower), np.array(kinematics.UR10.upper)
+
+
+def random_rotation(rng) -> np.ndarray:
+    q = rng.normal(size=4)
+    x, y, z, w = q / np.linalg.norm(q)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def special_joints(rng, n: int) -> np.ndarray:
+    """Joints with the singular and limit values mixed in: wrist 2 at or near 0 and pi, a straight or
+    folded elbow, joints at +-pi and +-2 pi (the limits), the shoulder's wrist centre on the base axis."""
+    q = rng.uniform(LOWER, UPPER, size=(n, 6))
+    kind = rng.integers(0, 6, n)
+    near = rng.choice([0.0, 1e-13, -1e-9, 1e-7, 3e-6, np.pi, np.pi - 1e-8, -np.pi + 1e-12], n)
+    q[kind == 0, 4] = near[kind == 0]
+    q[kind == 1, 2] = rng.choice([0.0, 1e-9, np.pi, -np.pi], int(np.sum(kind == 1)))
+    edges = rng.choice([-1.0, 1.0], (n, 6)) * np.array([2 * np.pi] * 2 + [np.pi] + [2 * np.pi] * 3)
+    pick = (kind == 2)[:, None] & (rng.random((n, 6)) < 0.5)
+    q[pick] = edges[pick]
+    q[kind == 3, 4] = 0.0
+    q[kind == 3, 2] = 0.0
+    return q
+
+
+def poses(rng, n: int) -> list:
+    """Tool transforms: of random and special joints, and random rotations at random points (some beyond
+    reach, some near the base axis)."""
+    q = np.vstack([rng.uniform(LOWER, UPPER, size=(n // 3, 6)), special_joints(rng, n // 3)])
+    out = [ref.forward(x) for x in q]
+    for _ in range(n - len(out)):
+        T = np.eye(4)
+        T[:3, :3] = random_rotation(rng)
+        T[:3, 3] = rng.uniform(-1.6, 1.6, 3) * rng.choice([1.0, 0.1, 1e-3])
+        out.append(T)
+    return out
+
+
+# Within this |sin| of the wrist singularity (wrist 2 at 0 or pi: wrist 3 is rounding over sin(wrist 2), the
+# family search resolves 1e-7 rad) or of a straight or folded elbow (an ulp in cos(elbow) near +-1 is
+# sqrt(1e-16) rad of elbow) the solutions are ill-conditioned: an ulp in the transform moves them by more than
+# TOL, so there the two must agree to SINGULAR_TOL and both reach the pose.
+NEAR_SINGULAR = 1e-5
+SINGULAR_TOL = 1e-6
+
+
+def tolerance(q) -> float:
+    return SINGULAR_TOL if min(abs(np.sin(q[4])), abs(np.sin(q[2]))) < NEAR_SINGULAR else TOL
+
+
+def same_angles(a, b) -> bool:
+    """Equal to TOL (SINGULAR_TOL near the wrist singularity), angles modulo 2 pi (pi and -pi are one); NaN
+    where the other is NaN (the family search can return a NaN row, main 57ee01d's too)."""
+    return all(np.array_equal(np.isnan(x), np.isnan(y))
+               and np.all(np.abs(np.angle(np.exp(1j * (x - y))))[~np.isnan(y)] <= tolerance(y)) for x, y in zip(a, b))
+
+
+def reaches(q, T) -> bool:
+    return bool(np.allclose(ref.forward(q), T, atol=1e-7))
+
+
+@pytest.fixture(scope="module")
+def cases():
+    rng = np.random.default_rng(12)
+    targets = poses(rng, 3000)
+    refs = [rng.uniform(LOWER, UPPER) if k % 3 else special_joints(rng, 1)[0] for k in range(len(targets))]
+    return targets, refs
+
+
+def test_inverse_all_equals_the_reference(cases):
+    for T, q_ref in zip(*cases):
+        got, want = kinematics.inverse_all(T, q_ref=q_ref), ref.inverse_all(T, q_ref=q_ref)
+        assert got.shape == want.shape, (T, q_ref)
+        assert same_angles(got, want), (T, q_ref)
+        assert all(reaches(q, T) for q in got if tolerance(q) > TOL and not np.any(np.isnan(q)))
+
+
+def same_choice(got, want, T, q_ref) -> bool:
+    """got is want (to its tolerance), or an equally near solution: the elbow-up and elbow-down solutions
+    have one sum of shoulder-lift, elbow and wrist 1, so their L1 distances to a far reference tie exactly
+    and rounding picks one (an ulp either way)."""
+    if np.all(np.abs(got - want) <= tolerance(want)):
+        return True
+    cost = np.sum(np.abs(got - q_ref))
+    unwrapped, ok = kinematics.unwrap_rows(ref.inverse_all(T, q_ref=q_ref), q_ref, LOWER, UPPER)
+    tie = abs(cost - np.sum(np.abs(want - q_ref))) <= TOL
+    return tie and any(np.all(np.abs(got - u) <= TOL) for u in unwrapped[ok])
+
+
+def test_nearest_solution_equals_the_reference(cases):
+    solved = ties = 0
+    for T, q_ref in zip(*cases):
+        got, want = kinematics.nearest_solution(T, q_ref), ref.nearest_solution(T, q_ref)
+        assert (got is None) == (want is None), (T, q_ref)
+        if want is not None:
+            solved += 1
+            ties += not np.all(np.abs(got - want) <= tolerance(want))
+            assert same_choice(got, want, T, q_ref), (T, q_ref, got, want)
+            assert kinematics.UR10.within_limits(got)
+    assert solved > 1000   # the cases do reach the solver's every branch, not just the refusals
+    assert ties < solved / 50
+
+
+def test_nearest_solution_near_a_move_s_start(cases):
+    """The move's own case: the reference is the joints a pose came from, a little perturbed."""
+    rng = np.random.default_rng(5)
+    for q in special_joints(rng, 1500):
+        T = ref.forward(q)
+        q_ref = np.clip(q + rng.normal(0.0, 0.05, 6), LOWER, UPPER)
+        got, want = kinematics.nearest_solution(T, q_ref), ref.nearest_solution(T, q_ref)
+        assert (got is None) == (want is None)
+        if want is not None:
+            assert np.all(np.abs(got - want) <= tolerance(want)), (q, q_ref)   # near: no ties
+
+
+def test_a_wrist_singular_pose_gets_its_family_member():
+    q = np.array([0.3, -1.2, 1.1, -0.4, 0.0, 0.7])
+    T = ref.forward(q) @ np.block([[axis_rotation(2, 0.0), np.zeros((3, 1))], [np.zeros((1, 3)), np.ones((1, 1))]])
+    got = kinematics.nearest_solution(T, q)
+    assert got is not None and np.allclose(ref.forward(got), T, atol=1e-9)
