@@ -108,3 +108,16 @@ def nearest_solution(T: np.ndarray, q_ref, model: Ur10Model = kinematics.UR10) -
     cost = np.where(ok, np.sum(np.abs(unwrapped - q_ref), axis=1), np.inf)
     best = int(np.argmin(cost))
     return unwrapped[best] if ok[best] else None
+
+
+def place_each(scene, q) -> None:
+    """main's BulletScene._place: one resetJointState per joint, through the BulletClient wrapper."""
+    for index, angle in zip(scene._arm_joints, q):
+        scene._p.resetJointState(scene.robot, index, float(angle))
+
+
+def contacts(scene) -> list:
+    """main's BulletScene.contacts, through the BulletClient wrapper."""
+    scene._p.performCollisionDetection()
+    raw = scene._p.getContactPoints(scene.robot, scene.robot) + scene._p.getContactPoints(scene.robot, scene.floor)
+    return [scene._contact(c) for c in raw if c[8] < 0.0]

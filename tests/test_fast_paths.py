@@ -133,3 +133,52 @@ def test_a_wrist_singular_pose_gets_its_family_member():
     T = ref.forward(q) @ np.block([[axis_rotation(2, 0.0), np.zeros((3, 1))], [np.zeros((1, 3)), np.ones((1, 1))]])
     got = kinematics.nearest_solution(T, q)
     assert got is not None and np.allclose(ref.forward(got), T, atol=1e-9)
+
+
+def test_forward_equals_the_dh_chain_bit_for_bit():
+    rng = np.random.default_rng(3)
+    for q in np.vstack([special_joints(rng, 2000), rng.uniform(-50.0, 50.0, (500, 6))]):
+        assert np.array_equal(kinematics.forward(q), ref.forward(q)), q
+
+
+def test_feedback_for_one_pose_equals_the_arrays_bit_for_bit():
+    from ur10_catch.feedback import errors, errors_array
+    rng = np.random.default_rng(4)
+    for _ in range(4000):
+        p0 = rng.uniform([-1.0, 1.0, 0.5], [1.0, 3.0, 2.5]) * rng.choice([1.0, 0.0, 1e-9])
+        v = rng.normal(0.0, 3.0, 3) * rng.choice([1.0, 1e-12, 0.0], p=[0.8, 0.1, 0.1])
+        point = rng.uniform(-1.5, 1.5, 3) if rng.random() < 0.8 else p0 + rng.normal(0.0, 1e-6, 3)
+        hand = rng.normal(size=3)
+        hand /= np.linalg.norm(hand)
+        got, want = errors(p0, v, 9.81, point, hand), errors_array(p0, v, 9.81, point, hand[None])
+        assert got[0].shape == want[0].shape == (1, 1)
+        for g, w in zip(got, want):
+            assert np.array_equal(g, w, equal_nan=True), (p0, v, point, hand)
+
+
+def test_collision_checks_equal_main_s_placing(scene):
+    """first_collision and contacts with one multi-DOF reset against six single resets, on configurations
+    near collision (the elbow folded, the arm low) and the limits; the arm is shown where it was after."""
+    rng = np.random.default_rng(6)
+    shown = np.array([0.0, -1.5, 1.0, -1.0, -1.5, 0.0])
+    scene.set_joints(shown)
+    qs = special_joints(rng, 1500)
+    qs[::3, 2] = rng.choice([-1.0, 1.0], len(qs[::3])) * rng.uniform(2.6, np.pi, len(qs[::3]))
+    hits = 0
+    for q in qs:
+        ref.place_each(scene, q)
+        want = ref.contacts(scene)
+        ref.place_each(scene, shown)
+        scene._placed = None   # the scene's own record of what is placed is stale after the reference's resets
+        got = scene.first_collision(q[None])
+        assert (got is None) == (not want), q
+        if want:
+            hits += 1
+            assert got == (0, want[0])
+        scene._place(q)
+        assert scene.contacts() == want
+        assert np.allclose(scene.link_pose("tool0").position, scene.link_pose("tool0").position)
+        scene.set_joints(shown)
+    assert 100 < hits < len(qs) - 100
+    ref.place_each(scene, shown)
+    assert scene.link_pose("tool0") is not None

@@ -124,8 +124,14 @@ class BulletScene:
         return self._shown
 
     def _place(self, q: Sequence[float]) -> None:
-        for index, angle in zip(self._arm_joints, q):
-            self._p.resetJointState(self.robot, index, float(angle))
+        """Put the arm at q (rad): one resetJointStatesMultiDof call straight to pybullet (not through the
+        BulletClient wrapper, which builds a partial per call); nothing to do where it already is."""
+        values = [float(a) for a in q]
+        if values == getattr(self, "_placed", None):
+            return
+        pybullet.resetJointStatesMultiDof(self.robot, self._arm_joints, [[a] for a in values],
+                                          physicsClientId=self._p._client)
+        self._placed = values
 
     def link_pose(self, link: str) -> Pose:
         """The URDF frame of ``link`` in base (the world frame here) at the current joints."""
@@ -138,8 +144,10 @@ class BulletScene:
 
     def contacts(self) -> list[Contact]:
         """Self-contacts and floor contacts (overlapping shapes only) of the arm at its current joints."""
-        self._p.performCollisionDetection()
-        raw = self._p.getContactPoints(self.robot, self.robot) + self._p.getContactPoints(self.robot, self.floor)
+        client = self._p._client
+        pybullet.performCollisionDetection(physicsClientId=client)
+        raw = (pybullet.getContactPoints(self.robot, self.robot, physicsClientId=client)
+               + pybullet.getContactPoints(self.robot, self.floor, physicsClientId=client))
         return [self._contact(c) for c in raw if c[8] < 0.0]
 
     def _contact(self, raw) -> Contact:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -84,8 +85,64 @@ def errors(launch_points, velocities, gravity_mps2: float, points, hands) -> tup
     """Distance errors (M x N, m) and angular errors (M x N, deg) of M throws at N tool poses.
 
     Tool positions and hand vectors (unit) are N x 3, base_link; the angle is the hand's to the flight
-    direction at the closest point.
+    direction at the closest point. One throw at one pose (every move's feedback) goes through
+    ``errors_one``, in scalar math.
     """
+    if np.size(launch_points) == 3 and np.size(points) == 3 and np.size(hands) == 3 and np.size(velocities) == 3:
+        d, a = errors_one(*(np.asarray(x, dtype=float).reshape(3).tolist()
+                            for x in (launch_points, velocities, points, hands)), float(gravity_mps2))
+        return np.array([[d]]), np.array([[a]])
+    return errors_array(launch_points, velocities, gravity_mps2, points, hands)
+
+
+def errors_one(p0: list, v: list, q: list, h: list, g: float) -> tuple:
+    """errors() for one throw (launch point p0 m, velocity v m/s) at one tool position q (m) with hand h,
+    as floats (m, deg): the same IEEE operations in the same order as the arrays', so bit for bit equal."""
+    vx, vy, vz = v
+    rx, ry, rz = p0[0] - q[0], p0[1] - q[1], p0[2] - q[2]
+    T = float(fall_time(p0[2], vz, g))
+    roots = _cubic_roots_one(-3.0 * vz / g, 2.0 * (vx * vx + vy * vy + vz * vz - g * rz) / (g * g),
+                             2.0 * (rx * vx + ry * vy + rz * vz) / (g * g))
+    best_t, best_d2 = 0.0, math.inf
+    for t in (0.0, T, *(r if 0.0 < r < T else 0.0 for r in roots)):
+        ox, oy = rx + vx * t, ry + vy * t
+        oz = rz + (vz - 0.5 * g * t) * t
+        d2 = ox * ox + oy * oy + oz * oz
+        if d2 < best_d2:   # the first least, as argmin
+            best_t, best_d2 = t, d2
+    wz = vz - g * best_t
+    speed = math.sqrt(vx * vx + vy * vy + wz * wz)
+    if speed == 0.0:   # no flight direction: NaN (or +-inf), as numpy's division gives it
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cos = float(np.float64(vx * h[0] + vy * h[1] + wz * h[2]) / speed)
+    else:
+        cos = (vx * h[0] + vy * h[1] + wz * h[2]) / speed
+    return math.sqrt(best_d2), float(np.degrees(math.acos(min(max(cos, -1.0), 1.0))))
+
+
+def _cubic_roots_one(a: float, b: float, c: float) -> tuple:
+    """cubic_real_roots for one cubic, as floats (NaN where absent)."""
+    p = b - a * a / 3.0
+    q = (2.0 * a * a / 27.0 - b / 3.0) * a + c
+    disc = q * q / 4.0 + p * p * p / 27.0
+    if disc < 0.0:
+        m = 2.0 * math.sqrt(max(-p / 3.0, 0.0))
+        phase = math.acos(min(max(3.0 * q / (p * m), -1.0), 1.0)) / 3.0
+        s = (m * math.cos(phase), m * math.cos(phase - 2.0 * np.pi / 3.0), m * math.cos(phase - 4.0 * np.pi / 3.0))
+    else:
+        sq = math.sqrt(abs(disc))
+        s = (math.cbrt(-q / 2.0 + sq) + math.cbrt(-q / 2.0 - sq), math.nan, math.nan)
+    out = []
+    for root in s:
+        t = root - a / 3.0
+        f = ((t + a) * t + b) * t + c
+        df = (3.0 * t + 2.0 * a) * t + b
+        out.append(t - f / (df if abs(df) > 1e-12 else math.inf))
+    return tuple(out)
+
+
+def errors_array(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
+    """errors() for arrays of throws and poses."""
     t, distance = closest_approach(launch_points, velocities, gravity_mps2, points)
     v = np.atleast_2d(velocities)
     vx, vy, wz = v[:, 0:1], v[:, 1:2], v[:, 2:3] - gravity_mps2 * t

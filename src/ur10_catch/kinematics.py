@@ -72,11 +72,40 @@ def _dh_matrix(theta: float, d: float, a: float, alpha: float) -> np.ndarray:
 
 
 def forward(q, model: Ur10Model = UR10) -> np.ndarray:
-    """4x4 transform base_link -> tool0 for joint angles q (rad)."""
-    T = np.eye(4)
-    for theta, (d, a, alpha) in zip(q, model.dh):
-        T = T @ _dh_matrix(theta, d, a, alpha)
+    """4x4 transform base_link -> tool0 for joint angles q (rad).
+
+    The six DH matrices are built in one go (the same products as _dh_matrix's) and chained with numpy's
+    matmul, bit for bit the chain of _dh_matrix (starting from the identity is exact).
+    """
+    M = _dh_matrices(q, model)
+    T = M[0]
+    for i in range(1, 6):
+        T = T @ M[i]
     return T
+
+
+def _dh_matrices(q, model: Ur10Model) -> np.ndarray:
+    """_dh_matrix of every joint (6 x 4 x 4) for joint angles q (rad)."""
+    d, a, ca, sa = _dh_columns(model)
+    theta = np.asarray(q, dtype=float).reshape(6)
+    ct, st = np.cos(theta), np.sin(theta)
+    M = np.zeros((6, 4, 4))
+    M[:, 0, 0], M[:, 0, 1], M[:, 0, 2], M[:, 0, 3] = ct, -st * ca, st * sa, a * ct
+    M[:, 1, 0], M[:, 1, 1], M[:, 1, 2], M[:, 1, 3] = st, ct * ca, -ct * sa, a * st
+    M[:, 2, 1], M[:, 2, 2], M[:, 2, 3] = sa, ca, d
+    M[:, 3, 3] = 1.0
+    return M
+
+
+_DH_COLUMNS: dict = {}
+
+
+def _dh_columns(model: Ur10Model) -> tuple:
+    """(d, a, cos alpha, sin alpha) per joint as arrays (6,), cached per model."""
+    if model not in _DH_COLUMNS:
+        d, a, alpha = (np.array(c, dtype=float) for c in zip(*model.dh))
+        _DH_COLUMNS[model] = (d, a, np.cos(alpha), np.sin(alpha))
+    return _DH_COLUMNS[model]
 
 
 @dataclass(frozen=True)

@@ -51,8 +51,12 @@ class World:
 
     @property
     def pose(self) -> Pose:
-        """tool0 in base_link at the current joints."""
-        return Pose.from_matrix(kinematics.forward(self.joints, self.model))
+        """tool0 in base_link at the current joints (forward kinematics once per joints: a copy of the cached
+        pose, so a caller changing its arrays changes nothing here)."""
+        key = self.joints.tobytes()
+        if getattr(self, "_pose_key", None) != key:
+            self._pose_key, self._pose = key, Pose.from_matrix(kinematics.forward(self.joints, self.model))
+        return Pose(self._pose.position.copy(), self._pose.orientation.copy())
 
     @property
     def throw(self) -> Throw:
