@@ -48,7 +48,8 @@ class Ur10Model:
 
     def within_limits(self, q: np.ndarray) -> bool:
         """Whether joint vector q (rad) lies inside the position limits, exactly (a limit itself is inside)."""
-        return bool(np.all(q >= np.array(self.lower)) and np.all(q <= np.array(self.upper)))
+        return all(lo <= v <= hi for v, lo, hi in zip(np.asarray(q, dtype=float).reshape(-1).tolist(),
+                                                      self.lower, self.upper))
 
 
 UR10 = Ur10Model()

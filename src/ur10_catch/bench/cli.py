@@ -46,6 +46,9 @@ def parser() -> argparse.ArgumentParser:
                    help="the suite index to record (default: the first throw every strategy caught)")
     p.add_argument("--speed", action="store_true", help="also measure moves, IK and collision checks per second "
                                                         "(always done with --report)")
+    p.add_argument("--profile-moves", action="store_true",
+                   help="also time the parts of a move (IK, path checks, feedback, forward kinematics, the rest) "
+                        "and print where the time goes (always done with --report)")
     p.add_argument("--ros", action="store_true", help="also run the first --ros-throws throws through the real "
                                                       "nodes and report the ROS cost per move")
     p.add_argument("--ros-throws", type=int, default=10, help="throws per strategy over ROS (default 10)")
@@ -138,6 +141,13 @@ def _speed(options: BenchOptions) -> list:
     return lines
 
 
+def _move_profile(options: BenchOptions) -> list:
+    from .move_profile import profile_moves, table_lines
+    lines = table_lines(profile_moves(sim=options.sim))
+    _say("\nwhere a move's time goes, one process:\n" + "\n".join(lines))
+    return lines
+
+
 def run(args, command: str) -> int:
     """The whole run: 0, or 1 when a strategy failed over ROS (everything else is written all the same)."""
     options = options_from(args)
@@ -149,11 +159,12 @@ def run(args, command: str) -> int:
     if args.json:
         _say(f"records: {results.write(args.json, doc)}")
     speed = _speed(options) if args.speed or args.report else None
+    move_profile = _move_profile(options) if args.profile_moves or args.report else None
     images, recording = _pictures(args, options, doc, summaries)
     if args.report:
         from .report import write_report
         table = markdown_table([], ros_text) if ros_text else None
-        _say(f"report: {write_report(args.report, doc, summaries, images, speed, table, recording)}")
+        _say(f"report: {write_report(args.report, doc, summaries, images, speed, table, recording, move_profile)}")
     return 1 if failed else 0
 
 

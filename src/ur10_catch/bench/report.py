@@ -67,7 +67,7 @@ def _other_suite_lines(doc: dict) -> list:
 
 
 def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list | None = None,
-           ros_table: str | None = None, recording=None) -> str:
+           ros_table: str | None = None, recording=None, move_profile: list | None = None) -> str:
     """The Markdown text of the report."""
     s = doc["suite"]
     out = ["# Benchmarks", "",
@@ -89,6 +89,11 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
                 *[f"- {line}" for line in speed],
                 *[f"- {x.strategy}'s moves in the run above: {x.moves_per_s:.0f} moves/s per process "
                   "(strategy included)" for x in summaries], ""]
+    if move_profile:
+        out += ["### Where the time goes", "",
+                "The same relative moves with each part timed apart (`--profile-moves`; the timing adds a "
+                "little to every part, so compare the parts, not the total, with the moves/s above):", "",
+                *move_profile, ""]
     if ros_table:
         out += ["## The same over ROS", "",
                 f"The first {doc['ros']['throws']} throws of the suite through the real nodes (own roscore, "
@@ -119,10 +124,10 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
 
 
 def write_report(folder, doc: dict, summaries: list, images: dict, speed: list | None = None,
-                 ros_table: str | None = None, recording=None) -> Path:
+                 ros_table: str | None = None, recording=None, move_profile: list | None = None) -> Path:
     """Write ``folder``/benchmarks.md and return its path."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "benchmarks.md"
-    path.write_text(render(doc, summaries, folder, images, speed, ros_table, recording))
+    path.write_text(render(doc, summaries, folder, images, speed, ros_table, recording, move_profile))
     return path
