@@ -124,8 +124,12 @@ def test_nearest_solution_near_a_move_s_start(cases):
         q_ref = np.clip(q + rng.normal(0.0, 0.05, 6), LOWER, UPPER)
         got, want = kinematics.nearest_solution(T, q_ref), ref.nearest_solution(T, q_ref)
         assert (got is None) == (want is None)
-        if want is not None:
-            assert np.all(np.abs(got - want) <= tolerance(want)), (q, q_ref)   # near: no ties
+        if want is not None and not np.all(np.abs(got - want) <= tolerance(want)):
+            # Only at the wrist singularity may two members of its family come out: both must reach the pose,
+            # and the fast path's may be no farther from q_ref (the C library's rounding can tip the search).
+            assert tolerance(want) > TOL, (q, q_ref, got, want)
+            np.testing.assert_allclose(ref.forward(got), T, atol=1e-9)
+            assert np.sum(np.abs(got - q_ref)) <= np.sum(np.abs(want - q_ref)) + 0.01, (q, q_ref, got, want)
 
 
 def test_a_wrist_singular_pose_gets_its_family_member():

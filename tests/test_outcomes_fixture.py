@@ -3,11 +3,18 @@ tests/data/bench_outcomes.json, must come out the same (suites, moves, catches, 
 
 Regenerate (only when an outcome changes on purpose, and say so in the commit):
 ``build/venv/bin/python tests/test_outcomes_fixture.py``.
+
+Outcomes are bit-sensitive (greedy turns an ulp into another throw), and the C library's math and a
+pybullet built from source round differently from one Debian release to the next, so the exact comparison
+runs on the platform the fixture was recorded on (Debian 12: Python 3.11, glibc 2.36) and is skipped, with
+that reason, elsewhere.
 """
 
 from __future__ import annotations
 
 import json
+import platform
+import sys
 from pathlib import Path
 
 import pytest
@@ -23,6 +30,11 @@ SUITES = {"exact": 12, "coursework": 6}   # profile: throws (seed 2026, both str
 SEED = 2026
 TOLERANCE = 1e-9
 WALL_TIMES = ("wall_time_s", "move_wall_time_s")
+
+
+def this_platform() -> dict:
+    """What the outcomes' last bits depend on beyond the pinned packages: Python and the C library."""
+    return {"python": f"{sys.version_info.major}.{sys.version_info.minor}", "libc": " ".join(platform.libc_ver())}
 
 
 def bench_outcomes(profile: str) -> dict:
@@ -53,7 +65,10 @@ def assert_close(got, want, where: str) -> None:
 
 @pytest.mark.parametrize("profile", sorted(SUITES))
 def test_the_bench_reproduces_the_recorded_outcomes(profile):
-    want = json.loads(FIXTURE.read_text())[profile]
+    fixture = json.loads(FIXTURE.read_text())
+    if fixture["platform"] != this_platform():
+        pytest.skip(f"outcomes recorded on {fixture['platform']}, this is {this_platform()}: the last bits differ")
+    want = fixture[profile]
     got = json.loads(json.dumps(bench_outcomes(profile)))
     assert_close(got, want, profile)
 
@@ -70,5 +85,6 @@ def test_the_comparison_can_fail():
 
 if __name__ == "__main__":
     FIXTURE.parent.mkdir(exist_ok=True)
-    FIXTURE.write_text(json.dumps({p: bench_outcomes(p) for p in sorted(SUITES)}, indent=1) + "\n")
+    FIXTURE.write_text(json.dumps({"platform": this_platform(), **{p: bench_outcomes(p) for p in sorted(SUITES)}},
+                                  indent=1) + "\n")
     print(f"wrote {FIXTURE}")
