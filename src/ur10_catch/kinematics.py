@@ -158,11 +158,11 @@ def _solutions(T: np.ndarray, model: Ur10Model, q_ref, wrist: WristSingularity) 
     Only the wrist singularity's family search (``_nearest_in_family``) works on arrays.
     """
     T = np.asarray(T, dtype=float)
-    R, p = T[:3, :3], T[:3, 3]
-    p5 = (p - model.d6 * R[:, 2]).tolist()
+    rows = T.tolist()
+    p5 = [rows[i][3] - model.d6 * rows[i][2] for i in range(3)]   # p - d6 z, as numpy's elementwise ops
     solutions = []
     for t1 in _shoulder_pans(p5[0], p5[1], model):
-        T1 = (_dh_inverse(t1, model.d1, 0.0, np.pi / 2) @ T).tolist()
+        T1 = (_frame1_inverse(t1, model) @ T).tolist()
         # Along frame 1's z (the shoulder-lift axis) tool0's axes read z: cos(wrist 2), and (x, y):
         # sin(wrist 2) times (cos, -sin)(wrist 3).
         xn, yn, zn = T1[2][0], T1[2][1], T1[2][2]
@@ -209,6 +209,20 @@ def _dh_inverse(theta: float, d: float, a: float, alpha: float) -> np.ndarray:
     return inv
 
 
+_ALPHA1 = np.pi / 2
+_COS_ALPHA1, _SIN_ALPHA1 = float(np.cos(_ALPHA1)), float(np.sin(_ALPHA1))
+
+
+def _frame1_inverse(t1: float, model: Ur10Model) -> np.ndarray:
+    """_dh_inverse(t1, model.d1, 0.0, pi / 2) from scalar math (one small array, not five): its rotated
+    translation has a single product that is not an exact zero, so no order of summation or FMA changes it."""
+    ct, st, ca, sa, d = math.cos(t1), math.sin(t1), _COS_ALPHA1, _SIN_ALPHA1, model.d1
+    px, py = 0.0 * ct, 0.0 * st       # _dh_matrix's a * ct, a * st with a = 0: signed zeros
+    rt = ((ct, st, 0.0), (-st * ca, ct * ca, sa), (st * sa, -ct * sa, ca))   # the rotation, transposed
+    t = [((0.0 + (-r[0]) * px) + (-r[1]) * py) + (-r[2]) * d for r in rt]   # matmul's sum starts at +0
+    return np.array([[*rt[0], t[0]], [*rt[1], t[1]], [*rt[2], t[2]], [0.0, 0.0, 0.0, 1.0]])
+
+
 def _wrapped(q) -> list:
     """Each angle (rad) wrapped into (-pi, pi] as np.angle(np.exp(1j * angle)) does it."""
     return [math.atan2(math.sin(a), math.cos(a)) for a in q]
@@ -216,29 +230,32 @@ def _wrapped(q) -> list:
 
 def _arm_rows_scalar(T1, t1: float, t5a: float, t6a: float, t5b: float, t6b: float, model: Ur10Model) -> list:
     """_arm_rows for the two wrist pairs (t5a, t6a), (t5b, t6b) in scalar math, wrapped: the reachable rows
-    in its order (elbow up for a then b, elbow down for a then b)."""
+    in its order (elbow up for a then b, elbow down for a then b). What both elbows share (the reach test,
+    arccos of the elbow, the wrapped t1, t5, t6) is computed once; the rounding slack of the reach test
+    (hypot) only where |cos(elbow)| > 1, as only there can it decide (it is >= 0 for a2 a3 > 0)."""
     a2, a3, d5, d6 = model.a2, model.a3, model.d5, model.d6
+    x0, x1 = T1[0][0], T1[1][0]
+    y0, y1 = T1[0][1], T1[1][1]
+    z0, z1 = T1[0][2], T1[1][2]
+    w1 = math.atan2(math.sin(t1), math.cos(t1))
     arms = []
     for t5, t6 in ((t5a, t6a), (t5b, t6b)):
         c5, s5, c6, s6 = math.cos(t5), math.sin(t5), math.cos(t6), math.sin(t6)
-        x0, x1 = T1[0][0], T1[1][0]
-        y0, y1 = T1[0][1], T1[1][1]
-        z0, z1 = T1[0][2], T1[1][2]
         x4_0 = (x0 * c6 - y0 * s6) * c5 - z0 * s5
         x4_1 = (x1 * c6 - y1 * s6) * c5 - z1 * s5
         px = (x0 * s6 + y0 * c6) * d5 + (T1[0][3] - d6 * z0)
         pz = (x1 * s6 + y1 * c6) * d5 + (T1[1][3] - d6 * z1)
-        arms.append((t5, t6, px, pz, math.atan2(x4_1, x4_0)))
+        c3 = (px * px + pz * pz - a2 * a2 - a3 * a3) / (2 * a2 * a3)
+        if (abs(c3) > 1.0 or a2 * a3 < 0.0) and abs(c3) > 1.0 + _hypot(px, pz) * REACH_ROUNDING_M / (a2 * a3):
+            continue
+        arms.append((px, pz, math.atan2(x4_1, x4_0), math.acos(min(max(c3, -1.0), 1.0)),
+                     math.atan2(math.sin(t5), math.cos(t5)), math.atan2(math.sin(t6), math.cos(t6))))
     rows = []
     for elbow in (1.0, -1.0):
-        for t5, t6, px, pz, phi4 in arms:
-            c3 = (px * px + pz * pz - a2 * a2 - a3 * a3) / (2 * a2 * a3)
-            slack = _hypot(px, pz) * REACH_ROUNDING_M / (a2 * a3)
-            if abs(c3) > 1.0 + slack:
-                continue
-            t3 = elbow * math.acos(min(max(c3, -1.0), 1.0))
+        for px, pz, phi4, acos3, w5, w6 in arms:
+            t3 = elbow * acos3
             t2 = math.atan2(pz, px) - math.atan2(a3 * math.sin(t3), a2 + a3 * math.cos(t3))
-            rows.append(_wrapped((t1, t2, t3, phi4 - t2 - t3, t5, t6)))
+            rows.append([w1, *_wrapped((t2, t3, phi4 - t2 - t3)), w5, w6])
     return rows
 
 
@@ -341,22 +358,21 @@ def _promising(cost: np.ndarray, sizes: list, starts: int) -> np.ndarray:
 
 def nearest_solution(T: np.ndarray, q_ref, model: Ur10Model = UR10) -> np.ndarray | None:
     """The IK solution for T inside the limits nearest q_ref (each joint shifted by 2 pi as allowed)."""
-    q_ref = [float(v) for v in np.asarray(q_ref, dtype=float).reshape(-1)]
+    q_ref = np.asarray(q_ref, dtype=float).reshape(-1).tolist()
     best, best_cost = None, math.inf
     lower, upper = model.lower, model.upper
     for q in _solutions(T, model, q_ref, WRIST_SINGULARITY):
-        unwrapped = _unwrap_scalar(q, q_ref, lower, upper)
-        if unwrapped is None:
-            continue
-        cost = sum(abs(u - r) for u, r in zip(unwrapped, q_ref))
-        if cost < best_cost:   # the first of equal costs, as argmin picks it
+        unwrapped, cost = _unwrap_scalar(q, q_ref, lower, upper, best_cost)
+        if unwrapped is not None and cost < best_cost:   # the first of equal costs, as argmin picks it
             best, best_cost = unwrapped, cost
     return None if best is None else np.array(best)
 
 
-def _unwrap_scalar(q, q_ref, lower, upper) -> list | None:
-    """unwrap_near for one solution (6 floats, rad) in scalar math: None if it does not fit the limits."""
-    out = []
+def _unwrap_scalar(q, q_ref, lower, upper, bound: float = math.inf) -> tuple:
+    """unwrap_near for one solution (6 floats, rad) in scalar math, and its L1 cost from q_ref (summed left to
+    right, as sum() does); (None, cost) if it does not fit the limits, or as soon as the partial cost reaches
+    ``bound`` (the terms are >= 0, so the whole cost would too: that solution cannot be the nearest)."""
+    out, cost = [], 0.0
     for a, r, lo, hi in zip(q, q_ref, lower, upper):
         d = a - r
         u = r + math.atan2(math.sin(d), math.cos(d))
@@ -365,9 +381,13 @@ def _unwrap_scalar(q, q_ref, lower, upper) -> list | None:
         if u > hi + _UNWRAP_SNAP_RAD:
             u -= 2 * math.pi
         if not lo - _UNWRAP_SNAP_RAD <= u <= hi + _UNWRAP_SNAP_RAD:
-            return None
-        out.append(min(max(u, lo), hi))
-    return out
+            return None, cost
+        u = min(max(u, lo), hi)
+        out.append(u)
+        cost += abs(u - r)
+        if cost >= bound:
+            return None, cost
+    return out, cost
 
 
 # A joint (rad) this little outside a limit after the 2 pi shifts is rounding (of a solution at +-2 pi),

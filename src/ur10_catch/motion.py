@@ -60,7 +60,16 @@ def joint_limit_time(path: np.ndarray, model: Ur10Model) -> float:
 
 def lead_speed_cap(delta: np.ndarray, model: Ur10Model) -> float:
     """The fastest lead-joint speed (rad/s) of a synchronous joint move with joint travels ``delta`` (rad)
-    at which no joint exceeds its velocity limit."""
+    at which no joint exceeds its velocity limit (scalar math: numpy's elementwise operations, in its order)."""
+    delta = [abs(d) for d in np.asarray(delta, dtype=float).reshape(-1).tolist()]
+    if any(d != d for d in delta):   # NaN: left to numpy's own propagation
+        return _lead_speed_cap_numpy(np.asarray(delta), model)
+    lead = max(delta)
+    caps = [v * lead / d for v, d in zip(model.max_velocity, delta) if d > 0.0]
+    return min(caps) if caps else np.inf
+
+
+def _lead_speed_cap_numpy(delta: np.ndarray, model: Ur10Model) -> float:
     delta = np.abs(delta)
     moving = delta > 0.0
     if not np.any(moving):
@@ -96,10 +105,24 @@ def sampled_segment(q0: np.ndarray, q1: np.ndarray, step_rad: float) -> np.ndarr
     """Straight joint-space samples from q0 to q1, no joint changing more than ``step_rad`` per step; the last
     is q1 itself (q0 + 1.0 (q1 - q0) can round an ulp past it, and so past a joint limit)."""
     n = max(1, int(np.ceil(np.max(np.abs(q1 - q0)) / step_rad)))
-    s = np.linspace(0.0, 1.0, n + 1)[:, None]
+    s = _fractions(n)
     path = q0 + s * (q1 - q0)
     path[-1] = q1
     return path
+
+
+_FRACTIONS: dict = {}
+
+
+def _fractions(n: int) -> np.ndarray:
+    """np.linspace(0, 1, n + 1) as a column (read-only), made once per n."""
+    if n not in _FRACTIONS:
+        if len(_FRACTIONS) > 4096:
+            _FRACTIONS.clear()
+        column = np.linspace(0.0, 1.0, n + 1)[:, None]
+        column.flags.writeable = False
+        _FRACTIONS[n] = column
+    return _FRACTIONS[n]
 
 
 def densified(path: np.ndarray, step_rad: float) -> np.ndarray:

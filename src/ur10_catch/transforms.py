@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,11 +23,9 @@ class Pose:
         return Pose(np.array(T[:3, 3], dtype=float), matrix_to_quat(T[:3, :3]))
 
     def matrix(self) -> np.ndarray:
-        """This pose as a 4x4 homogeneous transform."""
-        T = np.eye(4)
-        T[:3, :3] = quat_to_matrix(self.orientation)
-        T[:3, 3] = self.position
-        return T
+        """This pose as a 4x4 homogeneous transform (built in one array from quat_to_matrix's entries)."""
+        (r0, r1, r2), (px, py, pz) = _rotation_rows(self.orientation), np.asarray(self.position, dtype=float).tolist()
+        return np.array([[*r0, px], [*r1, py], [*r2, pz], [0.0, 0.0, 0.0, 1.0]])
 
     @property
     def hand(self) -> np.ndarray:
@@ -48,30 +47,69 @@ def checked_pose(position, orientation) -> Pose:
     q = np.asarray(orientation, dtype=float).reshape(-1)
     if p.shape != (3,) or q.shape != (4,):
         raise MoveRefused("a pose needs 3 position values and 4 quaternion values")
-    if not (np.all(np.isfinite(p)) and np.all(np.isfinite(q))):
+    if not all(map(math.isfinite, [*p.tolist(), *q.tolist()])):
         raise MoveRefused("the pose contains NaN or infinite values")
-    largest = float(np.max(np.abs(q)))
+    largest = max(map(abs, q.tolist()))
     if largest == 0.0:
         raise MoveRefused("the orientation quaternion is zero")
-    if largest < np.finfo(float).tiny:
+    if largest < _TINY:
         raise MoveRefused(f"the orientation quaternion is too small to give a direction (largest |component| "
                           f"{largest:.3g} is subnormal)")
     q = q / largest
-    return Pose(p, q / np.linalg.norm(q))
+    return Pose(p, q / _norm(q))
+
+
+_TINY = float(np.finfo(float).tiny)
+
+
+def _norm(v: np.ndarray) -> float:
+    """np.linalg.norm of a 1-D float array without its dispatch: sqrt of the dot product, as it computes it."""
+    return math.sqrt(v.dot(v))
 
 
 def quat_to_matrix(q) -> np.ndarray:
     """3x3 rotation matrix of a unit quaternion (x, y, z, w)."""
-    x, y, z, w = q
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+    return np.array(_rotation_rows(q))
+
+
+def _rotation_rows(q) -> tuple:
+    """quat_to_matrix's rows as tuples of floats (scalar math: the same IEEE operations as on numpy scalars)."""
+    x, y, z, w = np.asarray(q, dtype=float).tolist()
+    return ((1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
+            (2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)),
+            (2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)))
 
 
 def matrix_to_quat(R: np.ndarray) -> np.ndarray:
-    """Unit quaternion (x, y, z, w) of a 3x3 rotation matrix, with w >= 0 (Shepperd's method)."""
+    """Unit quaternion (x, y, z, w) of a 3x3 rotation matrix, with w >= 0 (Shepperd's method).
+
+    In scalar math, bit for bit numpy's scalars; what only numpy can give (a division by zero or the root of a
+    negative number, of a matrix that is no rotation) is left to ``_matrix_to_quat_numpy``.
+    """
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = np.asarray(R, dtype=float)[:3, :3].tolist()
+    tr = r00 + r11 + r22
+    try:
+        if tr > 0:
+            s = 2.0 * math.sqrt(tr + 1.0)
+            q = [(r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s, 0.25 * s]
+        elif r00 > r11 and r00 > r22:
+            s = 2.0 * math.sqrt(1.0 + r00 - r11 - r22)
+            q = [0.25 * s, (r01 + r10) / s, (r02 + r20) / s, (r21 - r12) / s]
+        elif r11 > r22:
+            s = 2.0 * math.sqrt(1.0 + r11 - r00 - r22)
+            q = [(r01 + r10) / s, 0.25 * s, (r12 + r21) / s, (r02 - r20) / s]
+        else:
+            s = 2.0 * math.sqrt(1.0 + r22 - r00 - r11)
+            q = [(r02 + r20) / s, (r12 + r21) / s, 0.25 * s, (r10 - r01) / s]
+    except (ZeroDivisionError, ValueError):
+        return _matrix_to_quat_numpy(np.asarray(R, dtype=float))
+    q = np.array(q)
+    q /= _norm(q)
+    return -q if q[3] < 0 else q
+
+
+def _matrix_to_quat_numpy(R: np.ndarray) -> np.ndarray:
+    """matrix_to_quat on numpy scalars (inf and NaN where Python's floats raise)."""
     tr = R[0, 0] + R[1, 1] + R[2, 2]
     if tr > 0:
         s = 2.0 * np.sqrt(tr + 1.0)
