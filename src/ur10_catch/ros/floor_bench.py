@@ -1,5 +1,6 @@
 """rospy's own floor for one move: a persistent MovePose service with a canned reply (and, optionally, the six
-state topics published per call, as the simulation does), called as RosArm calls /move_j_pose.
+state topics published per call, in the handler or by a publisher thread as the simulation does them), called
+as RosArm calls /move_j_pose, by a client subscribed to those topics.
 
 ``python -m ur10_catch.ros.floor_bench [--calls N] [--rounds R]``: its own master on a loopback port (the
 ``bench --ros`` machinery), a server with and without the publishes, rounds interleaved; prints the mean
@@ -18,10 +19,14 @@ from pathlib import Path
 
 SERVICE = "move_j_pose"
 MODULE = "ur10_catch.ros.floor_bench"
+PUBLISH = {"canned": "none", "canned_and_publishes": "inline", "canned_and_thread_publishes": "thread"}
 
 
-def serve(publish: bool) -> None:
-    """The canned /move_j_pose server; with ``publish`` each call also publishes the six latched topics."""
+def serve(publish: str) -> None:
+    """The canned /move_j_pose server; ``publish``: "inline", each call also publishes the six latched topics
+    before replying, "thread": a publisher thread does, after each call (as the simulation node does)."""
+    import threading
+
     import rospy
     from geometry_msgs.msg import PoseStamped
     from sensor_msgs.msg import JointState
@@ -40,11 +45,26 @@ def serve(publish: bool) -> None:
                              caught=False, duration=0.2)
     reply.pose.orientation.w = 1.0
 
+    changed = threading.Event()
+
+    def send() -> None:
+        for name, pub in pubs.items():
+            pub.publish(state[name])
+
+    def publisher() -> None:
+        while not rospy.is_shutdown():
+            if changed.wait(0.5):
+                changed.clear()
+                send()
+
     def handle(request):
-        if publish:
-            for name, pub in pubs.items():
-                pub.publish(state[name])
+        if publish == "inline":
+            send()
+        elif publish == "thread":
+            changed.set()
         return reply
+
+    threading.Thread(target=publisher, daemon=True).start()
 
     rospy.Service(SERVICE, MovePose, handle)
     rospy.spin()
@@ -76,10 +96,10 @@ def call(calls: int) -> float:
 
 
 def measure(calls: int, rounds: int) -> dict:
-    """{"canned": ms, "canned_and_publishes": ms}: medians over ``rounds`` interleaved rounds."""
+    """{variant (PUBLISH): ms per call}: medians over ``rounds`` interleaved rounds."""
     from ur10_catch.bench.ros_bench import Processes, RosOptions, free_port, ros_environment, wait_for_master
 
-    found = {"canned": [], "canned_and_publishes": []}
+    found = {"canned": [], "canned_and_publishes": [], "canned_and_thread_publishes": []}
     with tempfile.TemporaryDirectory(prefix="ur10_catch_floor_") as tmp:
         port = free_port()
         procs = Processes(ros_environment(RosOptions().setup_bash, port, Path(tmp)), Path(tmp), 5.0)
@@ -88,8 +108,8 @@ def measure(calls: int, rounds: int) -> dict:
             wait_for_master(f"http://127.0.0.1:{port}", core, 30.0)
             for r in range(rounds):
                 for kind in found:
-                    server = procs.start(f"server_{kind}_{r}", [sys.executable, "-m", MODULE, "--serve"]
-                                         + (["--publish"] if kind != "canned" else []))
+                    server = procs.start(f"server_{kind}_{r}", [sys.executable, "-m", MODULE, "--serve",
+                                                                "--publish", PUBLISH[kind]])
                     client = procs.start(f"client_{kind}_{r}", [sys.executable, "-m", MODULE, "--call",
                                                                 "--calls", str(calls)])
                     client.wait(120)
@@ -107,7 +127,7 @@ def measure(calls: int, rounds: int) -> dict:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m ur10_catch.ros.floor_bench", description=__doc__.split("\n")[0])
     p.add_argument("--serve", action="store_true", help=argparse.SUPPRESS)
-    p.add_argument("--publish", action="store_true", help=argparse.SUPPRESS)
+    p.add_argument("--publish", default="none", help=argparse.SUPPRESS)
     p.add_argument("--call", action="store_true", help=argparse.SUPPRESS)
     p.add_argument("--calls", type=int, default=2000, help="calls per round (default 2000)")
     p.add_argument("--rounds", type=int, default=3, help="interleaved rounds (default 3)")
