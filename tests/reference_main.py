@@ -15,6 +15,7 @@ from ur10_catch.kinematics import (
     WRIST_SINGULARITY,
     Ur10Model,
     WristSingularity,
+    _dh_columns,
     _dh_inverse,
     _hypot,
     _shoulder_pans,
@@ -195,4 +196,18 @@ def sampled_segment(q0: np.ndarray, q1: np.ndarray, step_rad: float) -> np.ndarr
     path[-1] = q1
     return path
 
+
+
+
+def _dh_matrices(q, model: Ur10Model) -> np.ndarray:
+    """_dh_matrix of every joint (6 x 4 x 4) for joint angles q (rad)."""
+    d, a, ca, sa = _dh_columns(model)
+    theta = np.asarray(q, dtype=float).reshape(6)
+    ct, st = np.cos(theta), np.sin(theta)
+    M = np.zeros((6, 4, 4))
+    M[:, 0, 0], M[:, 0, 1], M[:, 0, 2], M[:, 0, 3] = ct, -st * ca, st * sa, a * ct
+    M[:, 1, 0], M[:, 1, 1], M[:, 1, 2], M[:, 1, 3] = st, ct * ca, -ct * sa, a * st
+    M[:, 2, 1], M[:, 2, 2], M[:, 2, 3] = sa, ca, d
+    M[:, 3, 3] = 1.0
+    return M
 

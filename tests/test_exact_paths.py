@@ -141,3 +141,15 @@ def test_planning_helpers_equal_main_s_bit_for_bit():
         warnings.simplefilter("ignore", RuntimeWarning)
         nan = np.array([np.nan, 0.1, 0.0, 0.0, 0.0, 0.0])
         assert np.isnan(motion.lead_speed_cap(nan, model)) == np.isnan(ref.lead_speed_cap(nan, model))
+
+
+def test_dh_matrices_and_forward_equal_main_s_bit_for_bit():
+    rng = np.random.default_rng(27)
+    for q in np.vstack([special_joints(rng, 2000), rng.uniform(-50.0, 50.0, (500, 6)), np.zeros((1, 6)),
+                        np.full((1, 6), -0.0)]):
+        M, want = kinematics._dh_matrices(q, kinematics.UR10), ref._dh_matrices(q, kinematics.UR10)
+        assert same_bits(M, want), q
+        T = want[0]
+        for i in range(1, 6):
+            T = T @ want[i]
+        assert same_bits(kinematics.forward(q), T), q

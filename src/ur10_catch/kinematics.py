@@ -86,16 +86,22 @@ def forward(q, model: Ur10Model = UR10) -> np.ndarray:
 
 
 def _dh_matrices(q, model: Ur10Model) -> np.ndarray:
-    """_dh_matrix of every joint (6 x 4 x 4) for joint angles q (rad)."""
-    d, a, ca, sa = _dh_columns(model)
+    """_dh_matrix of every joint (6 x 4 x 4) for joint angles q (rad): the cosines and sines from numpy on the
+    six angles at once, the products in scalar math (the same IEEE operations), one array built from them."""
+    d, a, ca, sa = _dh_lists(model)
     theta = np.asarray(q, dtype=float).reshape(6)
-    ct, st = np.cos(theta), np.sin(theta)
-    M = np.zeros((6, 4, 4))
-    M[:, 0, 0], M[:, 0, 1], M[:, 0, 2], M[:, 0, 3] = ct, -st * ca, st * sa, a * ct
-    M[:, 1, 0], M[:, 1, 1], M[:, 1, 2], M[:, 1, 3] = st, ct * ca, -ct * sa, a * st
-    M[:, 2, 1], M[:, 2, 2], M[:, 2, 3] = sa, ca, d
-    M[:, 3, 3] = 1.0
-    return M
+    return np.array([[[ct, -st * ca_i, st * sa_i, a_i * ct], [st, ct * ca_i, -ct * sa_i, a_i * st],
+                      [0.0, sa_i, ca_i, d_i], [0.0, 0.0, 0.0, 1.0]]
+                     for ct, st, d_i, a_i, ca_i, sa_i in zip(np.cos(theta).tolist(), np.sin(theta).tolist(),
+                                                             d, a, ca, sa)])
+
+
+def _dh_lists(model: Ur10Model) -> tuple:
+    """_dh_columns as lists of floats."""
+    key = ("lists", model)
+    if key not in _DH_COLUMNS:
+        _DH_COLUMNS[key] = tuple(c.tolist() for c in _dh_columns(model))
+    return _DH_COLUMNS[key]
 
 
 _DH_COLUMNS: dict = {}
