@@ -375,10 +375,11 @@ def nearest_solution(T: np.ndarray, q_ref, model: Ur10Model = UR10) -> np.ndarra
 
 
 def _unwrap_scalar(q, q_ref, lower, upper, bound: float = math.inf) -> tuple:
-    """unwrap_near for one solution (6 floats, rad) in scalar math, and its L1 cost from q_ref (summed left to
-    right, as sum() does); (None, cost) if it does not fit the limits, or as soon as the partial cost reaches
+    """unwrap_near for one solution (6 floats, rad) in scalar math, and its L1 cost from q_ref (by sum(), as
+    before: Python 3.12+ sums floats with compensation, so a running total would differ there in the last
+    bit); (None, cost) if it does not fit the limits, or as soon as the running total clearly passes
     ``bound`` (the terms are >= 0, so the whole cost would too: that solution cannot be the nearest)."""
-    out, cost = [], 0.0
+    out, terms, cost = [], [], 0.0
     for a, r, lo, hi in zip(q, q_ref, lower, upper):
         d = a - r
         u = r + math.atan2(math.sin(d), math.cos(d))
@@ -390,10 +391,11 @@ def _unwrap_scalar(q, q_ref, lower, upper, bound: float = math.inf) -> tuple:
             return None, cost
         u = min(max(u, lo), hi)
         out.append(u)
-        cost += abs(u - r)
-        if cost >= bound:
+        terms.append(abs(u - r))
+        cost += terms[-1]
+        if cost > bound * (1.0 + 1e-9):     # past any rounding of the two sums: it cannot tie
             return None, cost
-    return out, cost
+    return out, sum(terms)
 
 
 # A joint (rad) this little outside a limit after the 2 pi shifts is rounding (of a solution at +-2 pi),
