@@ -39,6 +39,7 @@ class World:
         self.animate = animate
         self._sleep = sleep
         self.joints = np.array(config.start_joints_rad, dtype=float)
+        self._pose_key = None          # the joints (bytes) that the cached pose belongs to
         self.scene.set_joints(self.joints)
         self.sim_time_s = 0.0
         self.moves = 0
@@ -54,7 +55,7 @@ class World:
         """tool0 in base at the current joints (forward kinematics once per joints: a copy of the cached
         pose, so a caller changing its arrays changes nothing here)."""
         key = self.joints.tobytes()
-        if getattr(self, "_pose_key", None) != key:
+        if self._pose_key != key:
             self._pose_key, self._pose = key, Pose.from_matrix(kinematics.forward(self.joints, self.model))
         return Pose(self._pose.position.copy(), self._pose.orientation.copy())
 
