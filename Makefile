@@ -14,13 +14,16 @@ SEED ?= 7
 THROWS ?= 3
 STRATEGY ?= greedy
 
+# RViz loads its icons through Qt's SVG image plugin, which it does not pull in: Qt 5 on Debian 12, Qt 6 on 13.
+DEBIAN_CODENAME := $(shell . /etc/os-release 2>/dev/null && echo $$VERSION_CODENAME)
+RVIZ_SVG := $(if $(filter bookworm,$(DEBIAN_CODENAME)),libqt5svg5,qt6-svg-plugins)
 APT_PACKAGES := ros-core ros-environment catkin cmake gcc g++ python3-dev python3-venv \
 	python3-rospy python3-roslaunch python3-rostest python3-rosservice python3-rostopic \
 	python3-rosnode python3-rosmsg python3-std-msgs python3-geometry-msgs python3-sensor-msgs \
 	python3-std-srvs python3-genmsg python3-genpy python3-catkin-pkg rospack-tools \
 	libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libstd-srvs-dev ros-std-msgs ros-geometry-msgs \
 	rosbash ros-robot-state-publisher tf-tools libtf-dev python3-tf python3-tf2-ros python3-tf2-msgs iproute2 \
-	python3-rosbag python3-visualization-msgs rviz libqt5svg5 xvfb x11-apps imagemagick
+	python3-rosbag python3-visualization-msgs rviz $(RVIZ_SVG) xvfb x11-apps imagemagick
 # The ROS environment for a command: the workspace overlay (whose env hook adds the venv), and the master,
 # roslaunch and every node on loopback only, whatever the shell's environment says (README: "Network").
 # Opened deliberately from the command line only: make demo ROS_IP=192.168.1.10 ROS_MASTER_URI=http://...
