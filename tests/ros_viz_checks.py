@@ -122,6 +122,8 @@ class Viz(unittest.TestCase):
             self.assertTrue(all(m.header.frame_id == "base" for m in array.markers[1:]))
             latest = next(m for m in array.markers if m.ns == "latest")
             self.assertAlmostEqual(latest.scale.x / 2, r.distance_error, places=12)
+            # /feedback and /catch_markers come over separate connections: wait for the change they both show.
+            self.topics.wait("/feedback", lambda m, stamp=latest.header.stamp: m.header.stamp == stamp)
             every = self.topics.msgs["/feedback"]
             feedback = [f for f in every if f.throw_id == every[-1].throw_id]
             spheres = [m for m in array.markers if m.ns in ("readings", "latest")]
