@@ -6,6 +6,7 @@ URScript's movej / movel defaults.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, fields, replace
 
 from .exceptions import ConfigError
@@ -54,6 +55,25 @@ class CatchConfig:
 
 
 @dataclass(frozen=True)
+class NoiseConfig:
+    """Sensor noise: zero-mean Gaussian added to every reading the controller is told (a reading may thus be
+    slightly negative); the catch is decided on the true errors. Standard deviations; 0 = exact readings."""
+
+    distance_m: float = 0.0     # of the distance error (m)
+    angle_deg: float = 0.0      # of the angular error (deg)
+
+    def __post_init__(self):
+        for name in ("distance_m", "angle_deg"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise ConfigError(f"noise {name} must be a finite standard deviation >= 0, got {value!r}")
+
+    @property
+    def enabled(self) -> bool:
+        return self.distance_m > 0 or self.angle_deg > 0
+
+
+@dataclass(frozen=True)
 class MotionConfig:
     """Move timing (URScript defaults, scaled by speed_scale) and path-check resolution."""
 
@@ -87,11 +107,13 @@ def _exact_profile():
 @dataclass(frozen=True)
 class SimConfig:
     """Everything the simulation needs; ``seed`` None draws a fresh seed. ``profile`` is the throw model
-    and its errors (``profiles.EXACT`` or ``profiles.COURSEWORK``), holding the throw ranges."""
+    and its errors (``profiles.EXACT`` or ``profiles.COURSEWORK``), holding the throw ranges. ``seed`` also
+    seeds the sensor noise, per throw (see World)."""
 
     seed: int | None = None
     profile: object = field(default_factory=_exact_profile)
     catch: CatchConfig = field(default_factory=CatchConfig)
+    noise: NoiseConfig = field(default_factory=NoiseConfig)
     motion: MotionConfig = field(default_factory=MotionConfig)
     reach: ReachConfig = field(default_factory=ReachConfig)
     catch_pause_s: float = 1.0
@@ -109,4 +131,4 @@ class SimConfig:
         return self.profile.throw
 
 
-__all__ = ["ThrowConfig", "CatchConfig", "MotionConfig", "ReachConfig", "SimConfig", "replace"]
+__all__ = ["ThrowConfig", "CatchConfig", "NoiseConfig", "MotionConfig", "ReachConfig", "SimConfig", "replace"]

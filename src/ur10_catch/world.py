@@ -2,6 +2,9 @@
 
 Every move is planned and checked along its whole path before the arm moves; a refused move returns a
 MoveResult with success False and leaves the world exactly as it was.
+
+Sensor noise (SimConfig.noise) is drawn per throw from a stream seeded by (seed, throw index): throw k of a
+seeded simulation reads the same noise wherever it is replayed (the ROS node, the bench's workers).
 """
 
 from __future__ import annotations
@@ -28,14 +31,19 @@ class World:
 
     def __init__(self, config: SimConfig = SimConfig(), scene: BulletScene | None = None,
                  model: Ur10Model = kinematics.UR10, animate: bool = False,
-                 sleep: Callable[[float], None] = time.sleep, first_throw: Throw | None = None):
-        """``first_throw``: start with this throw instead of drawing one (the bench replays suites)."""
+                 sleep: Callable[[float], None] = time.sleep, first_throw: Throw | None = None,
+                 first_index: int = 0):
+        """``first_throw``: start with this throw instead of drawing one (the bench replays suites);
+        ``first_index``: that throw's index in its seeded sequence (it picks the throw's noise stream)."""
         self.config = config
         self.model = model
         self.scene = scene or BulletScene()
         self.profile = config.profile
         self.reach = Reach(self.scene, model, config.reach, self.profile)
         self.sampler = ThrowSampler(self.profile, np.random.default_rng(config.seed), self._acceptable)
+        self._noise_entropy = config.seed if config.seed is not None else np.random.SeedSequence().entropy
+        self._noise_rng: np.random.Generator | None = None
+        self._first_index = first_index
         self.animate = animate
         self._sleep = sleep
         self.joints = np.array(config.start_joints_rad, dtype=float)
@@ -68,13 +76,25 @@ class World:
         """Start a new throw (drawn, or the one given) and return the feedback for it."""
         self._throw = throw if throw is not None else self.sampler.sample()
         self._throw_caught = False
+        self._noise_rng = self._noise_stream(self._first_index + self.throws)
         self.throws += 1
         self.feedback = self.measure(self.pose)
         return self.feedback
 
     def measure(self, pose: Pose) -> Feedback:
-        """The current throw's feedback for tool0 at ``pose`` (the profile's errors and the catch rule)."""
-        return self.profile.measure(self._throw, pose, self.config.catch)
+        """The current throw's feedback for tool0 at ``pose`` as the controller is told it: the profile's
+        errors plus the sensor noise, ``caught`` decided on the true errors (the catch rule)."""
+        true = self.profile.measure(self._throw, pose, self.config.catch)
+        if self._noise_rng is None:
+            return true
+        noise = self._noise_rng.normal(size=2) * (self.config.noise.distance_m, self.config.noise.angle_deg)
+        return Feedback(true.distance_error_m + float(noise[0]), true.angular_error_deg + float(noise[1]), true.caught)
+
+    def _noise_stream(self, index: int) -> np.random.Generator | None:
+        """Throw ``index``'s noise generator (None without noise: exact readings draw nothing)."""
+        if not self.config.noise.enabled:
+            return None
+        return np.random.default_rng(np.random.SeedSequence(self._noise_entropy, spawn_key=(index,)))
 
     def advance(self, seconds: float) -> None:
         """Let ``seconds`` (s) of simulated time pass with the arm still (a URScript sleep)."""

@@ -34,13 +34,15 @@ def quiet(_line: str) -> None:
 
 @dataclass(frozen=True)
 class Task:
-    """One run: ``strategy`` on throw number ``index`` ([x0, y0, z0, vx, vy, vz]) within ``max_moves``."""
+    """One run: ``strategy`` on throw number ``index`` ([x0, y0, z0, vx, vy, vz]) of the suite seeded
+    ``seed`` (which, with the index, seeds the throw's sensor noise) within ``max_moves``."""
 
     strategy: str
     index: int
     throw: list
     max_moves: int
     sim: SimConfig
+    seed: int = 0
 
 
 def _scene() -> BulletScene:
@@ -69,14 +71,18 @@ def _start_worker() -> None:
     multiprocessing.util.Finalize(None, close_strategies, exitpriority=10)
 
 
-def fresh_world(sim: SimConfig, throw, scene: BulletScene | None = None, **world_options) -> World:
-    """A World at the start joints holding ``throw`` (a Throw)."""
-    return World(replace(sim, seed=0), scene=scene or _scene(), first_throw=throw, **world_options)
+def fresh_world(sim: SimConfig, throw, scene: BulletScene | None = None, seed: int = 0, index: int = 0,
+                **world_options) -> World:
+    """A World at the start joints holding ``throw`` (a Throw), as throw ``index`` of a simulation seeded
+    ``seed`` (its sensor noise is that throw's)."""
+    return World(replace(sim, seed=seed), scene=scene or _scene(), first_throw=throw, first_index=index,
+                 **world_options)
 
 
 def run_task(task: Task) -> ThrowRecord:
     """Run one task and return its record, with the throw's parameters filled in after the fact."""
-    world = fresh_world(task.sim, throw_from_list(task.throw, task.sim.throw.gravity_mps2))
+    world = fresh_world(task.sim, throw_from_list(task.throw, task.sim.throw.gravity_mps2), seed=task.seed,
+                        index=task.index)
     record = run_throw(worker_strategy(task.strategy, task.sim.profile), InProcessArm(world), task.max_moves,
                        task.index)
     record.throw = list(task.throw)
@@ -85,7 +91,7 @@ def run_task(task: Task) -> ThrowRecord:
 
 def tasks_for(options: BenchOptions, suite: list) -> list:
     """One task per (throw, strategy), throw-major so that progress advances evenly over the strategies."""
-    return [Task(name, i, throw_to_list(throw), options.max_moves, options.sim)
+    return [Task(name, i, throw_to_list(throw), options.max_moves, options.sim, options.seed)
             for i, throw in enumerate(suite) for name in options.strategies]
 
 
