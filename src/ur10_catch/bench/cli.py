@@ -12,6 +12,7 @@ from pathlib import Path
 from ..config import SimConfig
 from ..exceptions import Ur10CatchError
 from ..profiles import PROFILES, profile_named
+from ..strategies import options_by_strategy, parse_options
 from . import results
 from .options import BenchOptions
 from .suite import make_suite, throw_from_list
@@ -24,7 +25,12 @@ def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m ur10_catch.bench",
                                 description="Benchmark catch strategies over a seeded suite of throws.")
     p.add_argument("--strategies", default=",".join(d.strategies),
-                   help=f"comma-separated strategy names (default: all, {','.join(d.strategies)})")
+                   help=f"comma-separated strategy names or import paths module:Class, e.g. "
+                        f"greedy,my_search:RandomSearch (default: all built-in, {','.join(d.strategies)})")
+    p.add_argument("--strategy-options", default="", metavar="YAML",
+                   help="the strategies' options as one YAML or JSON mapping (@FILE: read it from FILE): "
+                        "strategy -> options, e.g. '{model: {max_attempts: 8}, greedy: {home_selection: fixed}}', "
+                        "or, with one strategy, its options alone, e.g. '{fit: {loss: linear}}'"),
     p.add_argument("--throws", type=int, default=d.throws, help=f"throws in the suite (default {d.throws})")
     p.add_argument("--seed", type=int, default=d.seed, help=f"seed of the suite (default {d.seed})")
     p.add_argument("--also-seed", type=int, action="append", default=[], metavar="SEED",
@@ -66,10 +72,12 @@ def options_from(args) -> BenchOptions:
     """BenchOptions from the parsed arguments; UsageError for a bad value or an unknown strategy."""
     names = tuple(n.strip() for n in args.strategies.split(",") if n.strip())
     try:
+        given = options_by_strategy(parse_options(args.strategy_options), names) if names else {}
         options = BenchOptions(strategies=names, throws=args.throws, seed=args.seed, max_moves=args.max_moves,
                                workers=args.workers, progress=not args.no_progress,
-                               sim=SimConfig(profile=profile_named(args.profile)))
-        check_strategies(names)
+                               sim=SimConfig(profile=profile_named(args.profile)),
+                               strategy_options={name: own for name, own in given.items() if own})
+        check_strategies(names, options.strategy_options, options.sim.profile)
     except ValueError as error:
         raise UsageError(str(error)) from None
     if args.record_throw is not None and not 0 <= args.record_throw < options.throws:

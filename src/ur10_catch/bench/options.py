@@ -18,6 +18,8 @@ class BenchOptions:
     """What to run: strategies over a seeded suite of throws, in ``workers`` processes (None = all cores).
 
     ``sim`` holds the throw ranges and catch thresholds; its own seed is not used (the suite has ``seed``).
+    ``strategies`` are names or import paths (module:Class); ``strategy_options`` maps some of them to their
+    options (``make_strategy``'s).
     """
 
     strategies: tuple = field(default_factory=_all_strategies)
@@ -27,6 +29,7 @@ class BenchOptions:
     workers: int | None = None
     progress: bool = True
     sim: SimConfig = field(default_factory=SimConfig)
+    strategy_options: dict = field(default_factory=dict)
 
     def __post_init__(self):
         if self.throws < 1:
@@ -35,6 +38,14 @@ class BenchOptions:
             raise ValueError(f"max_moves must be at least 1, got {self.max_moves}")
         if not self.strategies:
             raise ValueError("no strategy to run")
+        for name in self.strategy_options:
+            if name not in self.strategies:
+                raise ValueError(f"options for {name!r}, which is not among the strategies "
+                                 f"({', '.join(self.strategies)})")
+
+    def options_of(self, strategy: str) -> dict:
+        """The options given for ``strategy`` (none: {})."""
+        return dict(self.strategy_options.get(strategy) or {})
 
     @property
     def worker_count(self) -> int:

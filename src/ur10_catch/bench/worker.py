@@ -8,9 +8,10 @@ depends only on (strategy, throw), never on which worker ran it or in what order
 
 from __future__ import annotations
 
+import json
 import multiprocessing
 import multiprocessing.util
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from tqdm import tqdm
 
@@ -25,7 +26,7 @@ from .options import BenchOptions
 from .suite import throw_from_list, throw_to_list
 
 _SCENE: BulletScene | None = None  # one PyBullet client per process, reused by every task
-_STRATEGIES: dict = {}              # this process's strategy instances by (name, profile), reused by every task
+_STRATEGIES: dict = {}              # this process's strategies by (name, profile, options), reused by every task
 
 
 def quiet(_line: str) -> None:
@@ -34,13 +35,15 @@ def quiet(_line: str) -> None:
 
 @dataclass(frozen=True)
 class Task:
-    """One run: ``strategy`` on throw number ``index`` ([x0, y0, z0, vx, vy, vz]) within ``max_moves``."""
+    """One run: ``strategy`` (a name or module:Class, with ``options``) on throw number ``index``
+    ([x0, y0, z0, vx, vy, vz]) within ``max_moves``."""
 
     strategy: str
     index: int
     throw: list
     max_moves: int
     sim: SimConfig
+    options: dict = field(default_factory=dict)
 
 
 def _scene() -> BulletScene:
@@ -50,11 +53,12 @@ def _scene() -> BulletScene:
     return _SCENE
 
 
-def worker_strategy(name: str, profile: Profile = EXACT) -> Strategy:
-    """This process's instance of strategy ``name`` for ``profile``, made on its first task."""
-    key = (name, profile)
+def worker_strategy(name: str, profile: Profile = EXACT, options: dict | None = None) -> Strategy:
+    """This process's instance of strategy ``name`` for ``profile`` with ``options``, made on its first task
+    (a spawned worker imports a module:Class strategy here, from the parent's sys.path)."""
+    key = (name, profile, json.dumps(options or {}, sort_keys=True, default=repr))
     if key not in _STRATEGIES:
-        _STRATEGIES[key] = make_strategy(name, log=quiet, profile=profile)
+        _STRATEGIES[key] = make_strategy(name, log=quiet, profile=profile, options=options)
     return _STRATEGIES[key]
 
 
@@ -75,30 +79,32 @@ def fresh_world(sim: SimConfig, throw, scene: BulletScene | None = None, **world
 
 
 def run_task(task: Task) -> ThrowRecord:
-    """Run one task and return its record, with the throw's parameters filled in after the fact."""
+    """Run one task and return its record, named as the strategy was given, with the throw's parameters
+    filled in after the fact."""
     world = fresh_world(task.sim, throw_from_list(task.throw, task.sim.throw.gravity_mps2))
-    record = run_throw(worker_strategy(task.strategy, task.sim.profile), InProcessArm(world), task.max_moves,
-                       task.index)
-    record.throw = list(task.throw)
+    strategy = worker_strategy(task.strategy, task.sim.profile, task.options)
+    record = run_throw(strategy, InProcessArm(world), task.max_moves, task.index)
+    record.strategy, record.throw = task.strategy, list(task.throw)
     return record
 
 
 def tasks_for(options: BenchOptions, suite: list) -> list:
     """One task per (throw, strategy), throw-major so that progress advances evenly over the strategies."""
-    return [Task(name, i, throw_to_list(throw), options.max_moves, options.sim)
+    return [Task(name, i, throw_to_list(throw), options.max_moves, options.sim, options.options_of(name))
             for i, throw in enumerate(suite) for name in options.strategies]
 
 
-def check_strategies(names) -> None:
-    """Make each strategy once, so that an unknown name fails (ValueError) before any process starts."""
+def check_strategies(names, options: dict | None = None, profile: Profile = EXACT) -> None:
+    """Make each strategy once (with its ``options``: name -> mapping), so that an unknown name, import path
+    or option fails (ValueError) before any process starts."""
     for name in names:
-        with make_strategy(name, log=quiet):
+        with make_strategy(name, log=quiet, profile=profile, options=(options or {}).get(name)):
             pass
 
 
 def run_suite(options: BenchOptions, suite: list) -> list:
     """Every strategy over every throw of ``suite``; records sorted by strategy (as listed), then throw."""
-    check_strategies(options.strategies)
+    check_strategies(options.strategies, options.strategy_options, options.sim.profile)
     tasks = tasks_for(options, suite)
     workers = min(options.worker_count, len(tasks))
     bar = dict(total=len(tasks), disable=not options.progress, desc="bench", unit="throw", smoothing=0.1)

@@ -1,26 +1,36 @@
-"""Catch strategies, by name: ``make_strategy("greedy")``."""
+"""Catch strategies, by name or import path: ``make_strategy("greedy")``, ``make_strategy("my_pkg.search:Search")``."""
 
 from __future__ import annotations
+
+from collections.abc import Mapping
 
 from ..profiles import EXACT, Profile
 from .base import Strategy
 from .greedy import GreedyConfig, GreedyStrategy
+from .loading import StrategyError, configured, constructed, options_by_strategy, parse_options, strategy_class
 from .model import ModelConfig, ModelStrategy
 
 STRATEGIES = {"greedy": GreedyStrategy, "model": ModelStrategy}
 
 
-def make_strategy(name: str, log=print, profile: Profile = EXACT, **options) -> Strategy:
-    """The strategy called ``name`` for the simulation's ``profile``; options go to its config (e.g.
-    home_selection='fixed', throw=...)."""
-    if name not in STRATEGIES:
-        raise ValueError(f"unknown strategy {name!r}: choose one of {', '.join(sorted(STRATEGIES))}")
-    if name == "greedy":
-        return GreedyStrategy(GreedyConfig.for_profile(profile.name, **options), log=log)
-    if name == "model":
-        return ModelStrategy(ModelConfig(profile=profile, **options), log=log)
-    return STRATEGIES[name](log=log, **options)
+def make_strategy(name: str, log=print, profile: Profile = EXACT, options: Mapping | None = None,
+                  **keywords) -> Strategy:
+    """The strategy ``name`` (built-in, or ``module:Class``) for the simulation's ``profile``.
+
+    A built-in's options set its config's fields (e.g. home_selection='fixed'; fit={'loss': 'linear'} sets
+    ModelConfig.fit's); a user class gets them as constructor keywords, with log (and profile, if it takes
+    one). ``options`` (a mapping, e.g. parsed YAML) and ``keywords`` are merged. StrategyError (a ValueError
+    and a ConfigError) for a bad name or option, before anything is made.
+    """
+    options = {**(options or {}), **keywords}
+    cls = strategy_class(name, STRATEGIES)
+    if cls is GreedyStrategy:
+        return GreedyStrategy(configured(GreedyConfig.for_profile(profile.name), options, name), log=log)
+    if cls is ModelStrategy:
+        config = configured(ModelConfig(profile=profile), options, name, reserved=("profile",))
+        return ModelStrategy(config, log=log)
+    return constructed(cls, name, options, log=log, profile=profile)
 
 
 __all__ = ["Strategy", "GreedyStrategy", "GreedyConfig", "ModelStrategy", "ModelConfig", "STRATEGIES",
-           "make_strategy"]
+           "StrategyError", "make_strategy", "options_by_strategy", "parse_options", "strategy_class"]
