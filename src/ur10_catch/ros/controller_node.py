@@ -7,7 +7,7 @@ from std_msgs.msg import String
 
 from ..exceptions import ConfigError, ShuttingDown, SimulationUnavailable
 from ..runner import run_throws, summary_line
-from ..strategies import make_strategy
+from ..strategies import StrategyError, make_strategy
 from . import params, startup
 from .arm_client import RosArm
 
@@ -23,7 +23,9 @@ class CatchControllerNode:
 
     Publishers: ~summary (std_msgs/String, latched): e.g. "caught 5/5 throws; moves per throw median 61,
         max 88; simulated time median 95 s", once the throws are done.
-    Parameters: ~strategy (greedy | model), ~throws (int, 0 = forever), ~max_moves (per throw, 300),
+    Parameters: ~strategy (greedy | model | an import path module:Class), ~strategy_options (its options: a
+        YAML/JSON mapping, e.g. "{max_attempts: 8}"; they override the greedy ones below), ~throws (int,
+        0 = forever), ~max_moves (per throw, 300),
         ~home_selection (all | fixed, greedy only), ~motion (move_j | move_l, for relative moves),
         ~wait_timeout (s to wait for the simulation, 30), ~sim_ns (the simulation's namespace, "/throw_sim":
         its throw ranges bound the model strategy's fit, its catch thresholds end greedy's loops, and its
@@ -36,14 +38,19 @@ class CatchControllerNode:
         self._summary = rospy.Publisher("~summary", String, queue_size=1, latch=True)
 
     def _strategy(self):
-        """The strategy for the simulation's profile (its name and throw ranges, read from ~sim_ns)."""
+        """The strategy for the simulation's profile (its name and throw ranges, read from ~sim_ns), with
+        ~strategy_options; ConfigError naming ~strategy_options when one of them does not fit."""
         o = self.options
         extra = {}
         if o.strategy == "greedy":
             catch = params.catch_config(o.sim_prefix)
             extra = {"home_selection": o.home_selection, "distance_threshold_m": catch.distance_threshold_m,
                      "rotation_threshold_deg": catch.angle_threshold_deg}
-        return make_strategy(o.strategy, log=_say, profile=params.profile(o.sim_prefix), **extra)
+        try:
+            return make_strategy(o.strategy, log=_say, profile=params.profile(o.sim_prefix),
+                                 options={**extra, **o.strategy_options})
+        except StrategyError as error:
+            raise ConfigError(f"{rospy.resolve_name('~strategy_options')}: {error}") from None
 
     def run(self) -> int:
         """Catch the throws: 0 when done (or shut down), 1 when the simulation never came up or was lost past

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import secrets
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import rospy
 
@@ -17,7 +17,7 @@ from ..arm import MOTIONS
 from ..config import CatchConfig, SimConfig, ThrowConfig
 from ..exceptions import ConfigError
 from ..profiles import PROFILES, Profile, profile_named
-from ..strategies import STRATEGIES
+from ..strategies import STRATEGIES, StrategyError, options_by_strategy, parse_options, strategy_class
 
 SEED_RANDOM = -1    # ~seed: draw one (and log it)
 HOME_SELECTIONS = ("all", "fixed")   # GreedyConfig.home_selection
@@ -62,6 +62,26 @@ def _choice(name: str, default: str, choices, ns: str = "~") -> str:
     if value not in choices:
         raise ConfigError(f"{_label(name, ns)} must be one of {', '.join(sorted(choices))}, got {value!r}")
     return value
+
+
+def _strategy(name: str, default: str, ns: str = "~") -> str:
+    """A strategy's name or import path (module:Class), checked by importing it here."""
+    value = _param(name, default, ns)
+    try:
+        strategy_class(value, STRATEGIES)
+    except StrategyError as error:
+        raise ConfigError(f"{_label(name, ns)}: {error}") from None
+    return value
+
+
+def _strategy_options(name: str, strategy: str, ns: str = "~") -> dict:
+    """The options of ``strategy`` from a YAML/JSON mapping (a string, or a mapping set with rosparam):
+    its options alone, or {strategy: its options}."""
+    try:
+        return options_by_strategy(parse_options(_param(name, "", ns), _label(name, ns)), [strategy],
+                                   _label(name, ns))[strategy]
+    except StrategyError as error:
+        raise ConfigError(str(error)) from None
 
 
 def _pair(name: str, default: tuple, ns: str = "~") -> tuple:
@@ -154,13 +174,14 @@ def sim_options() -> SimNodeOptions:
 class ControllerOptions:
     """The controller's settings; see launch/catch.launch for each one's meaning."""
 
-    strategy: str = "greedy"
+    strategy: str = "greedy"      # a built-in name or an import path module:Class
     throws: int = 0
     max_moves: int = 300
     home_selection: str = "all"
     motion: str = "move_j"
     wait_timeout_s: float = 30.0
     sim_ns: str = "/throw_sim"     # where the simulation's params are: throw ranges, thresholds, catch pause
+    strategy_options: dict = field(default_factory=dict)   # the strategy's options (make_strategy's)
 
     def __post_init__(self):
         if self.throws < 0:
@@ -178,10 +199,10 @@ class ControllerOptions:
 
 def controller_options() -> ControllerOptions:
     """ControllerOptions from ~strategy, ~throws, ~max_moves, ~home_selection, ~motion, ~wait_timeout,
-    ~sim_ns."""
+    ~sim_ns, ~strategy_options."""
     d = ControllerOptions()
-    return ControllerOptions(_choice("strategy", d.strategy, STRATEGIES), _integer("throws", d.throws),
-                             _integer("max_moves", d.max_moves),
+    strategy = _strategy("strategy", d.strategy)
+    return ControllerOptions(strategy, _integer("throws", d.throws), _integer("max_moves", d.max_moves),
                              _choice("home_selection", d.home_selection, HOME_SELECTIONS),
                              _choice("motion", d.motion, MOTIONS), _number("wait_timeout", d.wait_timeout_s),
-                             str(_param("sim_ns", d.sim_ns)))
+                             str(_param("sim_ns", d.sim_ns)), _strategy_options("strategy_options", strategy))
