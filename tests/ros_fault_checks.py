@@ -107,7 +107,8 @@ def launches(tmp_path):
 
 BAD_ARGUMENTS = [("seed:=abc", "seed"), ("speed_range:=[2,1]", "speed_range"), ("publish_rate:=0", "publish_rate"),
                  ("throws:=-1", "throws"), ("max_moves:=0", "max_moves"), ("gui:=maybe", "gui"),
-                 ("strategy:=nope", "strategy")]
+                 ("strategy:=nope", "strategy"), ("strategy:=no_such_module_xyz:Search", "strategy"),
+                 ("strategy_options:={bogus: 1}", "strategy_options"), ("strategy_options:=[1", "strategy_options")]
 
 
 @pytest.mark.parametrize("argument, name", BAD_ARGUMENTS)

@@ -38,3 +38,12 @@ def test_rviz_opens_catch_rviz_on_loopback_from_every_launch_file():
     assert node.find("env").get("value") == "$(optenv UR10_CATCH_LOOPBACK_PRELOAD)"
     passed = ET.parse(LAUNCH / "coursework.launch").getroot().find("include/arg[@name='rviz']")
     assert passed.get("value") == "$(arg rviz)" and args("coursework.launch")["rviz"].get("default") == "false"
+
+
+def test_every_controller_arg_becomes_a_controller_param_and_strategy_options_stays_a_string():
+    sim, catch = set(args("sim.launch")), args("catch.launch")
+    node = ET.parse(LAUNCH / "catch.launch").getroot().find("node[@name='catch_controller']")
+    params = {p.get("name"): p for p in node.findall("param")}
+    assert set(catch) - sim - {"required"} == set(params)
+    assert params["strategy_options"].get("type") == "str"   # "8" or "true" reaches the parser, not an int
+    assert "module:Class" in catch["strategy"].get("doc") and catch["strategy_options"].get("default") == ""
