@@ -25,6 +25,7 @@
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>rosbag</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>   <!-- the strategy options (YAML or JSON) -->
 
   <test_depend>rostest</test_depend>
 </package>
