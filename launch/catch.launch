@@ -13,6 +13,8 @@
   <arg name="angle_threshold" default="5.0" doc="... and the angular error (deg) is below this, at once."/>
   <arg name="distance_only" default="false" doc="The course's distance-only mode: caught on the distance alone (the angle is still reported)."/>
   <arg name="move_catches" default="true" doc="A move that ends caught counts the catch and the next throw follows after catch_pause; false: only /ball_traj catches (the staff node's rule)."/>
+  <arg name="distance_noise" default="0.0" doc="Sensor noise: standard deviation (m) of the Gaussian added to every distance error published or returned; 0: exact. Caught is decided on the true errors."/>
+  <arg name="angle_noise" default="0.0" doc="Sensor noise: standard deviation (deg) of the Gaussian added to every angular error; 0: exact."/>
   <arg name="throw_x_range" default="" doc="Launch point x range [low, high] (m, base); empty: the profile's."/>
   <arg name="throw_y_range" default="" doc="Launch point y range (m, forward); empty: the profile's."/>
   <arg name="throw_z_range" default="" doc="Launch point z range (m, up); empty: the profile's."/>

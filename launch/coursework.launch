@@ -9,6 +9,8 @@
   <arg name="real_time" default="false" doc="Play each move (and URScript sleeps) at wall speed, shown in the GUI if it is open."/>
   <arg name="gui" default="false" doc="Open PyBullet's GUI (needs a DISPLAY; headless otherwise)."/>
   <arg name="reveal_throw" default="false" doc="Publish the hidden throw on /debug/throw (teaching and tests only)."/>
+  <arg name="distance_noise" default="0.0" doc="Sensor noise: standard deviation (m) of the Gaussian on every distance error (ball_traj's too); 0: exact, as the staff node."/>
+  <arg name="angle_noise" default="0.0" doc="Sensor noise: standard deviation (deg) of the Gaussian on every angular error; 0: exact."/>
   <arg name="rviz" default="false" doc="Open RViz with rviz/catch.rviz: the arm, /tf and /catch_markers (needs a DISPLAY)."/>
 
   <include file="$(find ur10_catch)/launch/sim.launch">
@@ -19,6 +21,8 @@
     <arg name="real_time" value="$(arg real_time)"/>
     <arg name="gui" value="$(arg gui)"/>
     <arg name="reveal_throw" value="$(arg reveal_throw)"/>
+    <arg name="distance_noise" value="$(arg distance_noise)"/>
+    <arg name="angle_noise" value="$(arg angle_noise)"/>
     <arg name="rviz" value="$(arg rviz)"/>
   </include>
 </launch>

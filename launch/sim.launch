@@ -14,6 +14,8 @@
   <arg name="angle_threshold" default="5.0" doc="... and the angular error (deg) is below this, at once."/>
   <arg name="distance_only" default="false" doc="The course's distance-only mode: caught on the distance alone (the angle is still reported)."/>
   <arg name="move_catches" default="true" doc="A move that ends caught counts the catch and the next throw follows after catch_pause; false: only /ball_traj catches (the staff node's rule)."/>
+  <arg name="distance_noise" default="0.0" doc="Sensor noise: standard deviation (m) of the Gaussian added to every distance error published or returned; 0: exact. Caught is decided on the true errors."/>
+  <arg name="angle_noise" default="0.0" doc="Sensor noise: standard deviation (deg) of the Gaussian added to every angular error; 0: exact."/>
   <arg name="throw_x_range" default="" doc="Launch point x range [low, high] (m, base); empty: the profile's."/>
   <arg name="throw_y_range" default="" doc="Launch point y range (m, forward); empty: the profile's."/>
   <arg name="throw_z_range" default="" doc="Launch point z range (m, up); empty: the profile's."/>
@@ -43,6 +45,8 @@
     <param name="angle_threshold" value="$(arg angle_threshold)"/>
     <param name="distance_only" value="$(arg distance_only)"/>
     <param name="move_catches" value="$(arg move_catches)"/>
+    <param name="distance_noise" value="$(arg distance_noise)"/>
+    <param name="angle_noise" value="$(arg angle_noise)"/>
     <param if="$(eval gravity != '')" name="gravity" value="$(arg gravity)"/>
     <rosparam if="$(eval throw_x_range != '')" param="throw_x_range" subst_value="true">$(arg throw_x_range)</rosparam>
     <rosparam if="$(eval throw_y_range != '')" param="throw_y_range" subst_value="true">$(arg throw_y_range)</rosparam>

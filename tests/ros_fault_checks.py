@@ -107,7 +107,7 @@ def launches(tmp_path):
 
 BAD_ARGUMENTS = [("seed:=abc", "seed"), ("speed_range:=[2,1]", "speed_range"), ("publish_rate:=0", "publish_rate"),
                  ("throws:=-1", "throws"), ("max_moves:=0", "max_moves"), ("gui:=maybe", "gui"),
-                 ("strategy:=nope", "strategy")]
+                 ("strategy:=nope", "strategy"), ("distance_noise:=-0.01", "distance_noise")]
 
 
 @pytest.mark.parametrize("argument, name", BAD_ARGUMENTS)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import inspect
+
 import rospy
 from std_msgs.msg import String
 
@@ -26,8 +28,9 @@ class CatchControllerNode:
     Parameters: ~strategy (greedy | model), ~throws (int, 0 = forever), ~max_moves (per throw, 300),
         ~home_selection (all | fixed, greedy only), ~motion (move_j | move_l, for relative moves),
         ~wait_timeout (s to wait for the simulation, 30), ~sim_ns (the simulation's namespace, "/throw_sim":
-        its throw ranges bound the model strategy's fit, its catch thresholds end greedy's loops, and its
-        catch pause is added to the wait for the next throw; a missing one is the default).
+        its throw ranges bound the model strategy's fit, its catch thresholds end greedy's loops, its sensor
+        noise goes to the strategy, and its catch pause is added to the wait for the next throw; a missing one
+        is the default).
     Uses: the services and topics of throw_sim (see ThrowSimNode).
     """
 
@@ -36,13 +39,17 @@ class CatchControllerNode:
         self._summary = rospy.Publisher("~summary", String, queue_size=1, latch=True)
 
     def _strategy(self):
-        """The strategy for the simulation's profile (its name and throw ranges, read from ~sim_ns)."""
+        """The strategy for the simulation's profile (its name and throw ranges, read from ~sim_ns) and its
+        sensor noise (distance_noise, angle_noise there), so that a strategy can weigh its readings."""
         o = self.options
         extra = {}
         if o.strategy == "greedy":
             catch = params.catch_config(o.sim_prefix)
             extra = {"home_selection": o.home_selection, "distance_threshold_m": catch.distance_threshold_m,
                      "rotation_threshold_deg": catch.angle_threshold_deg}
+        noise = params.noise_config(o.sim_prefix)
+        if "noise" in inspect.signature(make_strategy).parameters:   # TODO(lead): drop this guard once the
+            extra["noise"] = noise                                   # model branch's make_strategy(noise=) is in
         return make_strategy(o.strategy, log=_say, profile=params.profile(o.sim_prefix), **extra)
 
     def run(self) -> int:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import rospy
 
 from ..arm import MOTIONS
-from ..config import CatchConfig, SimConfig, ThrowConfig
+from ..config import CatchConfig, NoiseConfig, SimConfig, ThrowConfig
 from ..exceptions import ConfigError
 from ..profiles import PROFILES, Profile, profile_named
 from ..strategies import STRATEGIES
@@ -41,6 +41,14 @@ def _number(name: str, default: float, ns: str = "~") -> float:
     if not _is_number(value):
         raise ConfigError(f"{_label(name, ns)} must be a finite number, got {value!r}")
     return float(value)
+
+
+def _deviation(name: str, default: float, ns: str = "~") -> float:
+    """A standard deviation: a finite number >= 0 (a noise level)."""
+    value = _number(name, default, ns)
+    if value < 0:
+        raise ConfigError(f"{_label(name, ns)} must be a standard deviation >= 0, got {value}")
+    return value
 
 
 def _integer(name: str, default: int, ns: str = "~") -> int:
@@ -117,6 +125,15 @@ def catch_config(ns: str = "~") -> CatchConfig:
                        _flag("distance_only", c.distance_only, ns), _flag("move_catches", c.on_move, ns))
 
 
+def noise_config(ns: str = "~") -> NoiseConfig:
+    """The sensor noise from ``ns`` + distance_noise (m) and angle_noise (deg), standard deviations; 0: exact.
+
+    The controller reads the simulation's (``ns`` "/throw_sim/"), so that a strategy can weigh its readings.
+    """
+    n = NoiseConfig()
+    return NoiseConfig(_deviation("distance_noise", n.distance_m, ns), _deviation("angle_noise", n.angle_deg, ns))
+
+
 def catch_pause_s(ns: str = "~") -> float:
     """The pause (s) between a catch and the next throw, from ``ns`` + catch_pause."""
     return _number("catch_pause", SimConfig().catch_pause_s, ns)
@@ -137,9 +154,10 @@ def seed() -> int:
 
 def sim_config() -> SimConfig:
     """The simulation's SimConfig from ~seed (-1: drawn here), ~profile, the throw ranges, thresholds,
-    ~catch_pause."""
-    chosen, catch, pause = profile("~"), catch_config("~"), catch_pause_s("~")   # checked before the seed's log
-    return SimConfig(seed=seed(), profile=chosen, catch=catch, catch_pause_s=pause)
+    ~distance_noise, ~angle_noise, ~catch_pause."""
+    chosen, catch, noise = profile("~"), catch_config("~"), noise_config("~")   # checked before the seed's log
+    pause = catch_pause_s("~")
+    return SimConfig(seed=seed(), profile=chosen, catch=catch, noise=noise, catch_pause_s=pause)
 
 
 def sim_options() -> SimNodeOptions:

@@ -74,7 +74,9 @@ class ThrowSimNode:
     Parameters: ~profile (coursework | exact), ~seed (int, -1 random), ~gui, ~real_time, ~publish_rate
         (Hz), ~joint_state_rate (Hz), ~catch_pause (s), ~reveal_throw, ~throw_x_range, ~throw_y_range,
         ~throw_z_range (m), ~speed_range (m/s), ~down_angle_range, ~lateral_angle_range (deg), ~gravity
-        (m/s^2), ~distance_threshold (m), ~angle_threshold (deg), ~distance_only, ~move_catches.
+        (m/s^2), ~distance_threshold (m), ~angle_threshold (deg), ~distance_only, ~move_catches,
+        ~distance_noise (m) and ~angle_noise (deg): standard deviations of the Gaussian sensor noise on every
+        reading published or returned (0: exact; caught is decided on the true errors).
     """
 
     def __init__(self):
