@@ -89,13 +89,13 @@ unit: $(BUILD)/.venv.stamp
 rostest: setup
 	$(ROSENV) tests/rostest_all.sh $(BUILD)
 
-# The default suite (200 throws, seed 2026, profile exact) for every strategy, a second suite (seed 7) and
-# the same on the course's model (profile coursework), the report
-# with its plots and a recording, the first 10 throws again through the real nodes (--ros), every record
-# in build/bench.json.
+# The default suite (200 throws, seed 2026) for every strategy in each cell of the sweep: both profiles
+# (exact, coursework) x three sensor noise levels (none, 0.005 m / 0.5 deg, 0.01 m / 1 deg); a second
+# suite (seed 7, exact, no noise), the report with its plots and a recording, the first 10 throws again
+# through the real nodes (--ros), every record in build/bench.json.
 BENCH_ARGS ?=
 bench: setup
-	$(PY) -m ur10_catch.bench --also-seed 7 --also-profile coursework --report docs/ --record docs/img/throw.gif --ros --json build/bench.json $(BENCH_ARGS)
+	$(PY) -m ur10_catch.bench --sweep profile=exact,coursework noise=0:0,0.005:0.5,0.01:1 --also-seed 7 --report docs/ --record docs/img/throw.gif --ros --json build/bench.json $(BENCH_ARGS)
 
 clean:
 	rm -rf $(BUILD)

@@ -81,6 +81,7 @@ class SimNoise(unittest.TestCase):
         self.assertIsNotNone(response, "no catch configuration could be reached")
         self.assertTrue(response.caught, f"told {response.distance_error} m, {response.angular_error} deg")
         self.assertEqual(self.topics.next("throw_id", lambda m: m.data > throw_id, since=mark).data, throw_id + 1)
+        self.topics.next("debug/throw", lambda m: not np.allclose(m.data, throw.as_array()), since=mark)  # for the next
 
 
 if __name__ == "__main__":

@@ -9,10 +9,10 @@ import sys
 import time
 from pathlib import Path
 
-from ..config import SimConfig
-from ..exceptions import Ur10CatchError
+from ..config import NoiseConfig, SimConfig
+from ..exceptions import ConfigError, Ur10CatchError
 from ..profiles import PROFILES, profile_named
-from . import results
+from . import results, sweep
 from .options import BenchOptions
 from .suite import make_suite, throw_from_list
 from .table import markdown_table, summarise, text_table
@@ -37,6 +37,19 @@ def parser() -> argparse.ArgumentParser:
                         "(repeatable); reported as a table of its own")
     p.add_argument("--max-moves", type=int, default=d.max_moves,
                    help=f"move budget per throw (default {d.max_moves})")
+    p.add_argument("--distance-noise", type=float, default=d.sim.noise.distance_m, metavar="M",
+                   help="sensor noise: standard deviation (m) of the Gaussian on every distance error the "
+                        "strategies read (default 0: exact); caught is decided on the true errors")
+    p.add_argument("--angle-noise", type=float, default=d.sim.noise.angle_deg, metavar="DEG",
+                   help="sensor noise: standard deviation (deg) of the Gaussian on every angular error (default 0)")
+    p.add_argument("--sweep", nargs="+", default=[], metavar="AXIS=V1,V2",
+                   help="run every strategy in each cell of a grid, the cartesian product of the words: "
+                        "AXIS=V1,V2,... with AXIS one of profile, distance_noise (m), angle_noise (deg), max_moves; "
+                        "AXIS1:AXIS2=A1:B1,A2:B2 for levels that go together, noise=D:A,... short for "
+                        "distance_noise:angle_noise (e.g. --sweep profile=exact,coursework noise=0:0,0.005:0.5). "
+                        "The same suite (--seed, drawn per profile) in every cell; a table per cell, a summary "
+                        "matrix, a plot with --plots/--report, each cell in --json; the first cell stands for the "
+                        "run (its table, plots, --record, --ros). A swept axis overrides its flag")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
     p.add_argument("--json", metavar="FILE", help="write every per-throw record and the summary as JSON")
     p.add_argument("--plots", metavar="DIR", help="write the plots (PNG) into DIR")
@@ -66,11 +79,12 @@ def options_from(args) -> BenchOptions:
     """BenchOptions from the parsed arguments; UsageError for a bad value or an unknown strategy."""
     names = tuple(n.strip() for n in args.strategies.split(",") if n.strip())
     try:
+        noise = NoiseConfig(distance_m=args.distance_noise, angle_deg=args.angle_noise)
         options = BenchOptions(strategies=names, throws=args.throws, seed=args.seed, max_moves=args.max_moves,
                                workers=args.workers, progress=not args.no_progress,
-                               sim=SimConfig(profile=profile_named(args.profile)))
+                               sim=SimConfig(profile=profile_named(args.profile), noise=noise))
         check_strategies(names)
-    except ValueError as error:
+    except (ValueError, ConfigError) as error:
         raise UsageError(str(error)) from None
     if args.record_throw is not None and not 0 <= args.record_throw < options.throws:
         raise UsageError(f"--record-throw {args.record_throw} is not in the suite (0 to {options.throws - 1})")
@@ -87,11 +101,15 @@ def _pictures(args, options, doc, summaries):
     if folder is not None:
         from .plots import write_all
         images = write_all(doc["records"], options.strategies, options.max_moves, folder, options.sim)
+        if doc.get("sweep"):
+            from .plots import sweep_plot
+            images["sweep"] = sweep_plot(doc["sweep"]["cells"], options.strategies, folder / "sweep.png")
     if args.record:
         from .recording import record_throw
         index = args.record_throw if args.record_throw is not None else results.pick_throw(doc["records"])
         throw = throw_from_list(results.throw_of(doc["records"], index), options.sim.throw.gravity_mps2)
-        recording = record_throw(options.strategies[0], throw, args.record, options.sim, options.max_moves, index)
+        recording = record_throw(options.strategies[0], throw, args.record, options.sim, options.max_moves, index,
+                                 seed=options.seed)
         _say(f"recording: {recording.path} ({recording.frames} frames, {options.strategies[0]} on throw {index})")
     return images, recording
 
@@ -106,6 +124,21 @@ def _in_process(options: BenchOptions) -> tuple:
          f"{options.worker_count} workers, {wall:.1f} s")
     _say(text_table(summarise(records, options.strategies)))
     return suite, records, wall
+
+
+def _sweep(args, options: BenchOptions) -> tuple:
+    """(cells, the JSON sweep section) of --sweep (tables and the summary matrix printed); ((), None) without."""
+    if not args.sweep:
+        return (), None
+    try:
+        axes = sweep.parse_sweep(args.sweep)
+    except sweep.SweepError as error:
+        raise UsageError(str(error)) from None
+    cells = sweep.run_sweep(options, axes, say=_say)
+    section = sweep.section(args.sweep, axes, cells)
+    _say(f"\nsweep: {len(cells)} cells ({' '.join(args.sweep)}), catch rate and moves median / p95:")
+    _say(text_table([], sweep.matrix(section["cells"], options.strategies)))
+    return cells, section
 
 
 def _other_suites(args, options: BenchOptions) -> list:
@@ -151,11 +184,16 @@ def _move_profile(options: BenchOptions) -> list:
 def run(args, command: str) -> int:
     """The whole run: 0, or 1 when a strategy failed over ROS (everything else is written all the same)."""
     options = options_from(args)
-    suite, records, wall = _in_process(options)
+    cells, sweep_section = _sweep(args, options)
+    if cells:   # the first cell stands for the run
+        options, suite, records, wall = cells[0].options, cells[0].suite, cells[0].records, cells[0].wall_time_s
+    else:
+        suite, records, wall = _in_process(options)
     summaries = summarise(records, options.strategies)
     others = _other_suites(args, options)
     ros_section, ros_text, failed = _over_ros(args, options, suite) if args.ros else (None, None, [])
-    doc = results.document(command, options, options.worker_count, wall, records, summaries, ros_section, others)
+    doc = results.document(command, options, options.worker_count, wall, records, summaries, ros_section, others,
+                           sweep_section)
     if args.json:
         _say(f"records: {results.write(args.json, doc)}")
     speed = _speed(options) if args.speed or args.report else None

@@ -133,6 +133,41 @@ def _to_scale(ax, points: np.ndarray, pad_m: float = 0.05, least_share: float = 
     ax.set_box_aspect(extent)
 
 
+def _noise_label(distance_m: float, angle_deg: float) -> str:
+    return f"{distance_m:g} m\n{angle_deg:g} deg"
+
+
+def sweep_plot(cells: list, strategies, path: Path, options: PlotOptions = PlotOptions()) -> Path:
+    """Catch rate and median moves against the noise level (distance m / angle deg), a line per strategy
+    (colour) and profile (line style; and move budget, where swept), from the JSON sweep's cell dicts."""
+    levels = list(dict.fromkeys((c["settings"]["distance_noise_m"], c["settings"]["angle_noise_deg"]) for c in cells))
+    groups = list(dict.fromkeys((c["settings"]["profile"], c["settings"]["max_moves"]) for c in cells))
+    budgets = {m for _, m in groups}
+    fig, (rate, moves) = plt.subplots(1, 2, figsize=options.size_in)
+    styles, markers = ("-", "--", ":", "-."), ("o", "s", "^", "D")
+    for k, name in enumerate(strategies):
+        for j, (profile, budget) in enumerate(groups):
+            mine = [c for c in cells if (c["settings"]["profile"], c["settings"]["max_moves"]) == (profile, budget)]
+            points = sorted((levels.index((c["settings"]["distance_noise_m"], c["settings"]["angle_noise_deg"])), s)
+                            for c in mine for s in c["summary"] if s["strategy"] == name)
+            if not points:
+                continue
+            x = [p for p, _ in points]
+            label = f"{name}, {profile}" + (f", budget {budget}" if len(budgets) > 1 else "")
+            style = dict(color=_color(k), ls=styles[j % len(styles)], marker=markers[j % len(markers)], lw=1.6,
+                         label=label)
+            rate.plot(x, [100 * s["catch_rate"] for _, s in points], **style)
+            moves.plot(x, [s["moves_median"] for _, s in points], **style)
+    rate.set(ylabel="caught (%)", title="Catch rate against sensor noise", ylim=(0, 101))
+    moves.set(yscale="log", ylabel="moves per throw, median", title="Median moves against sensor noise")
+    for ax in (rate, moves):
+        ax.set_xticks(range(len(levels)), [_noise_label(d, a) for d, a in levels], fontsize=8)
+        ax.set_xlabel("noise level (standard deviations: distance, angle)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(loc="best", fontsize=7)
+    return _save(fig, path, options)
+
+
 def write_all(records: list, strategies, max_moves: int, folder, sim: SimConfig = SimConfig()) -> dict:
     """Every plot into ``folder``; returns {name: path}."""
     folder = Path(folder)

@@ -20,7 +20,7 @@ from ..config import SimConfig
 from ..runner import ThrowRecord, run_throw
 from ..strategies import make_strategy
 from ..throws import Throw
-from .worker import fresh_world, quiet
+from .worker import fresh_world, noise_option, quiet
 
 
 @dataclass(frozen=True)
@@ -80,13 +80,14 @@ def _reveal(scene: BulletScene, throw: Throw, tool_position, caught: bool, dots:
 
 
 def record_throw(strategy: str, throw: Throw, path, sim: SimConfig = SimConfig(), max_moves: int = 300,
-                 index: int = 0, options: RecordOptions = RecordOptions()) -> Recording:
-    """Run ``strategy`` on ``throw`` (suite index ``index``) from the start joints; write the GIF to ``path``.
+                 index: int = 0, options: RecordOptions = RecordOptions(), seed: int = 0) -> Recording:
+    """Run ``strategy`` on ``throw`` (index ``index`` of the suite seeded ``seed``, so it reads the sensor
+    noise the bench's run read) from the start joints; write the GIF to ``path``.
 
     A first, unrendered run of the same throw gives its simulated time, which sets the frame interval.
     """
-    dry = run_throw(make_strategy(strategy, log=quiet, profile=sim.profile), InProcessArm(fresh_world(sim, throw)),
-                    max_moves)
+    dry = run_throw(make_strategy(strategy, log=quiet, profile=sim.profile, **noise_option(sim.noise)),
+                    InProcessArm(fresh_world(sim, throw, seed=seed, index=index)), max_moves)
     interval_s = max(dry.sim_time_s, 1e-3) / options.max_frames
     scene = BulletScene()
     try:
@@ -98,11 +99,11 @@ def record_throw(strategy: str, throw: Throw, path, sim: SimConfig = SimConfig()
             return f"{strategy}: move {moves}, simulated {clock_s:.0f} s"
 
         clock = _FrameClock(scene, options.view, interval_s, caption)
-        world = fresh_world(sim, throw, scene=scene, animate=True, sleep=clock)
+        world = fresh_world(sim, throw, scene=scene, seed=seed, index=index, animate=True, sleep=clock)
         holder["world"] = world
         clock.snap()
-        record = run_throw(make_strategy(strategy, log=quiet, profile=sim.profile), InProcessArm(world), max_moves,
-                           index)
+        record = run_throw(make_strategy(strategy, log=quiet, profile=sim.profile, **noise_option(sim.noise)),
+                           InProcessArm(world), max_moves, index)
         outcome = "caught" if record.caught else "missed"
         _reveal(scene, throw, world.pose.position, record.caught, options.trajectory_dots)
         clock.snap(f"{strategy}: {outcome} in {record.moves} moves, {record.sim_time_s:.0f} s; trajectory revealed")

@@ -1,7 +1,8 @@
 """docs/benchmarks.md: written by ``python -m ur10_catch.bench --report docs/``, never by hand.
 
-Holds the command, the machine, the summary table, the speed figures, the ROS comparison when run, the
-plots (relative PNG links), the recording when it lies in the report folder, and the JSON schema.
+Holds the command, the machine, the summary table, the sweep (its matrix, plot and cells' tables), the
+speed figures, the ROS comparison when run, the plots (relative PNG links), the recording when it lies in
+the report folder, and the JSON schema.
 """
 
 from __future__ import annotations
@@ -51,15 +52,52 @@ def _field_table(fields) -> list:
     return lines
 
 
-def _other_suite_lines(doc: dict) -> list:
-    """A table per --also-seed or --also-profile suite, the same strategies on other throws."""
+def _noise_words(suite: dict) -> str:
+    """", sensor noise 0.005 m / 0.5 deg" for a noisy suite, "" for exact readings."""
+    d, a = suite.get("distance_noise_m", 0.0), suite.get("angle_noise_deg", 0.0)
+    return f", sensor noise {d:g} m / {a:g} deg" if d or a else ""
+
+
+def _summaries(dicts: list) -> list:
+    """StrategySummary objects back from the JSON's summary dicts."""
     from dataclasses import fields
 
     from .table import StrategySummary
     names = [f.name for f in fields(StrategySummary)]
+    return [StrategySummary(**{k: s[k] for k in names}) for s in dicts]
+
+
+def _sweep_lines(doc: dict, folder: Path, images: dict) -> list:
+    """The --sweep section: the summary matrix, the plot against noise, then a table per cell."""
+    from .sweep import matrix
+    section = doc.get("sweep")
+    if not section:
+        return []
+    cells = section["cells"]
+    s = cells[0]["settings"]
+    out = ["## Sweep: profiles and sensor noise", "",
+           f"`--sweep {' '.join(section['words'])}`: {len(cells)} cells, in each every strategy on the same "
+           f"{s['throws']} throws (seed {s['seed']}, drawn per profile), from the start joints, move budget "
+           f"{s['max_moves']}. Noise levels are the standard deviations of the zero-mean Gaussian added to every "
+           "reading a strategy is told (distance m, angle deg), drawn per throw from the seed and the throw's "
+           "index, so every strategy reads the same noise at the same reading; caught is decided on the true "
+           "errors. Catch rate and moves per throw (median / p95):", "",
+           markdown_table([], matrix(cells, doc["strategies"])), ""]
+    if "sweep" in images:
+        out += [f"![Catch rate and median moves against noise]({_link(images['sweep'], folder)})", ""]
+    for cell in cells:
+        t = cell["settings"]
+        out += [f"### {t['profile']}, noise {t['distance_noise_m']:g} m / {t['angle_noise_deg']:g} deg, budget "
+                f"{t['max_moves']} ({cell['wall_time_s']:.1f} s wall time)", "",
+                markdown_table(_summaries(cell["summary"])), ""]
+    return out
+
+
+def _other_suite_lines(doc: dict) -> list:
+    """A table per --also-seed or --also-profile suite, the same strategies on other throws."""
     out = []
     for other in doc.get("other_suites", []):
-        summaries = [StrategySummary(**{k: s[k] for k in names}) for s in other["summary"]]
+        summaries = _summaries(other["summary"])
         profile = other.get("profile", doc["suite"].get("profile", "exact"))
         out += [f"Again on another suite: {other['throws']} throws drawn with seed {other['seed']}, profile "
                 f"`{profile}` ({other['wall_time_s']:.1f} s wall time):", "", markdown_table(summaries), ""]
@@ -76,13 +114,14 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
            f"Run on {doc['created']} on this machine:", "", *_machine_lines(machine()), "",
            "## Catch strategies, side by side", "",
            f"{s['throws']} seeded throws (seed {s['seed']}, profile `{s.get('profile', 'exact')}`: see the README's "
-           "profiles), the same throws for every strategy, each from the "
+           f"profiles{_noise_words(s)}), the same throws for every strategy, each from the "
            f"start joints; move budget {s['max_moves']} per throw (a refused move counts). In-process (no ROS), "
            f"{doc['workers']} worker processes, {doc['wall_time_s']:.1f} s wall time in all.", "",
            markdown_table(summaries), "",
            *_other_suite_lines(doc),
            "Wall time per move is the strategy's thinking plus the simulation's planning, path checks and "
-           "feedback, in one process; simulated time is what a UR controller would take for the moves.", ""]
+           "feedback, in one process; simulated time is what a UR controller would take for the moves.", "",
+           *_sweep_lines(doc, folder, images)]
     if speed:
         out += ["## Speed of the simulation", "",
                 "One process, headless (`ur10_catch.bench.speed`, seeded):", "",
@@ -108,7 +147,7 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
     out += ["## Plots", ""]
     titles = {"moves": "Moves per throw", "errors": "Errors against move number",
               "throw3d": "One throw in 3D: trajectory, tool paths, catch points"}
-    for key, path in images.items():
+    for key, path in ((k, p) for k, p in images.items() if k != "sweep"):   # the sweep's is in its section
         out += [f"### {titles.get(key, key)}", "", f"![{titles.get(key, key)}]({_link(path, folder)})", ""]
     if recording is not None:
         r = recording.record

@@ -15,7 +15,8 @@ TOP_FIELDS = (
     ("schema", "str", f"{SCHEMA!r}"),
     ("command", "str", "the command line that made the file"),
     ("created", "str", "when, ISO 8601 in UTC"),
-    ("suite", "object", "throws, seed, max_moves (per throw), gravity_mps2, profile (exact | coursework)"),
+    ("suite", "object", "throws, seed, max_moves (per throw), gravity_mps2, profile (exact | coursework), "
+                        "distance_noise_m and angle_noise_deg (the sensor noise's standard deviations; 0: exact)"),
     ("workers", "int", "worker processes of the in-process run"),
     ("wall_time_s", "float", "wall time of the whole in-process run (s), suite drawing included"),
     ("strategies", "list[str]", "the strategies, in the table's order"),
@@ -25,6 +26,10 @@ TOP_FIELDS = (
     ("records", "list[object]", "one per strategy and throw, sorted by strategy then index (fields below)"),
     ("other_suites", "list[object]", "with --also-seed / --also-profile: per extra suite, seed, throws, "
                                      "profile, wall_time_s, summary and records (as above)"),
+    ("sweep", "object or null", "with --sweep: words (as given), axes (the swept names) and cells, one per cell "
+                                "in order: swept ({axis: value}), settings (profile, distance_noise_m, "
+                                "angle_noise_deg, max_moves, seed, throws), wall_time_s, summary and records "
+                                "(as above); the first cell is also the document's suite, summary and records"),
     ("ros", "object or null", "with --ros: throws, records (same fields, plus from_start) and comparison "
                               "(per strategy: in_process_ms_per_move, ros_ms_per_move, ratio, "
                               "move_call_ms_in_process, move_call_ms_over_ros, overhead_ms_per_move, "
@@ -72,20 +77,22 @@ def other_suite(options, wall_time_s: float, records: list, summaries: list) -> 
 
 
 def document(command: str, options, workers: int, wall_time_s: float, records: list, summaries: list,
-             ros: dict | None = None, other_suites: list = ()) -> dict:
+             ros: dict | None = None, other_suites: list = (), sweep: dict | None = None) -> dict:
     """The whole JSON document of one run."""
     return {
         "schema": SCHEMA,
         "command": command,
         "created": datetime.now(UTC).isoformat(timespec="seconds"),
         "suite": {"throws": options.throws, "seed": options.seed, "max_moves": options.max_moves,
-                  "gravity_mps2": options.sim.throw.gravity_mps2, "profile": options.sim.profile.name},
+                  "gravity_mps2": options.sim.throw.gravity_mps2, "profile": options.sim.profile.name,
+                  "distance_noise_m": options.sim.noise.distance_m, "angle_noise_deg": options.sim.noise.angle_deg},
         "workers": workers,
         "wall_time_s": wall_time_s,
         "strategies": list(options.strategies),
         "summary": [s.as_dict() for s in summaries],
         "records": [record_dict(r) for r in records],
         "other_suites": list(other_suites),
+        "sweep": sweep,
         "ros": ros,
     }
 

@@ -8,6 +8,7 @@ depends only on (strategy, throw), never on which worker ran it or in what order
 
 from __future__ import annotations
 
+import inspect
 import multiprocessing
 import multiprocessing.util
 from dataclasses import dataclass
@@ -16,7 +17,7 @@ from tqdm import tqdm
 
 from ..arm import InProcessArm
 from ..bullet import BulletScene
-from ..config import SimConfig, replace
+from ..config import NoiseConfig, SimConfig, replace
 from ..profiles import EXACT, Profile
 from ..runner import ThrowRecord, run_throw
 from ..strategies import Strategy, make_strategy
@@ -25,7 +26,8 @@ from .options import BenchOptions
 from .suite import throw_from_list, throw_to_list
 
 _SCENE: BulletScene | None = None  # one PyBullet client per process, reused by every task
-_STRATEGIES: dict = {}              # this process's strategy instances by (name, profile), reused by every task
+EXACT_READINGS = NoiseConfig()
+_STRATEGIES: dict = {}              # this process's strategy instances by (name, profile, noise), reused by every task
 
 
 def quiet(_line: str) -> None:
@@ -52,11 +54,17 @@ def _scene() -> BulletScene:
     return _SCENE
 
 
-def worker_strategy(name: str, profile: Profile = EXACT) -> Strategy:
-    """This process's instance of strategy ``name`` for ``profile``, made on its first task."""
-    key = (name, profile)
+def noise_option(noise: NoiseConfig) -> dict:
+    """``{"noise": noise}`` for make_strategy, or {} while make_strategy takes no ``noise`` (TODO(lead): drop
+    the guard once the model branch's make_strategy(noise=) is merged)."""
+    return {"noise": noise} if "noise" in inspect.signature(make_strategy).parameters else {}
+
+
+def worker_strategy(name: str, profile: Profile = EXACT, noise: NoiseConfig = EXACT_READINGS) -> Strategy:
+    """This process's instance of strategy ``name`` for ``profile`` and sensor ``noise``, made on its first task."""
+    key = (name, profile, noise)
     if key not in _STRATEGIES:
-        _STRATEGIES[key] = make_strategy(name, log=quiet, profile=profile)
+        _STRATEGIES[key] = make_strategy(name, log=quiet, profile=profile, **noise_option(noise))
     return _STRATEGIES[key]
 
 
@@ -83,8 +91,8 @@ def run_task(task: Task) -> ThrowRecord:
     """Run one task and return its record, with the throw's parameters filled in after the fact."""
     world = fresh_world(task.sim, throw_from_list(task.throw, task.sim.throw.gravity_mps2), seed=task.seed,
                         index=task.index)
-    record = run_throw(worker_strategy(task.strategy, task.sim.profile), InProcessArm(world), task.max_moves,
-                       task.index)
+    record = run_throw(worker_strategy(task.strategy, task.sim.profile, task.sim.noise), InProcessArm(world),
+                       task.max_moves, task.index)
     record.throw = list(task.throw)
     return record
 
