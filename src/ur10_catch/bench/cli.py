@@ -120,7 +120,9 @@ def _in_process(options: BenchOptions) -> tuple:
     suite = make_suite(options.throws, options.seed, options.sim)
     records = run_suite(options, suite)
     wall = time.perf_counter() - start
-    _say(f"suite: {options.throws} throws, seed {options.seed}, move budget {options.max_moves}; "
+    noise = options.sim.noise
+    noisy = f", sensor noise {noise.distance_m:g} m / {noise.angle_deg:g} deg" if noise.enabled else ""
+    _say(f"suite: {options.throws} throws, seed {options.seed}, move budget {options.max_moves}{noisy}; "
          f"{options.worker_count} workers, {wall:.1f} s")
     _say(text_table(summarise(records, options.strategies)))
     return suite, records, wall

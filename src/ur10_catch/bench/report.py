@@ -75,10 +75,11 @@ def _sweep_lines(doc: dict, folder: Path, images: dict) -> list:
         return []
     cells = section["cells"]
     s = cells[0]["settings"]
+    budget = "as each cell says" if "max_moves" in section["axes"] else s["max_moves"]
     out = ["## Sweep: profiles and sensor noise", "",
            f"`--sweep {' '.join(section['words'])}`: {len(cells)} cells, in each every strategy on the same "
            f"{s['throws']} throws (seed {s['seed']}, drawn per profile), from the start joints, move budget "
-           f"{s['max_moves']}. Noise levels are the standard deviations of the zero-mean Gaussian added to every "
+           f"{budget}. Noise levels are the standard deviations of the zero-mean Gaussian added to every "
            "reading a strategy is told (distance m, angle deg), drawn per throw from the seed and the throw's "
            "index, so every strategy reads the same noise at the same reading; caught is decided on the true "
            "errors. Catch rate and moves per throw (median / p95):", "",
