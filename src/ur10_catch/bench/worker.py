@@ -17,7 +17,7 @@ from tqdm import tqdm
 
 from ..arm import InProcessArm
 from ..bullet import BulletScene
-from ..config import SimConfig, replace
+from ..config import NoiseConfig, SimConfig, replace
 from ..profiles import EXACT, Profile
 from ..runner import ThrowRecord, run_throw
 from ..strategies import Strategy, make_strategy
@@ -26,7 +26,8 @@ from .options import BenchOptions
 from .suite import throw_from_list, throw_to_list
 
 _SCENE: BulletScene | None = None  # one PyBullet client per process, reused by every task
-_STRATEGIES: dict = {}              # this process's strategies by (name, profile, options), reused by every task
+EXACT_READINGS = NoiseConfig()
+_STRATEGIES: dict = {}              # this process's strategies by (name, profile, noise, options), reused by every task
 
 
 def quiet(_line: str) -> None:
@@ -55,12 +56,13 @@ def _scene() -> BulletScene:
     return _SCENE
 
 
-def worker_strategy(name: str, profile: Profile = EXACT, options: dict | None = None) -> Strategy:
-    """This process's instance of strategy ``name`` for ``profile`` with ``options``, made on its first task
-    (a spawned worker imports a module:Class strategy here, from the parent's sys.path)."""
-    key = (name, profile, json.dumps(options or {}, sort_keys=True, default=repr))
+def worker_strategy(name: str, profile: Profile = EXACT, options: dict | None = None,
+                    noise: NoiseConfig = EXACT_READINGS) -> Strategy:
+    """This process's instance of strategy ``name`` for ``profile``, sensor ``noise`` and ``options``, made on
+    its first task (a spawned worker imports a module:Class strategy here, from the parent's sys.path)."""
+    key = (name, profile, noise, json.dumps(options or {}, sort_keys=True, default=repr))
     if key not in _STRATEGIES:
-        _STRATEGIES[key] = make_strategy(name, log=quiet, profile=profile, options=options)
+        _STRATEGIES[key] = make_strategy(name, log=quiet, profile=profile, options=options, noise=noise)
     return _STRATEGIES[key]
 
 
@@ -88,7 +90,7 @@ def run_task(task: Task) -> ThrowRecord:
     filled in after the fact."""
     world = fresh_world(task.sim, throw_from_list(task.throw, task.sim.throw.gravity_mps2), seed=task.seed,
                         index=task.index)
-    strategy = worker_strategy(task.strategy, task.sim.profile, task.options)
+    strategy = worker_strategy(task.strategy, task.sim.profile, task.options, task.sim.noise)
     record = run_throw(strategy, InProcessArm(world), task.max_moves, task.index)
     record.strategy, record.throw = task.strategy, list(task.throw)
     return record

@@ -28,8 +28,9 @@ class CatchControllerNode:
         0 = forever), ~max_moves (per throw, 300),
         ~home_selection (all | fixed, greedy only), ~motion (move_j | move_l, for relative moves),
         ~wait_timeout (s to wait for the simulation, 30), ~sim_ns (the simulation's namespace, "/throw_sim":
-        its throw ranges bound the model strategy's fit, its catch thresholds end greedy's loops, and its
-        catch pause is added to the wait for the next throw; a missing one is the default).
+        its throw ranges bound the model strategy's fit, its catch thresholds end greedy's loops, its sensor
+        noise goes to the strategy, and its catch pause is added to the wait for the next throw; a missing one
+        is the default).
     Uses: the services and topics of throw_sim (see ThrowSimNode).
     """
 
@@ -38,7 +39,8 @@ class CatchControllerNode:
         self._summary = rospy.Publisher("~summary", String, queue_size=1, latch=True)
 
     def _strategy(self):
-        """The strategy for the simulation's profile (its name and throw ranges, read from ~sim_ns), with
+        """The strategy for the simulation's profile (its name and throw ranges, read from ~sim_ns) and its
+        sensor noise (distance_noise, angle_noise there, so that a strategy can weigh its readings), with
         ~strategy_options; ConfigError naming ~strategy_options when one of them does not fit."""
         o = self.options
         extra = {}
@@ -48,7 +50,7 @@ class CatchControllerNode:
                      "rotation_threshold_deg": catch.angle_threshold_deg}
         try:
             return make_strategy(o.strategy, log=_say, profile=params.profile(o.sim_prefix),
-                                 options={**extra, **o.strategy_options})
+                                 options={**extra, **o.strategy_options}, noise=params.noise_config(o.sim_prefix))
         except StrategyError as error:
             raise ConfigError(f"{rospy.resolve_name('~strategy_options')}: {error}") from None
 

@@ -127,7 +127,7 @@ def _tuples(value):
 
 
 def constructed(cls: type, spec: str, options: Mapping, **given) -> Strategy:
-    """``cls(**options)`` plus those of ``given`` (log, profile) its constructor names (log also through
+    """``cls(**options)`` plus those of ``given`` (log, profile, noise) its constructor names (log also through
     **kwargs); options checked against the constructor's signature first."""
     parameters = inspect.signature(cls).parameters
     anything = any(p.kind is p.VAR_KEYWORD for p in parameters.values())

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..arm import Arm
 from ..bullet import BulletScene
+from ..config import NoiseConfig
 from ..feedback import MoveResult
 from ..profiles import EXACT, Profile
 from .aim import Aim, AimConfig, Target
@@ -38,6 +39,7 @@ class ModelConfig:
     """
 
     profile: Profile = EXACT    # the simulation's: its throw ranges bound the fit, its errors are the forward model
+    noise: NoiseConfig = field(default_factory=NoiseConfig)   # the simulation's sensor noise, when known
     fit: FitConfig = field(default_factory=FitConfig)
     aim: AimConfig = field(default_factory=AimConfig)
     probes: ProbeConfig = field(default_factory=ProbeConfig)
