@@ -1,0 +1,16 @@
+"""Gymnasium environments over the core World, registered on import:
+``gymnasium.make("ur10_catch/Catch-v0", profile=..., control=..., reward_type=..., distance_noise=...,
+angle_noise=..., max_episode_steps=...)``. The default budget, 100 moves, is the report's restart point."""
+
+from gymnasium.envs.registration import register, registry
+
+from .catch_env import CatchEnv
+from .config import ActionScale, EnvConfig, RewardConfig
+
+ENV_ID = "ur10_catch/Catch-v0"
+DEFAULT_BUDGET = 100   # moves (steps) before truncation
+
+if ENV_ID not in registry:
+    register(id=ENV_ID, entry_point="ur10_catch.envs.catch_env:CatchEnv", max_episode_steps=DEFAULT_BUDGET)
+
+__all__ = ["ENV_ID", "DEFAULT_BUDGET", "CatchEnv", "ActionScale", "EnvConfig", "RewardConfig"]

@@ -1,0 +1,48 @@
+"""The action: six numbers in [-1, 1] (values beyond are clipped), scaled by ``ActionScale`` into one move.
+
+``tool``: tool0 moves by a[0:3] * tool_step_m (m) along base x, y, z and turns by the rotation vector
+a[3:6] * tool_turn_rad (rad) about its own axes (roll, pitch, yaw), like the coursework's relative
+helpers combined into one joint move to the pose (IK nearest the current joints). ``joints``: the joints
+(shoulder_pan ... wrist_3) turn by a * joint_step_rad (rad). A move the world refuses leaves the arm as it was.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+
+from ..feedback import MoveResult
+from ..transforms import Pose, matrix_to_quat, quat_to_matrix, rotvec_to_quat
+from ..world import World
+from .config import ActionScale
+
+ACTION_SIZE = 6
+
+
+def action_space() -> spaces.Box:
+    """The normalised action Box, [-1, 1]^6 (float32)."""
+    return spaces.Box(-1.0, 1.0, shape=(ACTION_SIZE,), dtype=np.float32)
+
+
+def checked_action(action) -> np.ndarray:
+    """The action as six floats clipped to [-1, 1]; ValueError for another shape (NaN is left to the world,
+    which refuses the move with its reason)."""
+    a = np.asarray(action, dtype=float).reshape(-1)
+    if a.shape != (ACTION_SIZE,):
+        raise ValueError(f"an action has {ACTION_SIZE} numbers, got {a.size}")
+    return np.clip(a, -1.0, 1.0)
+
+
+def tool_target(pose: Pose, action: np.ndarray, scale: ActionScale) -> Pose:
+    """tool0's target: ``pose`` shifted by a[0:3] * tool_step_m in base and turned by a[3:6] * tool_turn_rad
+    about its own axes."""
+    turn = quat_to_matrix(rotvec_to_quat(action[3:] * scale.tool_turn_rad))
+    return Pose(pose.position + action[:3] * scale.tool_step_m,
+                matrix_to_quat(quat_to_matrix(pose.orientation) @ turn))
+
+
+def apply(world: World, control: str, action: np.ndarray, scale: ActionScale) -> MoveResult:
+    """Make the move that ``action`` (checked) asks for under ``control`` (tool | joints)."""
+    if control == "tool":
+        return world.move_j_pose(tool_target(world.pose, action, scale))
+    return world.move_joints(world.joints + action * scale.joint_step_rad)

@@ -1,0 +1,90 @@
+"""``CatchEnv``: the catch game as a Gymnasium environment over the core World (no ROS).
+
+One episode is one throw: ``reset`` draws it (from a World seeded by the env's ``np_random``), every step
+is one move, ``terminated`` on the catch; ``gymnasium.make`` adds the move budget (``truncated``).
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+
+from .. import kinematics
+from ..bullet import BulletScene, CameraView
+from ..config import SimConfig
+from ..profiles import profile_named
+from ..world import World
+from .actions import action_space, apply, checked_action
+from .config import ActionScale, EnvConfig, RewardConfig
+from .observation import Observer
+from .rewards import reward
+
+SEED_BOUND = 2**63   # the worlds' seeds are drawn below this from np_random
+DEFAULT_SCALE = ActionScale()
+DEFAULT_REWARD = RewardConfig()
+
+
+class CatchEnv(gym.Env):
+    """Catch an unseen throw from the two errors. Spaces: ``observation.fields``, ``actions``; rewards:
+    ``RewardConfig``. info: ``success`` (False: refused, the arm unmoved), ``message``, ``caught``,
+    ``duration_s`` (the move's simulated time, s) and ``sim_time_s`` (the episode's, s)."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
+
+    def __init__(self, render_mode: str | None = None, profile: str = "exact", control: str = "tool",
+                 reward_type: str = "sparse", distance_noise: float = 0.0, angle_noise: float = 0.0,
+                 action_scale: ActionScale = DEFAULT_SCALE, reward: RewardConfig = DEFAULT_REWARD,
+                 camera: CameraView = CameraView()):
+        """``distance_noise`` (m) and ``angle_noise`` (deg): standard deviations of the readings' noise."""
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
+        self.config = EnvConfig(profile, control, reward_type, distance_noise, angle_noise, action_scale, reward)
+        self.render_mode = render_mode
+        self.camera = camera
+        self.model = kinematics.UR10
+        self.observer = Observer(self.config, self.model)
+        self.observation_space = self.observer.space
+        self.action_space = action_space()
+        self._profile = profile_named(profile)
+        self._scene = BulletScene()
+        self.world: World | None = None
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """A new throw from a World seeded by ``np_random``: the same seed gives the same throws."""
+        super().reset(seed=seed)
+        world_seed = int(self.np_random.integers(SEED_BOUND))
+        self.world = World(SimConfig(seed=world_seed, profile=self._profile, noise=self.config.noise), self._scene,
+                           self.model)
+        self._moves = 0
+        self._action = np.zeros(self.action_space.shape)
+        self._change = (0.0, 0.0)
+        return self._observe(), {"sim_time_s": 0.0}
+
+    def step(self, action):
+        """One move; a refused one is a step with the penalty and no motion."""
+        if self.world is None:
+            raise RuntimeError("call reset() before step()")
+        a = checked_action(action)
+        before = self.world.feedback
+        result = apply(self.world, self.config.control, a, self.config.action)
+        self._moves += 1
+        self._action = a
+        self._change = (result.feedback.distance_error_m - before.distance_error_m,
+                        result.feedback.angular_error_deg - before.angular_error_deg)
+        info = {"success": result.success, "message": result.message, "caught": result.caught,
+                "duration_s": result.duration_s, "sim_time_s": self.world.sim_time_s}
+        value = reward(result, self.config.reward_type, self.config.reward)
+        return self._observe(), value, result.caught, False, info
+
+    def render(self):
+        """The arm now from ``camera`` (height x width x 3, uint8), by PyBullet's software renderer."""
+        if self.render_mode == "rgb_array":
+            return self._scene.render(self.camera)
+        return None
+
+    def close(self):
+        """Disconnect the PyBullet client (again: nothing)."""
+        self._scene.close()
+
+    def _observe(self) -> np.ndarray:
+        return self.observer.observe(self.world, self._change, self._action, self._moves)

@@ -1,0 +1,79 @@
+"""The Gymnasium environment's settings, with their defaults (units in the names), validated on construction."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from ..config import NoiseConfig
+from ..exceptions import ConfigError
+from ..profiles import PROFILES
+
+CONTROLS = ("tool", "joints")
+REWARD_TYPES = ("sparse", "dense")
+
+
+def _positive(name: str, value) -> None:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise ConfigError(f"{name} must be a finite number above 0, got {value!r}")
+
+
+@dataclass(frozen=True)
+class ActionScale:
+    """What an action of 1 means: tool0 moves ``tool_step_m`` (m) along a base axis or turns
+    ``tool_turn_rad`` (rad) about its own axis; a joint turns ``joint_step_rad`` (rad)."""
+
+    tool_step_m: float = 0.05
+    tool_turn_rad: float = 0.15
+    joint_step_rad: float = 0.1
+
+    def __post_init__(self):
+        for name in ("tool_step_m", "tool_turn_rad", "joint_step_rad"):
+            _positive(name, getattr(self, name))
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    """sparse: -1 a move, 0 on the catch; dense: -(distance / distance_scale_m + angle / angle_scale_deg),
+    0 on the catch. A refused move costs ``refusal_penalty`` more on either."""
+
+    refusal_penalty: float = 1.0
+    distance_scale_m: float = 0.5
+    angle_scale_deg: float = 90.0
+
+    def __post_init__(self):
+        if not (math.isfinite(self.refusal_penalty) and self.refusal_penalty >= 0):
+            raise ConfigError(f"refusal_penalty must be finite and >= 0, got {self.refusal_penalty!r}")
+        _positive("distance_scale_m", self.distance_scale_m)
+        _positive("angle_scale_deg", self.angle_scale_deg)
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """One environment: the profile (exact | coursework), the control (tool | joints), the reward
+    (sparse | dense), the sensor noise (standard deviations, m and deg) and the observation's clip bounds."""
+
+    profile: str = "exact"
+    control: str = "tool"
+    reward_type: str = "sparse"
+    distance_noise_m: float = 0.0
+    angle_noise_deg: float = 0.0
+    action: ActionScale = field(default_factory=ActionScale)
+    reward: RewardConfig = field(default_factory=RewardConfig)
+    max_distance_m: float = 5.0       # the distance reading is clipped to [0, max_distance_m]
+    max_moves: int = 1000             # the moves counter is clipped to [0, max_moves]
+
+    def __post_init__(self):
+        for name, value, choices in (("profile", self.profile, tuple(PROFILES)), ("control", self.control, CONTROLS),
+                                     ("reward_type", self.reward_type, REWARD_TYPES)):
+            if value not in choices:
+                raise ConfigError(f"{name} must be one of {', '.join(choices)}, got {value!r}")
+        NoiseConfig(self.distance_noise_m, self.angle_noise_deg)   # raises ConfigError for a bad deviation
+        _positive("max_distance_m", self.max_distance_m)
+        if not (isinstance(self.max_moves, int) and self.max_moves > 0):
+            raise ConfigError(f"max_moves must be an integer above 0, got {self.max_moves!r}")
+
+    @property
+    def noise(self) -> NoiseConfig:
+        """The world's sensor noise from the two standard deviations."""
+        return NoiseConfig(distance_m=self.distance_noise_m, angle_deg=self.angle_noise_deg)

@@ -1,0 +1,70 @@
+"""The observation: one float32 Box whose fields (name, size, unit, bounds) are listed in ``FIELDS`` order.
+
+Every field is clipped into its bounds (noisy readings can stray below 0: they read 0). The hand vector is
+the one the profile measures (``exact``: tool0's +z; ``coursework``: the staff node's -R^T z), in base.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from gymnasium import spaces
+
+from ..kinematics import Ur10Model
+from ..world import World
+from .config import EnvConfig
+
+
+@dataclass(frozen=True)
+class Field:
+    """One observation field: its name, length, unit and bounds (low, high; per element)."""
+
+    name: str
+    size: int
+    unit: str
+    low: tuple
+    high: tuple
+
+
+def fields(config: EnvConfig, model: Ur10Model) -> tuple:
+    """The observation's fields in order; positions are bounded by the arm's reach about the shoulder."""
+    r, d = model.max_reach_m, config.max_distance_m
+    return (
+        Field("distance_error_m", 1, "m", (0.0,), (d,)),
+        Field("angular_error_deg", 1, "deg", (0.0,), (180.0,)),
+        Field("distance_change_m", 1, "m, by the previous move", (-d,), (d,)),
+        Field("angle_change_deg", 1, "deg, by the previous move", (-180.0,), (180.0,)),
+        Field("tool_position_m", 3, "m, tool0 in base", (-r, -r, model.d1 - r), (r, r, model.d1 + r)),
+        Field("hand", 3, "unit vector, base", (-1.0,) * 3, (1.0,) * 3),
+        Field("joints_rad", 6, "rad, shoulder_pan ... wrist_3", model.lower, model.upper),
+        Field("previous_action", 6, "the last action, [-1, 1]", (-1.0,) * 6, (1.0,) * 6),
+        Field("moves", 1, "moves so far this episode", (0.0,), (float(config.max_moves),)),
+    )
+
+
+class Observer:
+    """Builds the observation vector of a world after a move, and the Box it lies in."""
+
+    def __init__(self, config: EnvConfig, model: Ur10Model):
+        self.fields = fields(config, model)
+        low = np.concatenate([f.low for f in self.fields])
+        high = np.concatenate([f.high for f in self.fields])
+        self.space = spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
+        self.slices = {}
+        start = 0
+        for f in self.fields:
+            self.slices[f.name] = slice(start, start + f.size)
+            start += f.size
+
+    def observe(self, world: World, change: tuple, previous_action: np.ndarray, moves: int) -> np.ndarray:
+        """The observation now: the readings, their ``change`` (m, deg) by the previous move, the pose, the
+        joints, ``previous_action`` and ``moves``, clipped into the Box."""
+        feedback, pose = world.feedback, world.pose
+        values = np.concatenate(([feedback.distance_error_m, feedback.angular_error_deg, *change], pose.position,
+                                 world.profile.hand(pose), world.joints, previous_action, [moves]))
+        return np.clip(values.astype(np.float32), self.space.low, self.space.high)
+
+    def field(self, observation: np.ndarray, name: str) -> np.ndarray:
+        """The named field of an observation vector."""
+        return observation[self.slices[name]]
