@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 from typing import ClassVar
 
 import numpy as np
@@ -158,18 +159,25 @@ class CourseworkProfile(Profile):
         return np.take_along_axis(step, np.minimum(index, step.shape[1] - 1)[..., None], axis=1)
 
     def errors(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
-        s, counts = self.samples(launch_points, velocities, gravity_mps2)
+        s, counts, chords = self._flight(launch_points, velocities, gravity_mps2)
         q = np.atleast_2d(np.asarray(points, dtype=float))                             # N x 3
         h = np.atleast_2d(np.asarray(hands, dtype=float))
         d2 = np.sum((s[:, None, :, :] - q[None, :, None, :]) ** 2, axis=-1)            # M x N x K
         nearest = np.argmin(d2, axis=2)                                                # first nearest sample
         distance = np.sqrt(np.take_along_axis(d2, nearest[..., None], axis=2)[..., 0])
-        chord = np.take_along_axis(self.chords(s, counts)[:, None, :, :], nearest[..., None, None], axis=2)[:, :, 0]
+        chord = np.take_along_axis(chords[:, None, :, :], nearest[..., None, None], axis=2)[:, :, 0]
         dot = np.sum(chord * h[None, :, :], axis=-1)
         norms = np.linalg.norm(chord, axis=-1) * np.linalg.norm(h, axis=-1)[None, :]
         with np.errstate(invalid="ignore", divide="ignore"):
             angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
         return distance, angle
+
+    def _flight(self, launch_points, velocities, gravity_mps2: float) -> tuple:
+        """samples, counts and chords of these throws, kept for the last few asked about: a search measures
+        one throw at pose after pose, and sampling its flight anew each time was most of a move's time."""
+        p0 = np.atleast_2d(np.asarray(launch_points, dtype=float))
+        v = np.atleast_2d(np.asarray(velocities, dtype=float))
+        return _sampled_flight(self, p0.tobytes(), v.tobytes(), p0.shape, float(gravity_mps2))
 
     def flight_targets(self, throw: Throw, count: int, min_height_m: float = 0.0) -> tuple:
         s, counts = self.samples(throw.launch_point, throw.launch_velocity, throw.gravity_mps2)
@@ -180,6 +188,16 @@ class CourseworkProfile(Profile):
     def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
         """R with -R^T z = direction: the transpose of a frame whose +z is -direction."""
         return (frame_with_z(-np.asarray(direction, dtype=float)) @ axis_rotation(2, roll_rad)).T
+
+
+@lru_cache(maxsize=8)
+def _sampled_flight(profile: CourseworkProfile, p0: bytes, v: bytes, shape: tuple, gravity_mps2: float) -> tuple:
+    """``CourseworkProfile._flight``'s cache (read-only arrays): launch points and velocities as bytes."""
+    s, counts = profile.samples(np.frombuffer(p0).reshape(shape), np.frombuffer(v).reshape(shape), gravity_mps2)
+    chords = profile.chords(s, counts)
+    for array in (s, counts, chords):
+        array.flags.writeable = False
+    return s, counts, chords
 
 
 EXACT = ExactProfile()
