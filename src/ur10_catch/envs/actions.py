@@ -27,11 +27,13 @@ def action_space() -> spaces.Box:
 
 
 def checked_action(action) -> np.ndarray:
-    """The action as six floats clipped to [-1, 1]; ValueError for another shape (NaN is left to the world,
-    which refuses the move with its reason)."""
+    """The action as six floats clipped to [-1, 1]; ValueError (before anything moves) for another shape or
+    NaN / infinite numbers: no move could mean them."""
     a = np.asarray(action, dtype=float).reshape(-1)
     if a.shape != (ACTION_SIZE,):
         raise ValueError(f"an action has {ACTION_SIZE} numbers, got {a.size}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"the action contains NaN or infinite numbers: {a.tolist()}")
     return np.clip(a, -1.0, 1.0)
 
 

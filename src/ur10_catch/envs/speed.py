@@ -1,7 +1,7 @@
 """Env steps per second, one process: ``python -m ur10_catch.envs.speed [--steps N] [--profile P] [--control C]``.
 
-Seeded random actions (drawn before the loop) through ``gymnasium.make`` (its wrappers included), resetting on every episode's end;
-the figure is the steps divided by the wall time (perf_counter) of the loop, resets included.
+Seeded random actions (drawn before the loop) through ``gymnasium.make`` (its wrappers included), resetting
+on every episode's end; the figure is the steps divided by the wall time (perf_counter) of the loop, resets included.
 """
 
 from __future__ import annotations
