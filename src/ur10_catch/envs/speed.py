@@ -1,7 +1,8 @@
 """Env steps per second, one process: ``python -m ur10_catch.envs.speed [--steps N] [--profile P] [--control C]``.
 
 Seeded random actions (drawn before the loop) through ``gymnasium.make`` (its wrappers included), resetting
-on every episode's end; the figure is the steps divided by the wall time (perf_counter) of the loop, resets included.
+on every episode's end; the figures are the steps divided by the loop's wall time (perf_counter) and by its
+CPU time (process_time: the per-core figure, the same on a machine other jobs share), resets included.
 """
 
 from __future__ import annotations
@@ -15,19 +16,20 @@ import numpy as np
 from . import ENV_ID
 
 
-def steps_per_s(steps: int = 5000, seed: int = 0, **kwargs) -> float:
-    """Env steps per second over ``steps`` random steps of ``gymnasium.make(ENV_ID, **kwargs)``."""
+def steps_per_s(steps: int = 5000, seed: int = 0, **kwargs) -> tuple:
+    """Env steps per second of wall time and of CPU time over ``steps`` random steps of
+    ``gymnasium.make(ENV_ID, **kwargs)``."""
     env = gym.make(ENV_ID, **kwargs)
     actions = np.random.default_rng(seed).uniform(-1.0, 1.0, (steps, *env.action_space.shape))
     env.reset(seed=seed)
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     for action in actions:
         _, _, terminated, truncated, _ = env.step(action)
         if terminated or truncated:
             env.reset()
-    elapsed = time.perf_counter() - start
+    elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu_start
     env.close()
-    return steps / elapsed
+    return steps / elapsed, steps / cpu
 
 
 def main(argv=None) -> int:
@@ -38,8 +40,8 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     for profile in args.profile:
         for control in args.control:
-            rate = steps_per_s(args.steps, profile=profile, control=control)
-            print(f"profile {profile:<10} control {control:<6} {rate:7.0f} steps/s")
+            wall, cpu = steps_per_s(args.steps, profile=profile, control=control)
+            print(f"profile {profile:<10} control {control:<6} {wall:7.0f} steps/s wall, {cpu:7.0f} per CPU second")
     return 0
 
 
