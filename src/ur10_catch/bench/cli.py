@@ -13,7 +13,7 @@ from ..config import SimConfig
 from ..exceptions import Ur10CatchError
 from ..profiles import PROFILES, profile_named
 from . import results
-from .options import BenchOptions
+from .options import BACKENDS, BenchOptions
 from .suite import make_suite, throw_from_list
 from .table import markdown_table, summarise, text_table
 from .worker import check_strategies, run_suite
@@ -38,6 +38,10 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--max-moves", type=int, default=d.max_moves,
                    help=f"move budget per throw (default {d.max_moves})")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
+    p.add_argument("--backend", default=d.backend, choices=BACKENDS,
+                   help="where the throws run: local worker processes, or Ray tasks (default local)")
+    p.add_argument("--address", metavar="HOST:PORT", help="with --backend ray: join the Ray cluster whose head is "
+                                                          "there (default: start a local Ray of --workers CPUs)")
     p.add_argument("--json", metavar="FILE", help="write every per-throw record and the summary as JSON")
     p.add_argument("--plots", metavar="DIR", help="write the plots (PNG) into DIR")
     p.add_argument("--report", metavar="DIR", help="write DIR/benchmarks.md with the plots in DIR/img/")
@@ -68,6 +72,7 @@ def options_from(args) -> BenchOptions:
     try:
         options = BenchOptions(strategies=names, throws=args.throws, seed=args.seed, max_moves=args.max_moves,
                                workers=args.workers, progress=not args.no_progress,
+                               backend=args.backend, address=args.address,
                                sim=SimConfig(profile=profile_named(args.profile)))
         check_strategies(names)
     except ValueError as error:

@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 
 from ..config import SimConfig
 
+BACKENDS = ("local", "ray")   # where the suite's tasks run: this machine's process pool, or a Ray cluster
+
 
 def _all_strategies() -> tuple:
     from ..strategies import STRATEGIES
@@ -18,6 +20,8 @@ class BenchOptions:
     """What to run: strategies over a seeded suite of throws, in ``workers`` processes (None = all cores).
 
     ``sim`` holds the throw ranges and catch thresholds; its own seed is not used (the suite has ``seed``).
+    ``backend`` "ray" sends the tasks to Ray: the cluster at ``address`` (host:port of its head), or without
+    one a local Ray of ``workers`` CPUs; the records are the same as "local"'s (bench.ray_backend).
     """
 
     strategies: tuple = field(default_factory=_all_strategies)
@@ -27,6 +31,8 @@ class BenchOptions:
     workers: int | None = None
     progress: bool = True
     sim: SimConfig = field(default_factory=SimConfig)
+    backend: str = "local"
+    address: str | None = None
 
     def __post_init__(self):
         if self.throws < 1:
@@ -35,6 +41,10 @@ class BenchOptions:
             raise ValueError(f"max_moves must be at least 1, got {self.max_moves}")
         if not self.strategies:
             raise ValueError("no strategy to run")
+        if self.backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {self.backend!r}")
+        if self.address is not None and self.backend != "ray":
+            raise ValueError("an address is for the ray backend (--backend ray)")
 
     @property
     def worker_count(self) -> int:

@@ -1,4 +1,4 @@
-"""Running strategies in-process over a suite, one throw per task, in parallel worker processes.
+"""Running strategies in-process over a suite, one throw per task, in parallel worker processes or on Ray.
 
 Every run starts from a fresh World at the configured start joints with the suite's throw. Each worker
 process makes one instance per strategy and reuses it for every throw it runs (a strategy starts each throw
@@ -96,22 +96,45 @@ def check_strategies(names) -> None:
             pass
 
 
+def _run_numbered(item: tuple) -> tuple:
+    """(k, record) of the k-th task: the pool hands records back in completion order."""
+    k, task = item
+    return k, run_task(task)
+
+
+def _run_local(tasks: list, options: BenchOptions, bar) -> list:
+    """The records of ``tasks`` in their order, in this process or a spawn pool of ``worker_count``."""
+    workers = min(options.worker_count, len(tasks))
+    if workers == 1:
+        try:
+            return [run_task(t) for t in bar(tasks)]
+        finally:
+            close_strategies()
+    # spawn, not fork: each worker gets a clean PyBullet client rather than a copy of the parent's state.
+    with multiprocessing.get_context("spawn").Pool(workers, initializer=_start_worker) as pool:
+        done = dict(bar(pool.imap_unordered(_run_numbered, enumerate(tasks))))
+        pool.close()   # let the workers exit (and close their strategies) rather than be terminated
+        pool.join()
+    return [done[k] for k in range(len(tasks))]
+
+
+def run_tasks(tasks: list, options: BenchOptions) -> list:
+    """The records of ``tasks`` in their order, on ``options.backend``, with a progress bar.
+
+    The hook for runs of several suites (a sweep's cells): their tasks may go in one call, each Task
+    carrying its own settings; the backend's settings come from ``options``.
+    """
+    bar = dict(total=len(tasks), disable=not options.progress, desc="bench", unit="throw", smoothing=0.1)
+    if options.backend == "ray":
+        from . import ray_backend
+        with tqdm(**bar) as progress:
+            return ray_backend.run_tasks(tasks, options, progress)
+    return _run_local(tasks, options, lambda items: tqdm(items, **bar))
+
+
 def run_suite(options: BenchOptions, suite: list) -> list:
     """Every strategy over every throw of ``suite``; records sorted by strategy (as listed), then throw."""
     check_strategies(options.strategies)
-    tasks = tasks_for(options, suite)
-    workers = min(options.worker_count, len(tasks))
-    bar = dict(total=len(tasks), disable=not options.progress, desc="bench", unit="throw", smoothing=0.1)
-    if workers == 1:
-        try:
-            records = [run_task(t) for t in tqdm(tasks, **bar)]
-        finally:
-            close_strategies()
-    else:
-        # spawn, not fork: each worker gets a clean PyBullet client rather than a copy of the parent's state.
-        with multiprocessing.get_context("spawn").Pool(workers, initializer=_start_worker) as pool:
-            records = list(tqdm(pool.imap_unordered(run_task, tasks), **bar))
-            pool.close()   # let the workers exit (and close their strategies) rather than be terminated
-            pool.join()
+    records = run_tasks(tasks_for(options, suite), options)
     order = {name: k for k, name in enumerate(options.strategies)}
     return sorted(records, key=lambda r: (order[r.strategy], r.index))
