@@ -97,14 +97,16 @@ def _join(ray, address: str, config: RayConfig, **settings) -> None:
 
 
 def start(options: BenchOptions, config: RayConfig = RayConfig()):
-    """The ray module, initialised once per process: joined to ``options.address`` or a local Ray."""
+    """The ray module, initialised once per process (the first call decides how): joined to
+    ``options.address`` or a local Ray of ``worker_count`` CPUs. An address is checked on every call."""
     ray = import_ray()
+    if options.address:
+        check_reachable(options.address, config.connect_timeout_s)
     if ray.is_initialized():
         return ray
     os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")   # no usage report: it would try the network
     quiet = dict(logging_level=logging.ERROR, log_to_driver=False, include_dashboard=False)
     if options.address:
-        check_reachable(options.address, config.connect_timeout_s)
         del quiet["include_dashboard"]   # the cluster's, not ours
         _join(ray, options.address, config, **quiet)
     else:
