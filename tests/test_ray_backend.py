@@ -25,10 +25,19 @@ def without_wall_times(records) -> list:
     return [{k: v for k, v in r.as_dict().items() if k not in WALL_TIMES} for r in records]
 
 
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
 @pytest.fixture(scope="module")
 def ray_session():
-    """One local Ray of 2 CPUs for the module, started the way the bench starts it."""
-    ray = ray_backend.start(dataclasses.replace(SHORT, backend="ray"))
+    """One local Ray of 2 CPUs for the module, started the way the bench starts it: a RAY_ADDRESS of a
+    closed port is not joined (it would hang), so the bench without --address always starts its own."""
+    with pytest.MonkeyPatch.context() as env:
+        env.setenv("RAY_ADDRESS", f"127.0.0.1:{free_port()}")
+        ray = ray_backend.start(dataclasses.replace(SHORT, backend="ray"))
     yield ray
     ray.shutdown()
 
@@ -76,12 +85,6 @@ def test_chunked_covers_every_task_once_in_order(count, cpus, sizes):
     chunks = ray_backend.chunked(list(range(count)), cpus, RayConfig(chunks_per_cpu=3 if cpus == 1 else 4))
     assert [len(c) for c in chunks] == sizes
     assert [t for c in chunks for t in c] == list(range(count))
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def test_a_closed_port_fails_at_once_with_the_address_in_the_message(capsys):

@@ -110,7 +110,11 @@ def start(options: BenchOptions, config: RayConfig = RayConfig()):
         del quiet["include_dashboard"]   # the cluster's, not ours
         _join(ray, options.address, config, **quiet)
     else:
-        ray.init(num_cpus=options.worker_count, object_store_memory=config.object_store_mb * 2**20, **quiet)
+        # A private Ray, never a cluster this machine happens to run: "local" skips the one `ray start`
+        # left in /tmp/ray, and RAY_ADDRESS (which would override even "local") is for --address to say.
+        os.environ.pop("RAY_ADDRESS", None)
+        ray.init(address="local", num_cpus=options.worker_count, object_store_memory=config.object_store_mb * 2**20,
+                 **quiet)
     return ray
 
 
