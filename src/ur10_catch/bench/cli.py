@@ -14,7 +14,7 @@ from ..exceptions import ConfigError, Ur10CatchError
 from ..profiles import PROFILES, profile_named
 from ..strategies import options_by_strategy, parse_options
 from . import results, sweep
-from .options import BenchOptions
+from .options import BACKENDS, BenchOptions
 from .suite import make_suite, throw_from_list
 from .table import markdown_table, summarise, text_table
 from .worker import check_strategies, run_suite
@@ -57,6 +57,10 @@ def parser() -> argparse.ArgumentParser:
                         "matrix, a plot with --plots/--report, each cell in --json; the first cell stands for the "
                         "run (its table, plots, --record, --ros). A swept axis overrides its flag")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
+    p.add_argument("--backend", default=d.backend, choices=BACKENDS,
+                   help="where the throws run: local worker processes, or Ray tasks (default local)")
+    p.add_argument("--address", metavar="HOST:PORT", help="with --backend ray: join the Ray cluster whose head is "
+                                                          "there (default: start a local Ray of --workers CPUs)")
     p.add_argument("--json", metavar="FILE", help="write every per-throw record and the summary as JSON")
     p.add_argument("--plots", metavar="DIR", help="write the plots (PNG) into DIR")
     p.add_argument("--report", metavar="DIR", help="write DIR/benchmarks.md with the plots in DIR/img/")
@@ -89,6 +93,7 @@ def options_from(args) -> BenchOptions:
         noise = NoiseConfig(distance_m=args.distance_noise, angle_deg=args.angle_noise)
         options = BenchOptions(strategies=names, throws=args.throws, seed=args.seed, max_moves=args.max_moves,
                                workers=args.workers, progress=not args.no_progress,
+                               backend=args.backend, address=args.address,
                                sim=SimConfig(profile=profile_named(args.profile), noise=noise),
                                strategy_options={name: own for name, own in given.items() if own})
         check_strategies(names, options.strategy_options, options.sim.profile)

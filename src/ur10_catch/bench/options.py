@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 
 from ..config import SimConfig
 
+BACKENDS = ("local", "ray")   # where the suite's tasks run: this machine's process pool, or a Ray cluster
+
 
 def _all_strategies() -> tuple:
     from ..strategies import STRATEGIES
@@ -20,6 +22,8 @@ class BenchOptions:
     ``sim`` holds the throw ranges and catch thresholds; its own seed is not used (the suite has ``seed``).
     ``strategies`` are names or import paths (module:Class); ``strategy_options`` maps some of them to their
     options (``make_strategy``'s).
+    ``backend`` "ray" sends the tasks to Ray: the cluster at ``address`` (host:port of its head), or without
+    one a local Ray of ``workers`` CPUs; the records are the same as "local"'s (bench.ray_backend).
     """
 
     strategies: tuple = field(default_factory=_all_strategies)
@@ -30,6 +34,8 @@ class BenchOptions:
     progress: bool = True
     sim: SimConfig = field(default_factory=SimConfig)
     strategy_options: dict = field(default_factory=dict)
+    backend: str = "local"
+    address: str | None = None
 
     def __post_init__(self):
         if self.throws < 1:
@@ -42,6 +48,10 @@ class BenchOptions:
             if name not in self.strategies:
                 raise ValueError(f"options for {name!r}, which is not among the strategies "
                                  f"({', '.join(self.strategies)})")
+        if self.backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {self.backend!r}")
+        if self.address is not None and self.backend != "ray":
+            raise ValueError("an address is for the ray backend (--backend ray)")
 
     def options_of(self, strategy: str) -> dict:
         """The options given for ``strategy`` (none: {})."""
