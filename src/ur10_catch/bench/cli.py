@@ -183,8 +183,10 @@ def _over_ros(args, options: BenchOptions, suite: list) -> tuple:
 
 
 def _speed(options: BenchOptions) -> list:
+    from ..envs.speed import speed_lines as env_speed_lines
     from .speed import measure_speed, speed_lines
     lines = speed_lines(measure_speed(sim=options.sim))
+    lines += [f"Gymnasium env (ur10_catch/Catch-v0, random actions), {line}" for line in env_speed_lines(3000)]
     _say("\nspeed of the simulation, one process:\n  " + "\n  ".join(lines))
     return lines
 

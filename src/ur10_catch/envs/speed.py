@@ -32,16 +32,24 @@ def steps_per_s(steps: int = 5000, seed: int = 0, **kwargs) -> tuple:
     return steps / elapsed, steps / cpu
 
 
+def speed_lines(steps: int = 5000, profiles=("exact", "coursework"), controls=("tool", "joints")) -> list:
+    """One line per (profile, control): its env steps/s of wall time and per CPU second."""
+    lines = []
+    for profile in profiles:
+        for control in controls:
+            wall, cpu = steps_per_s(steps, profile=profile, control=control)
+            lines.append(f"profile {profile:<10} control {control:<6} {wall:7.0f} steps/s wall, "
+                         f"{cpu:7.0f} per CPU second")
+    return lines
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=5000)
     parser.add_argument("--profile", nargs="+", default=["exact", "coursework"])
     parser.add_argument("--control", nargs="+", default=["tool", "joints"])
     args = parser.parse_args(argv)
-    for profile in args.profile:
-        for control in args.control:
-            wall, cpu = steps_per_s(args.steps, profile=profile, control=control)
-            print(f"profile {profile:<10} control {control:<6} {wall:7.0f} steps/s wall, {cpu:7.0f} per CPU second")
+    print("\n".join(speed_lines(args.steps, args.profile, args.control)))
     return 0
 
 
