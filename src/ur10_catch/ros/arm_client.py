@@ -93,7 +93,7 @@ class RosArm(Arm):
         self._latest = _Latest()
         rospy.on_shutdown(self._latest.wake)
         for topic, kind in TOPICS.items():
-            rospy.Subscriber(self._name(topic), kind, self._latest.callback(topic), queue_size=1)
+            rospy.Subscriber(self._name(topic), kind, self._latest.callback(topic), queue_size=1, tcp_nodelay=True)
         self._proxies, self._server = {}, None
         self._connect_all(time.monotonic() + timeout_s)
         self._latest.wait(lambda s: len(s.values) == len(TOPICS), timeout_s, "state topics")

@@ -33,6 +33,10 @@ from . import conversions, markers, params
 
 SCRIPT_TOPIC = "/ur_hardware_interface/script_command"   # the UR ROS driver's URScript topic
 MARKER_PERIOD_S = 0.05     # /catch_markers at most this often (s); the last change always goes out
+# The state topics after changes at most this often (s; 200 Hz, above the UR driver's 125 Hz /joint_states):
+# a move's publishes cost about as much as the move, so a client moving 1000 times a second gets the latest
+# state each 5 ms rather than every state; a single move still goes out at once.
+CHANGE_PERIOD_S = 0.005
 CHANGES_KEPT = 1000        # changes waiting for /feedback (a bound, never reached at any real move rate)
 _ROSOUT = {"info": rospy.loginfo, "warn": rospy.logwarn, "error": rospy.logerr}
 
@@ -56,7 +60,8 @@ class _State:
 class ThrowSimNode:
     """The catch game over ROS. Moves are served one at a time; state goes out on latched topics.
 
-    Publishers (latched; published after every change and republished at ~publish_rate):
+    Publishers (latched; published after every change, at most every CHANGE_PERIOD_S with the latest state,
+    and republished at ~publish_rate):
         /distance_error (std_msgs/Float64, m), /angular_error (std_msgs/Float64, deg),
         /caught (std_msgs/Bool), /throw_id (std_msgs/UInt32: throws drawn so far),
         /ee_pose (geometry_msgs/PoseStamped, base),
@@ -109,12 +114,13 @@ class ThrowSimNode:
                       self.world.feedback.angular_error_deg)
 
     def _advertise(self) -> dict:
-        def latched(topic, kind):
-            return rospy.Publisher(topic, kind, queue_size=1, latch=True)
+        def latched(topic, kind, queue_size=1):
+            return rospy.Publisher(topic, kind, queue_size=queue_size, latch=True)
         pubs = {"distance": latched("distance_error", Float64), "angle": latched("angular_error", Float64),
                 "caught": latched("caught", Bool), "throw_id": latched("throw_id", UInt32),
                 "joints": latched("joint_states", JointState), "pose": latched("ee_pose", PoseStamped),
-                "feedback": latched("feedback", FeedbackMsg), "markers": latched("catch_markers", MarkerArray)}
+                "feedback": latched("feedback", FeedbackMsg, CHANGES_KEPT),   # every change: none dropped
+                "markers": latched("catch_markers", MarkerArray)}
         if self.options.reveal_throw:
             pubs["throw"] = latched("debug/throw", Float64MultiArray)
         return pubs
@@ -200,26 +206,31 @@ class ThrowSimNode:
         self._wake.set()
 
     def _publish_loop(self) -> None:
-        """The housekeeping thread: the state topics at once after every change and at ~publish_rate
-        otherwise, /joint_states at ~joint_state_rate, and the next throw after a catch's pause; services
-        never wait on it (it reads the last captured state without the lock)."""
+        """The housekeeping thread: the state topics soon after every change (coalesced: at most one round
+        every CHANGE_PERIOD_S, always with the latest state, the last change never left out) and at
+        ~publish_rate otherwise, /joint_states at ~joint_state_rate too, and the next throw after a catch's
+        pause; services never wait on it (it reads the last captured state without the lock)."""
         state_period, joint_period = 1.0 / self.options.publish_rate_hz, 1.0 / self.options.joint_state_rate_hz
         next_state = next_joints = time.monotonic()
-        published_throw = None
+        next_change = 0.0          # monotonic s from which the next change may go out
+        published_throw, dirty = None, False
         while not rospy.is_shutdown():
             pending = self._rethrow
-            due = min(next_state, next_joints, pending[0] if pending is not None else np.inf)
-            changed = self._wake.wait(timeout=max(due - time.monotonic(), 0.0))
-            self._wake.clear()
+            due = min(next_state, next_joints, next_change if dirty else np.inf,
+                      pending[0] if pending is not None else np.inf)
+            dirty = self._wait(due, dirty)
             self._rethrow_if_due()
-            state, now = self._state, time.monotonic()
+            state, now = self._state, time.monotonic()   # read after the wake is cleared: no change is missed
+            send = dirty and now >= next_change
             try:
-                self._publish_changes()
+                if send:
+                    self._publish_changes()
+                    dirty, next_change = False, now + CHANGE_PERIOD_S
                 self._publish_markers(now)
-                if changed or now >= next_state:
+                if send or now >= next_state:
                     self._publish(state, reveal=state.throw_id != published_throw)
                     published_throw, next_state = state.throw_id, now + state_period
-                if changed or now >= next_joints:
+                if send or now >= next_joints:
                     self._pubs["joints"].publish(conversions.joint_state(self.world.scene.shown_joints,
                                                                          rospy.Time.now()))
                     next_joints = max(next_joints + joint_period, now)
@@ -227,6 +238,17 @@ class ThrowSimNode:
                 if rospy.is_shutdown() or rospy.core.is_shutdown_requested():
                     return
                 raise
+
+    def _wait(self, due: float, dirty: bool) -> bool:
+        """Until ``due`` (monotonic s), or a change if none is waiting; whether a change is waiting. With one
+        waiting, later changes need not wake the thread (each wake is a thread switch during a move)."""
+        timeout = max(due - time.monotonic(), 0.0)
+        if dirty:
+            time.sleep(timeout)
+        else:
+            dirty = self._wake.wait(timeout=timeout)
+        self._wake.clear()
+        return dirty
 
     def _publish(self, state: _State, reveal: bool) -> None:
         f, now = state.feedback, rospy.Time.now()
