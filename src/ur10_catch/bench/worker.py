@@ -1,6 +1,8 @@
 """Running strategies in-process over a suite, one throw per task, in parallel worker processes.
 
-Every run starts from a fresh World at the configured start joints with the suite's throw. Each worker
+Every run starts from a fresh World at the configured start joints with the suite's throw (a World costs
+about 0.4 ms to make, against ~100 ms for a throw: not worth a reset). ``run_seeded`` also builds the suite
+in the same workers (``suite.make_suite`` with the pool's ordered map). Each worker
 process makes one instance per strategy and reuses it for every throw it runs (a strategy starts each throw
 afresh: its own physics client is made once, not per throw), closing them when the worker ends; so a record
 depends only on (strategy, throw), never on which worker ran it or in what order.
@@ -8,6 +10,7 @@ depends only on (strategy, throw), never on which worker ran it or in what order
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import multiprocessing.util
 from dataclasses import dataclass
@@ -22,7 +25,7 @@ from ..runner import ThrowRecord, run_throw
 from ..strategies import Strategy, make_strategy
 from ..world import World
 from .options import BenchOptions
-from .suite import throw_from_list, throw_to_list
+from .suite import make_suite, throw_from_list, throw_to_list
 
 _SCENE: BulletScene | None = None  # one PyBullet client per process, reused by every task
 _STRATEGIES: dict = {}              # this process's strategy instances by (name, profile), reused by every task
@@ -100,18 +103,37 @@ def run_suite(options: BenchOptions, suite: list) -> list:
     """Every strategy over every throw of ``suite``; records sorted by strategy (as listed), then throw."""
     check_strategies(options.strategies)
     tasks = tasks_for(options, suite)
-    workers = min(options.worker_count, len(tasks))
-    bar = dict(total=len(tasks), disable=not options.progress, desc="bench", unit="throw", smoothing=0.1)
+    with _maps(min(options.worker_count, len(tasks))) as (_, unordered):
+        return _run_tasks(options, tasks, unordered)
+
+
+def run_seeded(options: BenchOptions) -> tuple:
+    """(suite, records): the suite of ``options`` (seed, throws, profile) built in the workers, then every
+    strategy over it (as ``run_suite``), in one pool: the workers start once and check throws, then run them."""
+    check_strategies(options.strategies)
+    with _maps(options.worker_count) as (ordered, unordered):
+        suite = make_suite(options.throws, options.seed, options.sim, chunk_map=ordered)
+        return suite, _run_tasks(options, tasks_for(options, suite), unordered)
+
+
+@contextlib.contextmanager
+def _maps(workers: int):
+    """(ordered map, unordered map) over ``workers`` processes; for one, builtin map in this process."""
     if workers == 1:
         try:
-            records = [run_task(t) for t in tqdm(tasks, **bar)]
+            yield map, map
         finally:
             close_strategies()
-    else:
-        # spawn, not fork: each worker gets a clean PyBullet client rather than a copy of the parent's state.
-        with multiprocessing.get_context("spawn").Pool(workers, initializer=_start_worker) as pool:
-            records = list(tqdm(pool.imap_unordered(run_task, tasks), **bar))
-            pool.close()   # let the workers exit (and close their strategies) rather than be terminated
-            pool.join()
+        return
+    # spawn, not fork: each worker gets a clean PyBullet client rather than a copy of the parent's state.
+    with multiprocessing.get_context("spawn").Pool(workers, initializer=_start_worker) as pool:
+        yield pool.imap, pool.imap_unordered
+        pool.close()   # let the workers exit (and close their strategies) rather than be terminated
+        pool.join()
+
+
+def _run_tasks(options: BenchOptions, tasks: list, unordered) -> list:
+    bar = dict(total=len(tasks), disable=not options.progress, desc="bench", unit="throw", smoothing=0.1)
+    records = list(tqdm(unordered(run_task, tasks), **bar))
     order = {name: k for k, name in enumerate(options.strategies)}
     return sorted(records, key=lambda r: (order[r.strategy], r.index))
