@@ -14,9 +14,9 @@ from ..exceptions import Ur10CatchError
 from ..profiles import PROFILES, profile_named
 from . import results
 from .options import BenchOptions
-from .suite import make_suite, throw_from_list
+from .suite import throw_from_list
 from .table import markdown_table, summarise, text_table
-from .worker import check_strategies, run_suite
+from .worker import check_strategies, run_seeded
 
 
 def parser() -> argparse.ArgumentParser:
@@ -99,8 +99,7 @@ def _pictures(args, options, doc, summaries):
 def _in_process(options: BenchOptions) -> tuple:
     """(suite, records, wall s) of the in-process run, with its table printed."""
     start = time.perf_counter()
-    suite = make_suite(options.throws, options.seed, options.sim)
-    records = run_suite(options, suite)
+    suite, records = run_seeded(options)   # the suite built in the workers, then run there
     wall = time.perf_counter() - start
     _say(f"suite: {options.throws} throws, seed {options.seed}, move budget {options.max_moves}; "
          f"{options.worker_count} workers, {wall:.1f} s")

@@ -13,6 +13,7 @@ from __future__ import annotations
 import contextlib
 import multiprocessing
 import multiprocessing.util
+import time
 from dataclasses import dataclass
 
 from tqdm import tqdm
@@ -107,13 +108,19 @@ def run_suite(options: BenchOptions, suite: list) -> list:
         return _run_tasks(options, tasks, unordered)
 
 
-def run_seeded(options: BenchOptions) -> tuple:
+def run_seeded(options: BenchOptions, timing: dict | None = None) -> tuple:
     """(suite, records): the suite of ``options`` (seed, throws, profile) built in the workers, then every
-    strategy over it (as ``run_suite``), in one pool: the workers start once and check throws, then run them."""
+    strategy over it (as ``run_suite``), in one pool: the workers start once and check throws, then run them.
+    ``timing`` (a dict) gets suite_s (the pool's start included) and runs_s: wall times (s)."""
     check_strategies(options.strategies)
+    timing = {} if timing is None else timing
+    start = time.perf_counter()
     with _maps(options.worker_count) as (ordered, unordered):
         suite = make_suite(options.throws, options.seed, options.sim, chunk_map=ordered)
-        return suite, _run_tasks(options, tasks_for(options, suite), unordered)
+        timing["suite_s"] = time.perf_counter() - start
+        records = _run_tasks(options, tasks_for(options, suite), unordered)
+    timing["runs_s"] = time.perf_counter() - start - timing["suite_s"]
+    return suite, records
 
 
 @contextlib.contextmanager
