@@ -11,16 +11,17 @@ depends only on (strategy, throw), never on which worker ran it or in what order
 from __future__ import annotations
 
 import contextlib
+import json
 import multiprocessing
 import multiprocessing.util
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from tqdm import tqdm
 
 from ..arm import InProcessArm
 from ..bullet import BulletScene
-from ..config import SimConfig, replace
+from ..config import NoiseConfig, SimConfig, replace
 from ..profiles import EXACT, Profile
 from ..runner import ThrowRecord, run_throw
 from ..strategies import Strategy, make_strategy
@@ -29,7 +30,8 @@ from .options import BenchOptions
 from .suite import make_suite, throw_from_list, throw_to_list
 
 _SCENE: BulletScene | None = None  # one PyBullet client per process, reused by every task
-_STRATEGIES: dict = {}              # this process's strategy instances by (name, profile), reused by every task
+EXACT_READINGS = NoiseConfig()
+_STRATEGIES: dict = {}              # this process's strategies by (name, profile, noise, options), reused by every task
 
 
 def quiet(_line: str) -> None:
@@ -38,13 +40,17 @@ def quiet(_line: str) -> None:
 
 @dataclass(frozen=True)
 class Task:
-    """One run: ``strategy`` on throw number ``index`` ([x0, y0, z0, vx, vy, vz]) within ``max_moves``."""
+    """One run: ``strategy`` (a name or module:Class, with ``options``) on throw number ``index``
+    ([x0, y0, z0, vx, vy, vz]) of the suite seeded ``seed`` (which, with the index, seeds the throw's sensor
+    noise) within ``max_moves``."""
 
     strategy: str
     index: int
     throw: list
     max_moves: int
     sim: SimConfig
+    options: dict = field(default_factory=dict)
+    seed: int = 0
 
 
 def _scene() -> BulletScene:
@@ -54,11 +60,13 @@ def _scene() -> BulletScene:
     return _SCENE
 
 
-def worker_strategy(name: str, profile: Profile = EXACT) -> Strategy:
-    """This process's instance of strategy ``name`` for ``profile``, made on its first task."""
-    key = (name, profile)
+def worker_strategy(name: str, profile: Profile = EXACT, options: dict | None = None,
+                    noise: NoiseConfig = EXACT_READINGS) -> Strategy:
+    """This process's instance of strategy ``name`` for ``profile``, sensor ``noise`` and ``options``, made on
+    its first task (a spawned worker imports a module:Class strategy here, from the parent's sys.path)."""
+    key = (name, profile, noise, json.dumps(options or {}, sort_keys=True, default=repr))
     if key not in _STRATEGIES:
-        _STRATEGIES[key] = make_strategy(name, log=quiet, profile=profile)
+        _STRATEGIES[key] = make_strategy(name, log=quiet, profile=profile, options=options, noise=noise)
     return _STRATEGIES[key]
 
 
@@ -73,36 +81,43 @@ def _start_worker() -> None:
     multiprocessing.util.Finalize(None, close_strategies, exitpriority=10)
 
 
-def fresh_world(sim: SimConfig, throw, scene: BulletScene | None = None, **world_options) -> World:
-    """A World at the start joints holding ``throw`` (a Throw)."""
-    return World(replace(sim, seed=0), scene=scene or _scene(), first_throw=throw, **world_options)
+def fresh_world(sim: SimConfig, throw, scene: BulletScene | None = None, seed: int = 0, index: int = 0,
+                **world_options) -> World:
+    """A World at the start joints holding ``throw`` (a Throw), as throw ``index`` of a simulation seeded
+    ``seed`` (its sensor noise is that throw's)."""
+    return World(replace(sim, seed=seed), scene=scene or _scene(), first_throw=throw, first_index=index,
+                 **world_options)
 
 
 def run_task(task: Task) -> ThrowRecord:
-    """Run one task and return its record, with the throw's parameters filled in after the fact."""
-    world = fresh_world(task.sim, throw_from_list(task.throw, task.sim.throw.gravity_mps2))
-    record = run_throw(worker_strategy(task.strategy, task.sim.profile), InProcessArm(world), task.max_moves,
-                       task.index)
-    record.throw = list(task.throw)
+    """Run one task and return its record, named as the strategy was given, with the throw's parameters
+    filled in after the fact."""
+    world = fresh_world(task.sim, throw_from_list(task.throw, task.sim.throw.gravity_mps2), seed=task.seed,
+                        index=task.index)
+    strategy = worker_strategy(task.strategy, task.sim.profile, task.options, task.sim.noise)
+    record = run_throw(strategy, InProcessArm(world), task.max_moves, task.index)
+    record.strategy, record.throw = task.strategy, list(task.throw)
     return record
 
 
 def tasks_for(options: BenchOptions, suite: list) -> list:
     """One task per (throw, strategy), throw-major so that progress advances evenly over the strategies."""
-    return [Task(name, i, throw_to_list(throw), options.max_moves, options.sim)
+    return [Task(name, i, throw_to_list(throw), options.max_moves, options.sim, options.options_of(name),
+                 options.seed)
             for i, throw in enumerate(suite) for name in options.strategies]
 
 
-def check_strategies(names) -> None:
-    """Make each strategy once, so that an unknown name fails (ValueError) before any process starts."""
+def check_strategies(names, options: dict | None = None, profile: Profile = EXACT) -> None:
+    """Make each strategy once (with its ``options``: name -> mapping), so that an unknown name, import path
+    or option fails (ValueError) before any process starts."""
     for name in names:
-        with make_strategy(name, log=quiet):
+        with make_strategy(name, log=quiet, profile=profile, options=(options or {}).get(name)):
             pass
 
 
 def run_suite(options: BenchOptions, suite: list) -> list:
     """Every strategy over every throw of ``suite``; records sorted by strategy (as listed), then throw."""
-    check_strategies(options.strategies)
+    check_strategies(options.strategies, options.strategy_options, options.sim.profile)
     tasks = tasks_for(options, suite)
     with _maps(min(options.worker_count, len(tasks))) as (_, unordered):
         return _run_tasks(options, tasks, unordered)
@@ -112,7 +127,7 @@ def run_seeded(options: BenchOptions, timing: dict | None = None) -> tuple:
     """(suite, records): the suite of ``options`` (seed, throws, profile) built in the workers, then every
     strategy over it (as ``run_suite``), in one pool: the workers start once and check throws, then run them.
     ``timing`` (a dict) gets suite_s (the pool's start included) and runs_s: wall times (s)."""
-    check_strategies(options.strategies)
+    check_strategies(options.strategies, options.strategy_options, options.sim.profile)
     timing = {} if timing is None else timing
     start = time.perf_counter()
     with _maps(options.worker_count) as (ordered, unordered):
