@@ -220,7 +220,7 @@ class ThrowSimNode:
             pending = self._rethrow
             due = min(next_state, next_joints, next_change if dirty else np.inf,
                       pending[0] if pending is not None else np.inf)
-            dirty = self._wait(due, dirty)
+            dirty = self._wait(due, dirty, next_change)
             self._rethrow_if_due()
             state, now = self._state, time.monotonic()   # read after the wake is cleared: no change is missed
             send = dirty and now >= next_change
@@ -241,15 +241,18 @@ class ThrowSimNode:
                     return
                 raise
 
-    def _wait(self, due: float, dirty: bool) -> bool:
-        """Until ``due`` (monotonic s), or a change if none is waiting; whether a change is waiting. With one
-        waiting, later changes need not wake the thread (each wake is a thread switch during a move)."""
-        timeout = max(due - time.monotonic(), 0.0)
-        if dirty:
-            time.sleep(timeout)
+    def _wait(self, due: float, dirty: bool, next_change: float) -> bool:
+        """Until ``due`` (monotonic s), or a change; whether a change is waiting. Before ``next_change``, or
+        with a change waiting, changes do not wake the thread (a wake is a thread switch during a move): it
+        sleeps to its next deadline and then looks."""
+        now = time.monotonic()
+        if dirty or now < next_change:
+            time.sleep(max((due if dirty else min(due, next_change)) - now, 0.0))
+            dirty = dirty or self._wake.is_set()
         else:
-            dirty = self._wake.wait(timeout=timeout)
-        self._wake.clear()
+            dirty = self._wake.wait(timeout=max(due - now, 0.0))
+        if dirty:   # cleared only when seen: a change coming after the look stays for the next one
+            self._wake.clear()
         return dirty
 
     def _publish(self, state: _State, reveal: bool) -> None:
