@@ -162,9 +162,11 @@ def test_ros_client_says_when_the_simulation_never_comes_up():
 
 @pytest.mark.skipif(not SETUP.is_file(), reason="needs the catkin workspace (make setup)")
 def test_ros_mode_matches_in_process(tmp_path, seed_11):
-    doc = run_bench(tmp_path, "--seed", "11", "--throws", "2", "--ros", "--ros-throws", "2")
+    doc = run_bench(tmp_path, "--seed", "11", "--throws", "2", "--ros", "--ros-throws", "2", "--floor-calls", "30")
     ros = doc["ros"]
     assert ros["throws"] == 2 and len(ros["records"]) == 2
+    assert set(ros["floor_ms"]) == {"canned", "canned_and_publishes", "canned_and_thread_publishes"}
+    assert all(0 < ms < 1000 for ms in ros["floor_ms"].values())
     row = ros["comparison"][0]
     assert row["same_outcome"] == 2 and row["ros_ms_per_move"] > 0 and row["moves"] == sum(
         r["moves"] for r in doc["records"])

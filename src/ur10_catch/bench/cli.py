@@ -15,9 +15,10 @@ from ..profiles import PROFILES, profile_named
 from ..strategies import options_by_strategy, parse_options
 from . import results, sweep
 from .options import BACKENDS, BenchOptions
-from .suite import make_suite, throw_from_list
+from .ros_bench import RosOptions
+from .suite import throw_from_list
 from .table import markdown_table, summarise, text_table
-from .worker import check_strategies, run_suite
+from .worker import check_strategies, run_seeded
 
 
 def parser() -> argparse.ArgumentParser:
@@ -75,6 +76,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--ros", action="store_true", help="also run the first --ros-throws throws through the real "
                                                       "nodes and report the ROS cost per move")
     p.add_argument("--ros-throws", type=int, default=10, help="throws per strategy over ROS (default 10)")
+    p.add_argument("--floor-calls", type=int, default=RosOptions.floor_calls, metavar="N",
+                   help="with --ros, also measure rospy's own floor per move (ur10_catch.ros.floor_bench) with N calls "
+                        f"per round (default {RosOptions.floor_calls}; 0: not measured)")
     p.add_argument("--ros-timeout", type=float, default=30.0,
                    help="s to wait for roscore and the simulation to come up (default 30)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -130,8 +134,7 @@ def _pictures(args, options, doc, summaries):
 def _in_process(options: BenchOptions) -> tuple:
     """(suite, records, wall s) of the in-process run, with its table printed."""
     start = time.perf_counter()
-    suite = make_suite(options.throws, options.seed, options.sim)
-    records = run_suite(options, suite)
+    suite, records = run_seeded(options)   # the suite built in the workers, then run there
     wall = time.perf_counter() - start
     noise = options.sim.noise
     noisy = f", sensor noise {noise.distance_m:g} m / {noise.angle_deg:g} deg" if noise.enabled else ""
@@ -173,10 +176,13 @@ def _other_suites(args, options: BenchOptions) -> list:
 def _over_ros(args, options: BenchOptions, suite: list) -> tuple:
     """(the JSON ros section, its table cells, failed rows) of the --ros comparison, printed."""
     from .ros_bench import RosOptions, compare, failures, ros_cells
-    section = compare(options, RosOptions(throws=args.ros_throws, timeout_s=args.ros_timeout), suite)
+    section = compare(options, RosOptions(throws=args.ros_throws, timeout_s=args.ros_timeout,
+                                          floor_calls=args.floor_calls), suite)
     cells = ros_cells(section)
     _say("\nover ROS (same throws, own roscore and throw_sim):")
     _say(text_table([], cells))
+    if section.get("floor_ms"):
+        _say("rospy's own floor per move: " + ", ".join(f"{k} {v:.3f} ms" for k, v in section["floor_ms"].items()))
     for row in failures(section):
         print(f"ur10_catch.bench: over ROS, {row['error']}", file=sys.stderr)
     return section, cells, failures(section)

@@ -33,7 +33,9 @@ TOP_FIELDS = (
     ("ros", "object or null", "with --ros: throws, records (same fields, plus from_start) and comparison "
                               "(per strategy: in_process_ms_per_move, ros_ms_per_move, ratio, "
                               "move_call_ms_in_process, move_call_ms_over_ros, overhead_ms_per_move, "
-                              "same_outcome)"),
+                              "same_outcome), and floor_ms (rospy's own floor per move, ms, by variant: "
+                              "canned, canned_and_publishes, canned_and_thread_publishes; null with "
+                              "--floor-calls 0)"),
 )
 
 # (field, JSON type, meaning): one per-throw record.

@@ -49,6 +49,8 @@ class RosOptions:
     # thread, and with no pause that work shares the interpreter with sending the catching move's response,
     # which then measured about 3 ms slower; the pause itself is spent outside any measured move.
     catch_pause_s: float = 0.05
+    floor_calls: int = 1000          # rospy's own floor (ros.floor_bench), measured beside: calls per round
+    floor_rounds: int = 3
     setup_bash: Path = REPO / "build" / "ws" / "devel" / "setup.bash"
 
 
@@ -127,11 +129,14 @@ def wait_for_master(uri: str, core: subprocess.Popen, timeout_s: float) -> None:
 def _client(procs: Processes, strategy: str, options: BenchOptions, ros: RosOptions, out: Path) -> list:
     sim = procs.start(f"throw_sim_{strategy}", ["rosrun", "ur10_catch", "throw_sim.py", f"_seed:={options.seed}",
                                                  f"_catch_pause:={ros.catch_pause_s}",
-                                                 f"_profile:={options.sim.profile.name}"])
+                                                 f"_profile:={options.sim.profile.name}",
+                                                 f"_distance_noise:={options.sim.noise.distance_m}",
+                                                 f"_angle_noise:={options.sim.noise.angle_deg}"])
     try:
         command = [sys.executable, "-m", "ur10_catch.ros.bench_client", "--strategy", strategy,
                    "--throws", str(ros.throws), "--max-moves", str(options.max_moves),
-                   "--timeout", str(ros.timeout_s), "--out", str(out)]
+                   "--timeout", str(ros.timeout_s), "--out", str(out),
+                   "--options", json.dumps(options.options_of(strategy))]
         limit = ros.timeout_s + ros.throws * options.max_moves * ros.seconds_per_move + 30.0
         client = procs.start(f"client_{strategy}", command)
         try:
@@ -221,7 +226,9 @@ def compare(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
         records += there
         rows.append(_row(name, throws, there, [r for r in before if r.strategy == name],
                          [r for r in after if r.strategy == name]))
-    return {"throws": throws, "records": records, "comparison": rows}
+    from ..ros.floor_bench import measure  # child processes too; no rospy in this one
+    floor = measure(ros.floor_calls, ros.floor_rounds) if ros.floor_calls > 0 else None
+    return {"throws": throws, "records": records, "comparison": rows, "floor_ms": floor}
 
 
 def failures(section: dict) -> list:

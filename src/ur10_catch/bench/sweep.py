@@ -9,7 +9,8 @@ word outermost)::
     noise=D1:A1,D2:A2           short for distance_noise:angle_noise=D1:A1,D2:A2
 
 An axis not swept keeps its flag's value (--profile, --distance-noise, --angle-noise, --max-moves). Each
-cell runs every strategy on the suite of the run's seed, drawn once per profile, through ``run_suite``.
+cell runs every strategy on the suite of the run's seed, drawn once per profile (in the workers, by
+``run_seeded``), through ``run_suite``.
 """
 
 from __future__ import annotations
@@ -23,9 +24,8 @@ from dataclasses import dataclass, field
 from ..config import NoiseConfig
 from ..profiles import PROFILES, profile_named
 from .options import BenchOptions
-from .suite import make_suite
 from .table import summarise
-from .worker import run_suite
+from .worker import run_seeded, run_suite
 
 ALIASES = {"noise": ("distance_noise", "angle_noise")}
 
@@ -158,9 +158,10 @@ def run_sweep(options: BenchOptions, axes, say=print) -> list:
     for k, swept in enumerate(settings, 1):
         mine = cell_options(options, swept)
         start = time.perf_counter()
-        if mine.sim.profile not in suites:
-            suites[mine.sim.profile] = make_suite(mine.throws, mine.seed, mine.sim)
-        records = run_suite(mine, suites[mine.sim.profile])
+        if mine.sim.profile not in suites:     # the profile's first cell: its suite built in the workers
+            suites[mine.sim.profile], records = run_seeded(mine)
+        else:
+            records = run_suite(mine, suites[mine.sim.profile])
         cell = Cell(swept, mine, suites[mine.sim.profile], records, time.perf_counter() - start)
         cell.summaries = summarise(records, mine.strategies)
         say(f"\ncell {k}/{len(settings)}: {cell.title}; {mine.throws} throws, seed {mine.seed}, move budget "

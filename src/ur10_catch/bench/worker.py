@@ -1,6 +1,8 @@
 """Running strategies in-process over a suite, one throw per task, in parallel worker processes or on Ray.
 
-Every run starts from a fresh World at the configured start joints with the suite's throw. Each worker
+Every run starts from a fresh World at the configured start joints with the suite's throw (a World costs
+about 0.4 ms to make, against ~100 ms for a throw: not worth a reset). ``run_seeded`` also builds the suite
+in the same workers (``suite.make_suite`` with the pool's ordered map). Each worker
 process makes one instance per strategy and reuses it for every throw it runs (a strategy starts each throw
 afresh: its own physics client is made once, not per throw), closing them when the worker ends; so a record
 depends only on (strategy, throw), never on which worker ran it or in what order.
@@ -8,9 +10,11 @@ depends only on (strategy, throw), never on which worker ran it or in what order
 
 from __future__ import annotations
 
+import contextlib
 import json
 import multiprocessing
 import multiprocessing.util
+import time
 from dataclasses import dataclass, field
 
 from tqdm import tqdm
@@ -23,7 +27,7 @@ from ..runner import ThrowRecord, run_throw
 from ..strategies import Strategy, make_strategy
 from ..world import World
 from .options import BenchOptions
-from .suite import throw_from_list, throw_to_list
+from .suite import make_suite, throw_from_list, throw_to_list
 
 _SCENE: BulletScene | None = None  # one PyBullet client per process, reused by every task
 EXACT_READINGS = NoiseConfig()
@@ -117,39 +121,72 @@ def _run_numbered(item: tuple) -> tuple:
     return k, run_task(task)
 
 
-def _run_local(tasks: list, options: BenchOptions, bar) -> list:
-    """The records of ``tasks`` in their order, in this process or a spawn pool of ``worker_count``."""
-    workers = min(options.worker_count, len(tasks))
+@contextlib.contextmanager
+def _maps(workers: int):
+    """(ordered map, unordered map) over ``workers`` processes; for one, builtin map in this process."""
     if workers == 1:
         try:
-            return [run_task(t) for t in bar(tasks)]
+            yield map, map
         finally:
             close_strategies()
+        return
     # spawn, not fork: each worker gets a clean PyBullet client rather than a copy of the parent's state.
     with multiprocessing.get_context("spawn").Pool(workers, initializer=_start_worker) as pool:
-        done = dict(bar(pool.imap_unordered(_run_numbered, enumerate(tasks))))
+        yield pool.imap, pool.imap_unordered
         pool.close()   # let the workers exit (and close their strategies) rather than be terminated
         pool.join()
+
+
+def _bar(options: BenchOptions, total: int) -> dict:
+    return dict(total=total, disable=not options.progress, desc="bench", unit="throw", smoothing=0.1)
+
+
+def _run_local(tasks: list, options: BenchOptions, unordered) -> list:
+    """The records of ``tasks`` in their order, through ``unordered`` (a pool's imap_unordered, or map)."""
+    done = dict(tqdm(unordered(_run_numbered, enumerate(tasks)), **_bar(options, len(tasks))))
     return [done[k] for k in range(len(tasks))]
 
 
-def run_tasks(tasks: list, options: BenchOptions) -> list:
-    """The records of ``tasks`` in their order, on ``options.backend``, with a progress bar.
+def run_tasks(tasks: list, options: BenchOptions, unordered=None) -> list:
+    """The records of ``tasks`` in their order, on ``options.backend``, with a progress bar; locally through
+    ``unordered`` when given (a running pool's), else in a pool of its own.
 
     The hook for runs of several suites (a sweep's cells): their tasks may go in one call, each Task
     carrying its own settings; the backend's settings come from ``options``.
     """
-    bar = dict(total=len(tasks), disable=not options.progress, desc="bench", unit="throw", smoothing=0.1)
     if options.backend == "ray":
         from . import ray_backend
-        with tqdm(**bar) as progress:
+        with tqdm(**_bar(options, len(tasks))) as progress:
             return ray_backend.run_tasks(tasks, options, progress)
-    return _run_local(tasks, options, lambda items: tqdm(items, **bar))
+    if unordered is not None:
+        return _run_local(tasks, options, unordered)
+    with _maps(min(options.worker_count, len(tasks))) as (_, own):
+        return _run_local(tasks, options, own)
+
+
+def _sorted(options: BenchOptions, records: list) -> list:
+    order = {name: k for k, name in enumerate(options.strategies)}
+    return sorted(records, key=lambda r: (order[r.strategy], r.index))
 
 
 def run_suite(options: BenchOptions, suite: list) -> list:
     """Every strategy over every throw of ``suite``; records sorted by strategy (as listed), then throw."""
     check_strategies(options.strategies, options.strategy_options, options.sim.profile)
-    records = run_tasks(tasks_for(options, suite), options)
-    order = {name: k for k, name in enumerate(options.strategies)}
-    return sorted(records, key=lambda r: (order[r.strategy], r.index))
+    return _sorted(options, run_tasks(tasks_for(options, suite), options))
+
+
+def run_seeded(options: BenchOptions, timing: dict | None = None) -> tuple:
+    """(suite, records): the suite of ``options`` (seed, throws, profile) built in the workers, then every
+    strategy over it (as ``run_suite``), in one pool: the workers start once and check throws, then run them
+    (on the ray backend the suite is built here and the runs go to Ray).
+    ``timing`` (a dict) gets suite_s (the pool's start included) and runs_s: wall times (s)."""
+    check_strategies(options.strategies, options.strategy_options, options.sim.profile)
+    timing = {} if timing is None else timing
+    start = time.perf_counter()
+    workers = 1 if options.backend == "ray" else options.worker_count
+    with _maps(workers) as (ordered, unordered):
+        suite = make_suite(options.throws, options.seed, options.sim, chunk_map=ordered)
+        timing["suite_s"] = time.perf_counter() - start
+        records = run_tasks(tasks_for(options, suite), options, unordered)
+    timing["runs_s"] = time.perf_counter() - start - timing["suite_s"]
+    return suite, _sorted(options, records)

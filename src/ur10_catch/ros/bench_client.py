@@ -46,22 +46,25 @@ def _joints_now(arm: RosArm) -> tuple:
     return rospy.wait_for_message("joint_states", JointState, timeout=arm.timeout_s).position
 
 
-def run(strategy: str, throws: int, max_moves: int, timeout_s: float) -> list:
-    """Run ``strategy`` on the simulation's next ``throws`` throws; a miss asks for a new throw."""
+def run(strategy: str, throws: int, max_moves: int, timeout_s: float, options: dict | None = None) -> list:
+    """Run ``strategy`` (with ``options``) on the simulation's next ``throws`` throws, one instance for all
+    of them as the bench's workers do; a miss asks for a new throw."""
     arm = RosArm(timeout_s=timeout_s)
-    profile = params.profile("/throw_sim/")
+    made = make_strategy(strategy, log=lambda _line: None, profile=params.profile("/throw_sim/"), options=options,
+                         noise=params.noise_config("/throw_sim/"))
     start = list(SimConfig().start_joints_rad)
     records = []
-    for i in range(throws):
-        at_start = back_to_start(arm, start)
-        record = run_throw(make_strategy(strategy, log=lambda _line: None, profile=profile), arm, max_moves, i)
-        records.append({**record.as_dict(), "throw": None, "from_start": at_start})
-        if i + 1 == throws:
-            break
-        if record.caught:
-            arm.next_throw()
-        else:
-            arm.new_throw()
+    with made:
+        for i in range(throws):
+            at_start = back_to_start(arm, start)
+            record = run_throw(made, arm, max_moves, i)
+            records.append({**record.as_dict(), "throw": None, "from_start": at_start})
+            if i + 1 == throws:
+                break
+            if record.caught:
+                arm.next_throw()
+            else:
+                arm.new_throw()
     return records
 
 
@@ -72,10 +75,11 @@ def main(argv=None) -> int:
     parser.add_argument("--max-moves", type=int, required=True)
     parser.add_argument("--timeout", type=float, required=True, help="s to wait for the simulation")
     parser.add_argument("--out", required=True, help="JSON file for the records")
+    parser.add_argument("--options", default="{}", help="the strategy's options, JSON")
     args = parser.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
     rospy.init_node("ur10_catch_bench", disable_signals=True)
     try:
-        records = run(args.strategy, args.throws, args.max_moves, args.timeout)
+        records = run(args.strategy, args.throws, args.max_moves, args.timeout, json.loads(args.options))
     except (SimulationUnavailable, ThrowInterrupted) as error:   # a restart would change the throws: no figures
         print(f"bench_client: {error}", file=sys.stderr, flush=True)
         return UNAVAILABLE
