@@ -156,6 +156,10 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
                 *_floor_lines(doc["ros"].get("floor_ms"))]
         for row in (c for c in doc["ros"]["comparison"] if c.get("error")):
             out += [f"{row['strategy']} failed over ROS:", "", "```", row["error"], "```", ""]
+    out += ["## Scaling", "",
+            "Cost per throw against suite size and worker count, and what a second worker gains: "
+            "[scaling.md](scaling.md) (`python -m ur10_catch.bench.scaling`, which runs the bench six times, so "
+            "not part of this run).", ""]
     out += ["## Plots", ""]
     titles = {"moves": "Moves per throw", "errors": "Errors against move number",
               "throw3d": "One throw in 3D: trajectory, tool paths, catch points"}
