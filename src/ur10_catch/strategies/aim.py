@@ -36,6 +36,7 @@ class AimConfig:
     min_manipulability: float = 0.1
     check_step_rad: float = MotionConfig().check_step_rad   # joint step of the path check, as the simulation's
     max_checked: int = 12            # candidates collision-checked before giving up
+    max_tried: int = 40              # catch poses (in a given order) tried for IK before giving up
 
 
 @dataclass(frozen=True)
@@ -101,6 +102,22 @@ class Aim:
         for t, position, hand in zip(times[near], points[near], directions[near]):
             candidates.extend(Target(position, hand, q, float(t)) for q in self.solutions(position, hand, q_now))
         return self._first_good(candidates, q_now, conditioned=True)
+
+    def first_catch(self, positions, hands, times, q_now) -> Target | None:
+        """The first of these catch poses (in the order given: best first) that the arm reaches, well
+        conditioned and collision-free; each pose's cheapest IK solution first. Checks a few."""
+        q_now = np.asarray(q_now, dtype=float)
+        checked = 0
+        for position, hand, t in list(zip(positions, hands, times))[:self.config.max_tried]:
+            candidates = [Target(position, hand, q, float(t)) for q in self.solutions(position, hand, q_now)]
+            good = [c for c in candidates if manipulability(c.joints, self.model) >= self.config.min_manipulability]
+            for target in good[:2]:
+                if self.path_free(q_now, target.joints):
+                    return target
+            checked += bool(good)
+            if checked >= self.config.max_checked:
+                break
+        return None
 
     def _first_good(self, candidates: list, q_now: np.ndarray, conditioned: bool) -> Target | None:
         """The cheapest candidate that is well conditioned (if asked) and collision-free, checking a few."""

@@ -7,7 +7,7 @@ last fit and the prior particles (draws from the box) that score best on the rea
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -43,6 +43,14 @@ class FitConfig:
     max_nfev: int = 40              # per start
     prior_precision: float = 12.0   # 1 / variance of a uniform draw on [0, 1]: the ranges as a prior
     seed: int = 0                   # of the prior particles
+
+    def for_noise(self, noise) -> FitConfig:
+        """These settings for readings with sensor noise (a NoiseConfig): sigmas no smaller than the noise's,
+        and no exact stop (a noisy fit never reaches an RMS of 1e-3)."""
+        if not noise.enabled:
+            return self
+        return replace(self, sigma_distance_m=max(self.sigma_distance_m, noise.distance_m),
+                       sigma_angle_deg=max(self.sigma_angle_deg, noise.angle_deg), stop_rms=0.0)
 
     def __post_init__(self):
         if self.loss not in LOSSES:

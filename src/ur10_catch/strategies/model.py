@@ -1,12 +1,14 @@
 """Strategy "model": infer the hidden parabola from the readings, then put the hand on it.
 
 Each reading (a tool pose and the distance m and angle deg measured there, the start pose's included)
-constrains the throw's six unknowns. Every move the strategy refits the throw to all readings
-(strategies.fit) and moves to a collision-free pose on the fitted flight with the hand along it
-(strategies.aim): a failed attempt is itself a reading near the flight, which the next fit uses. When the
-fitted flight is out of reach, or a fit is poor, it probes where a reading would shrink the fit's
-uncertainty most (strategies.probes); when fits stay poor it falls back to a local search around the
-best reading (strategies.search). It sees only its own moves and their feedback.
+constrains the throw's unknowns. The strategy keeps the throw's posterior as particles (strategies.posterior,
+its likelihood widths from the sensor noise) and moves to the reachable catch pose of greatest posterior
+catch probability, centred in the catch region (strategies.choose): from the start reading alone, and
+after every failed attempt, which is itself a reading near the flight. When no particle explains the
+readings (ranges set differently from the simulation's), or attempts run out, it falls back to a
+least-squares fit (strategies.fit), probes where a reading would shrink its uncertainty most
+(strategies.probes), and a local search around the best reading (strategies.search). It sees only its
+own moves and their feedback.
 """
 
 from __future__ import annotations
@@ -17,27 +19,39 @@ import numpy as np
 
 from ..arm import Arm
 from ..bullet import BulletScene
+from ..config import CatchConfig, NoiseConfig
 from ..feedback import MoveResult
 from ..profiles import EXACT, Profile
 from .aim import Aim, AimConfig, Target
 from .base import Log, Strategy, ThrowCaught
+from .choose import Choice, ChoiceConfig, choose_catch
 from .fit import FitConfig, TrajectoryFit
 from .forward import Reading, ThrowSpace
+from .posterior import Posterior, PosteriorConfig
 from .probes import ProbeConfig, Probes
 from .search import LocalSearch, SearchConfig
 
 
 @dataclass(frozen=True)
 class ModelConfig:
-    """The model strategy's settings. ``profile`` must be the simulation's (its ranges are the fit's bounds).
+    """The model strategy's settings. ``profile`` must be the simulation's (its ranges are the prior and
+    the fit's bounds); ``noise`` the simulation's sensor noise when known (it sets the likelihood's widths)
+    and ``catch`` its catch thresholds.
 
-    After ``poor_fits`` poor fits in a row (see FitConfig.poor_rms), or ``max_attempts`` catch attempts,
-    the local search takes over; every ``refit_every`` of its moves a refit gets a catch attempt (while
-    attempts remain). ``max_moves`` bounds the strategy's own loop per throw; the runner's move budget
-    (TrackedArm) may end it sooner.
+    Up to ``posterior_attempts`` attempts are chosen on the posterior, while its best particle explains
+    the readings to ``posterior_poor_rms`` (sigmas); then the fit takes over. After ``poor_fits`` poor fits
+    in a row (see FitConfig.poor_rms), or ``max_attempts`` catch attempts, the local search takes over;
+    every ``refit_every`` of its moves a refit gets a catch attempt (while attempts remain). ``max_moves``
+    bounds the strategy's own loop per throw; the runner's move budget (TrackedArm) may end it sooner.
     """
 
     profile: Profile = EXACT    # the simulation's: its throw ranges bound the fit, its errors are the forward model
+    noise: NoiseConfig = field(default_factory=NoiseConfig)
+    catch: CatchConfig = field(default_factory=CatchConfig)
+    posterior: PosteriorConfig = field(default_factory=PosteriorConfig)
+    choice: ChoiceConfig = field(default_factory=ChoiceConfig)
+    posterior_attempts: int = 10
+    posterior_poor_rms: float = 3.0
     fit: FitConfig = field(default_factory=FitConfig)
     aim: AimConfig = field(default_factory=AimConfig)
     probes: ProbeConfig = field(default_factory=ProbeConfig)
@@ -58,7 +72,9 @@ class ModelStrategy(Strategy):
         self.config = config
         self.scene = BulletScene()     # the robot's own model, for collision checks of planned moves
         self.aim = Aim(self.scene, config=config.aim, profile=config.profile)
-        self.fit = TrajectoryFit(ThrowSpace(config.profile), config.fit)
+        space = ThrowSpace(config.profile)
+        self.fit = TrajectoryFit(space, config.fit.for_noise(config.noise))
+        self.posterior = Posterior(space, config.posterior, config.noise)
         self.probes = Probes(config.probes)
         self.search = LocalSearch(config.search)
         self.fallbacks = 0             # throws on which the local search was taken, over this instance's life
@@ -85,18 +101,41 @@ class ModelStrategy(Strategy):
     def _begin(self, arm: Arm) -> None:
         """A new throw: forget the readings, read the start pose and its feedback."""
         self.fit.reset()
+        self.posterior.reset()
         self.probes.reset()
         self._pose = arm.tool_pose()
         self._joints = np.asarray(arm.joints(), dtype=float)
-        self._moves = self._attempts = self._poor = 0
+        self._moves = self._attempts = self._poor = self._posterior_attempts = 0
         self._searching = False
         start = arm.feedback()
-        self.fit.add(Reading.of(self._pose, start, self.config.profile))
+        self._add(Reading.of(self._pose, start, self.config.profile))
         self.log(f"START: d={start.distance_error_m:.3f} m a={start.angular_error_deg:.1f} deg")
+
+    def _add(self, reading: Reading) -> None:
+        """Record a reading in the fit and, while it leads, the posterior."""
+        self.fit.add(reading)
+        if self._on_posterior():
+            self.posterior.add(reading)
+
+    def _on_posterior(self) -> bool:
+        """Whether the posterior still chooses the attempts (the probes asked for first come before it)."""
+        c = self.config
+        return (self._posterior_attempts < c.posterior_attempts and not self._searching
+                and self.probes.taken >= c.probes.initial and self.posterior.best_rms() <= c.posterior_poor_rms)
 
     def _next_target(self) -> tuple:
         """(target, log label) of the next move, or (None, '') when nothing reachable is left."""
         c = self.config
+        if self._on_posterior() and self.probes.taken >= c.probes.initial:
+            if len(self.posterior.readings) < len(self.fit.readings):
+                self.posterior.reset()
+                for reading in self.fit.readings:
+                    self.posterior.add(reading)
+            if self.posterior.best_rms() <= c.posterior_poor_rms:
+                target, what = self._posterior_target()
+                if target is not None:
+                    return target, what
+            self._posterior_attempts = c.posterior_attempts     # the fit takes over
         if self.probes.taken < c.probes.initial and not self._searching:
             self.fit.fit()
             target, what = self._probe()
@@ -121,6 +160,22 @@ class ModelStrategy(Strategy):
         target, what = self._probe()
         return (target, what) if target is not None else self._start_search()
 
+    def _posterior_target(self) -> tuple:
+        """The posterior's best catch attempt; with none reachable, more candidates, then a probe."""
+        c = self.config
+        choice = choose_catch(self.posterior, self.aim, self._joints, c.catch, c.choice)
+        if choice.target is None:     # the most likely flight's cheapest reachable catch pose
+            best = self.posterior.space.throw(self.posterior.thetas()[np.argmax(self.posterior.cloud.loglik)])
+            choice = Choice(self.aim.catch_target(best, self._joints), 0.0)
+        self.log(f"FIT: posterior over {len(self.posterior.readings)} readings, best rms "
+                 f"{self.posterior.best_rms():.3g}, catch score {choice.score:.2f}")
+        if choice.target is not None:
+            self._posterior_attempts += 1
+            self._attempts += 1
+            return choice.target, f"CATCH ATTEMPT {self._attempts} (t={choice.target.t_s:.2f} s)"
+        self.fit.fit()
+        return self._probe()
+
     def _probe(self) -> tuple:
         target = self.probes.choose(self.fit, self.aim, self._joints)
         return target, f"PROBE {self.probes.taken}"
@@ -143,7 +198,7 @@ class ModelStrategy(Strategy):
             self._pose = result.pose
             self._joints = np.asarray(arm.joints(), dtype=float)
             reading = Reading.of(result.pose, f, self.config.profile)
-            self.fit.add(reading)
+            self._add(reading)
             if self._searching:
                 self.search.observe(reading)
         return result
