@@ -7,15 +7,17 @@ import pytest
 
 from ur10_catch import kinematics
 from ur10_catch.arm import InProcessArm
-from ur10_catch.config import CatchConfig, ThrowConfig
+from ur10_catch.config import CatchConfig, NoiseConfig, ThrowConfig
 from ur10_catch.feedback import closest_time
 from ur10_catch.profiles import COURSEWORK, EXACT, ExactProfile
 from ur10_catch.runner import run_throw, run_throws
 from ur10_catch.strategies import make_strategy
 from ur10_catch.strategies.aim import Aim
+from ur10_catch.strategies.choose import ChoiceConfig, candidate_poses, choose_catch
 from ur10_catch.strategies.fit import FitConfig, TrajectoryFit
 from ur10_catch.strategies.forward import Reading, ThrowSpace
 from ur10_catch.strategies.model import ModelConfig, ModelStrategy
+from ur10_catch.strategies.posterior import Posterior, PosteriorConfig
 from ur10_catch.strategies.probes import ProbeConfig
 from ur10_catch.throws import Throw, launch_velocity
 from ur10_catch.transforms import Pose, frame_with_z, matrix_to_quat
@@ -250,3 +252,53 @@ def test_strategies_close_as_context_managers():
     with make_strategy("greedy", log=lambda line: None) as greedy:   # nothing to release: close is a no-op
         greedy.close()
     assert strategy.name == "model"
+
+
+# Issue 11: noise-aware, posterior-chosen attempts.
+NOISY = NoiseConfig(distance_m=0.005, angle_deg=0.5)
+
+
+# Coursework with noise is not yet reliable (a throw of seed 11 is missed in 40 moves): exact only, for now.
+@pytest.mark.parametrize("profile, throws, budget", [(EXACT, 4, 12)])
+def test_catches_seeded_noisy_throws_within_the_budget(make_world, profile, throws, budget):
+    world = make_world(seed=11, profile=profile, noise=NOISY)
+    with make_strategy("model", log=lambda _line: None, profile=profile, noise=NOISY) as strategy:
+        records = run_throws(strategy, InProcessArm(world), throws=throws, max_moves=budget, log=lambda _l: None)
+    assert all(r.caught for r in records), [r.moves for r in records]
+
+
+def test_noisy_fit_recovers_a_known_throw_within_its_sigma_bounds():
+    # Readings from a grid of poses around the flight, with the sensor's noise: the fit's error in each
+    # parameter stays within 4 of its linearised standard deviations (plus a hair for the model's curvature).
+    rng = np.random.default_rng(7)
+    throw = known_throw(0.05, 0.45, 1.5, 1.0, 20.0, 5.0)
+    fit = TrajectoryFit(ThrowSpace(), FitConfig().for_noise(NOISY))
+    T = throw.flight_time_s
+    for s in np.linspace(-0.1, 0.9, 8):
+        for offset in ((0.06, 0.0, 0.0), (0.0, 0.0, 0.08), (-0.05, 0.05, 0.0)):
+            r = reading(throw, throw.position(max(s, 0.0) * T) + np.array(offset) + [0.0, 0.1 * min(s, 0.0), 0.0],
+                        (0.3, 1.0, -1.0))
+            fit.add(replace(r, distance_m=r.distance_m + rng.normal(0.0, NOISY.distance_m),
+                            angle_deg=r.angle_deg + rng.normal(0.0, NOISY.angle_deg)))
+    solution = fit.fit()
+    J = fit.jacobian(fit.space.unit(solution.theta))
+    sd = np.sqrt(np.diag(np.linalg.inv(J.T @ J))) * (fit.space.upper - fit.space.lower)
+    truth = np.r_[throw.launch_point, 1.0, 20.0, 5.0]
+    assert np.all(np.abs(solution.theta - truth) <= 4.0 * sd + 1e-3), (solution.theta - truth, sd)
+    assert np.all(sd < [0.05, 0.05, 0.05, 0.1, 5.0, 5.0])   # the grid pins the throw: the bounds are tight
+
+
+def test_first_move_is_the_posterior_best_reachable_candidate(scene):
+    throw = known_throw(0.05, 0.5, 1.5, 0.8, 15.0, -5.0)
+    q_now = np.array((-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0))
+    start = reading(throw, kinematics.forward(q_now)[:3, 3], kinematics.forward(q_now)[:3, 2])
+    posterior = Posterior(ThrowSpace(), PosteriorConfig(prior_particles=20000))
+    posterior.add(start)
+    aim, config = Aim(scene), ChoiceConfig()
+    choice = choose_catch(posterior, aim, q_now, CATCH, config)
+    assert choice.target is not None and choice.score > 0.0
+    times, points, hands = candidate_poses(posterior, config)
+    scores = posterior.catch_scores(points, hands, CATCH, config.soft, config.score_particles)
+    assert choice.score == pytest.approx(np.max(scores[[aim.first_catch([p], [h], [t], q_now) is not None
+                                                         for t, p, h in zip(times, points, hands)]]))
+    assert choice.score > np.median(scores)   # the choice matters: most candidates score less
