@@ -23,7 +23,7 @@ APT_PACKAGES := ros-core ros-environment catkin cmake gcc g++ python3-dev python
 	python3-std-srvs python3-genmsg python3-genpy python3-catkin-pkg rospack-tools \
 	libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libstd-srvs-dev ros-std-msgs ros-geometry-msgs \
 	rosbash ros-robot-state-publisher tf-tools libtf-dev python3-tf python3-tf2-ros python3-tf2-msgs iproute2 \
-	python3-rosbag python3-visualization-msgs rviz $(RVIZ_SVG) xvfb x11-apps imagemagick
+	python3-rosbag python3-visualization-msgs python3-yaml rviz $(RVIZ_SVG) xvfb x11-apps imagemagick
 # The ROS environment for a command: the workspace overlay (whose env hook adds the venv), and the master,
 # roslaunch and every node on loopback only, whatever the shell's environment says (README: "Network").
 # Opened deliberately from the command line only: make demo ROS_IP=192.168.1.10 ROS_MASTER_URI=http://...
@@ -89,13 +89,13 @@ unit: $(BUILD)/.venv.stamp
 rostest: setup
 	$(ROSENV) tests/rostest_all.sh $(BUILD)
 
-# The default suite (200 throws, seed 2026, profile exact) for every strategy, a second suite (seed 7) and
-# the same on the course's model (profile coursework), the report
-# with its plots and a recording, the first 10 throws again through the real nodes (--ros), every record
-# in build/bench.json.
+# The default suite (200 throws, seed 2026) for every strategy in each cell of the sweep: both profiles
+# (exact, coursework) x three sensor noise levels (none, 0.005 m / 0.5 deg, 0.01 m / 1 deg); a second
+# suite (seed 7, exact, no noise), the report with its plots and a recording, the first 10 throws again
+# through the real nodes (--ros), every record in build/bench.json.
 BENCH_ARGS ?=
 bench: setup
-	$(PY) -m ur10_catch.bench --also-seed 7 --also-profile coursework --report docs/ --record docs/img/throw.gif --ros --json build/bench.json $(BENCH_ARGS)
+	$(PY) -m ur10_catch.bench --sweep profile=exact,coursework noise=0:0,0.005:0.5,0.01:1 --also-seed 7 --report docs/ --record docs/img/throw.gif --ros --json build/bench.json $(BENCH_ARGS)
 
 clean:
 	rm -rf $(BUILD)

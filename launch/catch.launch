@@ -13,6 +13,8 @@
   <arg name="angle_threshold" default="5.0" doc="... and the angular error (deg) is below this, at once."/>
   <arg name="distance_only" default="false" doc="The course's distance-only mode: caught on the distance alone (the angle is still reported)."/>
   <arg name="move_catches" default="true" doc="A move that ends caught counts the catch and the next throw follows after catch_pause; false: only /ball_traj catches (the staff node's rule)."/>
+  <arg name="distance_noise" default="0.0" doc="Sensor noise: standard deviation (m) of the Gaussian added to every distance error published or returned; 0: exact. Caught is decided on the true errors."/>
+  <arg name="angle_noise" default="0.0" doc="Sensor noise: standard deviation (deg) of the Gaussian added to every angular error; 0: exact."/>
   <arg name="throw_x_range" default="" doc="Launch point x range [low, high] (m, base); empty: the profile's."/>
   <arg name="throw_y_range" default="" doc="Launch point y range (m, forward); empty: the profile's."/>
   <arg name="throw_z_range" default="" doc="Launch point z range (m, up); empty: the profile's."/>
@@ -22,7 +24,8 @@
   <arg name="gravity" default="" doc="Gravity (m/s^2), no drag; empty: the profile's (9.81)."/>
   <arg name="rviz" default="false" doc="Open RViz with rviz/catch.rviz: the arm, /tf and /catch_markers (needs a DISPLAY)."/>
 
-  <arg name="strategy" default="greedy" doc="Catch strategy: greedy (the coursework's) or model."/>
+  <arg name="strategy" default="greedy" doc="Catch strategy: greedy (the coursework's), model, or an import path module:Class of your own (its folder on PYTHONPATH), e.g. my_search:RandomSearch."/>
+  <arg name="strategy_options" default="" doc="The strategy's options as one YAML or JSON mapping, e.g. '{max_attempts: 8, fit: {loss: linear}}' (config fields of greedy and model, constructor keywords of your own); empty: none."/>
   <arg name="throws" default="0" doc="Throws to catch before the controller prints its summary and exits; 0: forever."/>
   <arg name="max_moves" default="300" doc="Move budget per throw; when spent the throw is a miss and a new one is asked for."/>
   <arg name="home_selection" default="all" doc="greedy: all (try the four home waypoints) or fixed (home 3, facing +Y)."/>
@@ -36,6 +39,7 @@
   <node name="catch_controller" pkg="ur10_catch" type="catch_controller.py" output="screen"
         required="$(arg required)">
     <param name="strategy" value="$(arg strategy)"/>
+    <param name="strategy_options" type="str" value="$(arg strategy_options)"/>
     <param name="throws" value="$(arg throws)"/>
     <param name="max_moves" value="$(arg max_moves)"/>
     <param name="home_selection" value="$(arg home_selection)"/>

@@ -1,4 +1,4 @@
-"""Running strategies in-process over a suite, one throw per task, in parallel worker processes.
+"""Running strategies in-process over a suite, one throw per task, in parallel worker processes or on Ray.
 
 Every run starts from a fresh World at the configured start joints with the suite's throw. Each worker
 process makes one instance per strategy and reuses it for every throw it runs (a strategy starts each throw
@@ -8,15 +8,16 @@ depends only on (strategy, throw), never on which worker ran it or in what order
 
 from __future__ import annotations
 
+import json
 import multiprocessing
 import multiprocessing.util
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from tqdm import tqdm
 
 from ..arm import InProcessArm
 from ..bullet import BulletScene
-from ..config import SimConfig, replace
+from ..config import NoiseConfig, SimConfig, replace
 from ..profiles import EXACT, Profile
 from ..runner import ThrowRecord, run_throw
 from ..strategies import Strategy, make_strategy
@@ -25,7 +26,8 @@ from .options import BenchOptions
 from .suite import throw_from_list, throw_to_list
 
 _SCENE: BulletScene | None = None  # one PyBullet client per process, reused by every task
-_STRATEGIES: dict = {}              # this process's strategy instances by (name, profile), reused by every task
+EXACT_READINGS = NoiseConfig()
+_STRATEGIES: dict = {}              # this process's strategies by (name, profile, noise, options), reused by every task
 
 
 def quiet(_line: str) -> None:
@@ -34,14 +36,16 @@ def quiet(_line: str) -> None:
 
 @dataclass(frozen=True)
 class Task:
-    """One run: ``strategy`` on throw number ``index`` ([x0, y0, z0, vx, vy, vz]) of the suite seeded
-    ``seed`` (which, with the index, seeds the throw's sensor noise) within ``max_moves``."""
+    """One run: ``strategy`` (a name or module:Class, with ``options``) on throw number ``index``
+    ([x0, y0, z0, vx, vy, vz]) of the suite seeded ``seed`` (which, with the index, seeds the throw's sensor
+    noise) within ``max_moves``."""
 
     strategy: str
     index: int
     throw: list
     max_moves: int
     sim: SimConfig
+    options: dict = field(default_factory=dict)
     seed: int = 0
 
 
@@ -52,11 +56,13 @@ def _scene() -> BulletScene:
     return _SCENE
 
 
-def worker_strategy(name: str, profile: Profile = EXACT) -> Strategy:
-    """This process's instance of strategy ``name`` for ``profile``, made on its first task."""
-    key = (name, profile)
+def worker_strategy(name: str, profile: Profile = EXACT, options: dict | None = None,
+                    noise: NoiseConfig = EXACT_READINGS) -> Strategy:
+    """This process's instance of strategy ``name`` for ``profile``, sensor ``noise`` and ``options``, made on
+    its first task (a spawned worker imports a module:Class strategy here, from the parent's sys.path)."""
+    key = (name, profile, noise, json.dumps(options or {}, sort_keys=True, default=repr))
     if key not in _STRATEGIES:
-        _STRATEGIES[key] = make_strategy(name, log=quiet, profile=profile)
+        _STRATEGIES[key] = make_strategy(name, log=quiet, profile=profile, options=options, noise=noise)
     return _STRATEGIES[key]
 
 
@@ -80,44 +86,70 @@ def fresh_world(sim: SimConfig, throw, scene: BulletScene | None = None, seed: i
 
 
 def run_task(task: Task) -> ThrowRecord:
-    """Run one task and return its record, with the throw's parameters filled in after the fact."""
+    """Run one task and return its record, named as the strategy was given, with the throw's parameters
+    filled in after the fact."""
     world = fresh_world(task.sim, throw_from_list(task.throw, task.sim.throw.gravity_mps2), seed=task.seed,
                         index=task.index)
-    record = run_throw(worker_strategy(task.strategy, task.sim.profile), InProcessArm(world), task.max_moves,
-                       task.index)
-    record.throw = list(task.throw)
+    strategy = worker_strategy(task.strategy, task.sim.profile, task.options, task.sim.noise)
+    record = run_throw(strategy, InProcessArm(world), task.max_moves, task.index)
+    record.strategy, record.throw = task.strategy, list(task.throw)
     return record
 
 
 def tasks_for(options: BenchOptions, suite: list) -> list:
     """One task per (throw, strategy), throw-major so that progress advances evenly over the strategies."""
-    return [Task(name, i, throw_to_list(throw), options.max_moves, options.sim, options.seed)
+    return [Task(name, i, throw_to_list(throw), options.max_moves, options.sim, options.options_of(name),
+                 options.seed)
             for i, throw in enumerate(suite) for name in options.strategies]
 
 
-def check_strategies(names) -> None:
-    """Make each strategy once, so that an unknown name fails (ValueError) before any process starts."""
+def check_strategies(names, options: dict | None = None, profile: Profile = EXACT) -> None:
+    """Make each strategy once (with its ``options``: name -> mapping), so that an unknown name, import path
+    or option fails (ValueError) before any process starts."""
     for name in names:
-        with make_strategy(name, log=quiet):
+        with make_strategy(name, log=quiet, profile=profile, options=(options or {}).get(name)):
             pass
+
+
+def _run_numbered(item: tuple) -> tuple:
+    """(k, record) of the k-th task: the pool hands records back in completion order."""
+    k, task = item
+    return k, run_task(task)
+
+
+def _run_local(tasks: list, options: BenchOptions, bar) -> list:
+    """The records of ``tasks`` in their order, in this process or a spawn pool of ``worker_count``."""
+    workers = min(options.worker_count, len(tasks))
+    if workers == 1:
+        try:
+            return [run_task(t) for t in bar(tasks)]
+        finally:
+            close_strategies()
+    # spawn, not fork: each worker gets a clean PyBullet client rather than a copy of the parent's state.
+    with multiprocessing.get_context("spawn").Pool(workers, initializer=_start_worker) as pool:
+        done = dict(bar(pool.imap_unordered(_run_numbered, enumerate(tasks))))
+        pool.close()   # let the workers exit (and close their strategies) rather than be terminated
+        pool.join()
+    return [done[k] for k in range(len(tasks))]
+
+
+def run_tasks(tasks: list, options: BenchOptions) -> list:
+    """The records of ``tasks`` in their order, on ``options.backend``, with a progress bar.
+
+    The hook for runs of several suites (a sweep's cells): their tasks may go in one call, each Task
+    carrying its own settings; the backend's settings come from ``options``.
+    """
+    bar = dict(total=len(tasks), disable=not options.progress, desc="bench", unit="throw", smoothing=0.1)
+    if options.backend == "ray":
+        from . import ray_backend
+        with tqdm(**bar) as progress:
+            return ray_backend.run_tasks(tasks, options, progress)
+    return _run_local(tasks, options, lambda items: tqdm(items, **bar))
 
 
 def run_suite(options: BenchOptions, suite: list) -> list:
     """Every strategy over every throw of ``suite``; records sorted by strategy (as listed), then throw."""
-    check_strategies(options.strategies)
-    tasks = tasks_for(options, suite)
-    workers = min(options.worker_count, len(tasks))
-    bar = dict(total=len(tasks), disable=not options.progress, desc="bench", unit="throw", smoothing=0.1)
-    if workers == 1:
-        try:
-            records = [run_task(t) for t in tqdm(tasks, **bar)]
-        finally:
-            close_strategies()
-    else:
-        # spawn, not fork: each worker gets a clean PyBullet client rather than a copy of the parent's state.
-        with multiprocessing.get_context("spawn").Pool(workers, initializer=_start_worker) as pool:
-            records = list(tqdm(pool.imap_unordered(run_task, tasks), **bar))
-            pool.close()   # let the workers exit (and close their strategies) rather than be terminated
-            pool.join()
+    check_strategies(options.strategies, options.strategy_options, options.sim.profile)
+    records = run_tasks(tasks_for(options, suite), options)
     order = {name: k for k, name in enumerate(options.strategies)}
     return sorted(records, key=lambda r: (order[r.strategy], r.index))

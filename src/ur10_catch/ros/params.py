@@ -9,15 +9,15 @@ from __future__ import annotations
 
 import math
 import secrets
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import rospy
 
 from ..arm import MOTIONS
-from ..config import CatchConfig, SimConfig, ThrowConfig
+from ..config import CatchConfig, NoiseConfig, SimConfig, ThrowConfig
 from ..exceptions import ConfigError
 from ..profiles import PROFILES, Profile, profile_named
-from ..strategies import STRATEGIES
+from ..strategies import STRATEGIES, StrategyError, options_by_strategy, parse_options, strategy_class
 
 SEED_RANDOM = -1    # ~seed: draw one (and log it)
 HOME_SELECTIONS = ("all", "fixed")   # GreedyConfig.home_selection
@@ -43,6 +43,14 @@ def _number(name: str, default: float, ns: str = "~") -> float:
     return float(value)
 
 
+def _deviation(name: str, default: float, ns: str = "~") -> float:
+    """A standard deviation: a finite number >= 0 (a noise level)."""
+    value = _number(name, default, ns)
+    if value < 0:
+        raise ConfigError(f"{_label(name, ns)} must be a standard deviation >= 0, got {value}")
+    return value
+
+
 def _integer(name: str, default: int, ns: str = "~") -> int:
     value = _param(name, default, ns)
     if isinstance(value, bool) or not isinstance(value, int):
@@ -62,6 +70,26 @@ def _choice(name: str, default: str, choices, ns: str = "~") -> str:
     if value not in choices:
         raise ConfigError(f"{_label(name, ns)} must be one of {', '.join(sorted(choices))}, got {value!r}")
     return value
+
+
+def _strategy(name: str, default: str, ns: str = "~") -> str:
+    """A strategy's name or import path (module:Class), checked by importing it here."""
+    value = _param(name, default, ns)
+    try:
+        strategy_class(value, STRATEGIES)
+    except StrategyError as error:
+        raise ConfigError(f"{_label(name, ns)}: {error}") from None
+    return value
+
+
+def _strategy_options(name: str, strategy: str, ns: str = "~") -> dict:
+    """The options of ``strategy`` from a YAML/JSON mapping (a string, or a mapping set with rosparam):
+    its options alone, or {strategy: its options}."""
+    try:
+        return options_by_strategy(parse_options(_param(name, "", ns), _label(name, ns)), [strategy],
+                                   _label(name, ns))[strategy]
+    except StrategyError as error:
+        raise ConfigError(str(error)) from None
 
 
 def _pair(name: str, default: tuple, ns: str = "~") -> tuple:
@@ -117,6 +145,15 @@ def catch_config(ns: str = "~") -> CatchConfig:
                        _flag("distance_only", c.distance_only, ns), _flag("move_catches", c.on_move, ns))
 
 
+def noise_config(ns: str = "~") -> NoiseConfig:
+    """The sensor noise from ``ns`` + distance_noise (m) and angle_noise (deg), standard deviations; 0: exact.
+
+    The controller reads the simulation's (``ns`` "/throw_sim/"), so that a strategy can weigh its readings.
+    """
+    n = NoiseConfig()
+    return NoiseConfig(_deviation("distance_noise", n.distance_m, ns), _deviation("angle_noise", n.angle_deg, ns))
+
+
 def catch_pause_s(ns: str = "~") -> float:
     """The pause (s) between a catch and the next throw, from ``ns`` + catch_pause."""
     return _number("catch_pause", SimConfig().catch_pause_s, ns)
@@ -137,9 +174,10 @@ def seed() -> int:
 
 def sim_config() -> SimConfig:
     """The simulation's SimConfig from ~seed (-1: drawn here), ~profile, the throw ranges, thresholds,
-    ~catch_pause."""
-    chosen, catch, pause = profile("~"), catch_config("~"), catch_pause_s("~")   # checked before the seed's log
-    return SimConfig(seed=seed(), profile=chosen, catch=catch, catch_pause_s=pause)
+    ~distance_noise, ~angle_noise, ~catch_pause."""
+    chosen, catch, noise = profile("~"), catch_config("~"), noise_config("~")   # checked before the seed's log
+    pause = catch_pause_s("~")
+    return SimConfig(seed=seed(), profile=chosen, catch=catch, noise=noise, catch_pause_s=pause)
 
 
 def sim_options() -> SimNodeOptions:
@@ -154,13 +192,14 @@ def sim_options() -> SimNodeOptions:
 class ControllerOptions:
     """The controller's settings; see launch/catch.launch for each one's meaning."""
 
-    strategy: str = "greedy"
+    strategy: str = "greedy"      # a built-in name or an import path module:Class
     throws: int = 0
     max_moves: int = 300
     home_selection: str = "all"
     motion: str = "move_j"
     wait_timeout_s: float = 30.0
     sim_ns: str = "/throw_sim"     # where the simulation's params are: throw ranges, thresholds, catch pause
+    strategy_options: dict = field(default_factory=dict)   # the strategy's options (make_strategy's)
 
     def __post_init__(self):
         if self.throws < 0:
@@ -178,10 +217,10 @@ class ControllerOptions:
 
 def controller_options() -> ControllerOptions:
     """ControllerOptions from ~strategy, ~throws, ~max_moves, ~home_selection, ~motion, ~wait_timeout,
-    ~sim_ns."""
+    ~sim_ns, ~strategy_options."""
     d = ControllerOptions()
-    return ControllerOptions(_choice("strategy", d.strategy, STRATEGIES), _integer("throws", d.throws),
-                             _integer("max_moves", d.max_moves),
+    strategy = _strategy("strategy", d.strategy)
+    return ControllerOptions(strategy, _integer("throws", d.throws), _integer("max_moves", d.max_moves),
                              _choice("home_selection", d.home_selection, HOME_SELECTIONS),
                              _choice("motion", d.motion, MOTIONS), _number("wait_timeout", d.wait_timeout_s),
-                             str(_param("sim_ns", d.sim_ns)))
+                             str(_param("sim_ns", d.sim_ns)), _strategy_options("strategy_options", strategy))

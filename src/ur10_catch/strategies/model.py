@@ -46,7 +46,7 @@ class ModelConfig:
     """
 
     profile: Profile = EXACT    # the simulation's: its throw ranges bound the fit, its errors are the forward model
-    noise: NoiseConfig = field(default_factory=NoiseConfig)
+    noise: NoiseConfig = field(default_factory=NoiseConfig)   # the simulation's sensor noise, when known
     catch: CatchConfig = field(default_factory=CatchConfig)
     posterior: PosteriorConfig = field(default_factory=PosteriorConfig)
     choice: ChoiceConfig = field(default_factory=ChoiceConfig)

@@ -1,0 +1,69 @@
+"""The action: six numbers in [-1, 1] (values beyond are clipped), scaled by ``ActionScale`` into one move.
+
+``tool``: tool0 moves by a[0:3] * tool_step_m (m) along base x, y, z and turns by the rotation vector
+a[3:6] * tool_turn_rad (rad) about its own axes (roll, pitch, yaw), like the coursework's relative
+helpers combined into one joint move to the pose (IK nearest the current joints). ``joints``: the joints
+(shoulder_pan ... wrist_3) turn by a * joint_step_rad (rad). A move the world refuses leaves the arm as it was.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from gymnasium import spaces
+
+from ..feedback import MoveResult
+from ..transforms import Pose
+from ..world import World
+from .config import ActionScale
+
+ACTION_SIZE = 6
+
+
+def action_space() -> spaces.Box:
+    """The normalised action Box, [-1, 1]^6 (float32)."""
+    return spaces.Box(-1.0, 1.0, shape=(ACTION_SIZE,), dtype=np.float32)
+
+
+def checked_action(action) -> np.ndarray:
+    """The action as six floats clipped to [-1, 1]; ValueError (before anything moves) for another shape or
+    NaN / infinite numbers: no move could mean them."""
+    a = np.asarray(action, dtype=float).reshape(-1)
+    if a.shape != (ACTION_SIZE,):
+        raise ValueError(f"an action has {ACTION_SIZE} numbers, got {a.size}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"the action contains NaN or infinite numbers: {a.tolist()}")
+    return np.clip(a, -1.0, 1.0)
+
+
+def tool_target(pose: Pose, action: np.ndarray, scale: ActionScale) -> Pose:
+    """tool0's target: ``pose`` shifted by a[0:3] * tool_step_m in base and turned by a[3:6] * tool_turn_rad
+    about its own axes (the turn's quaternion multiplied on the right; scalar math, for speed)."""
+    turn = (action[3:] * scale.tool_turn_rad).tolist()
+    return Pose(pose.position + action[:3] * scale.tool_step_m,
+                np.array(quat_product(pose.orientation.tolist(), rotvec_quat(turn))))
+
+
+def rotvec_quat(v: list) -> tuple:
+    """The unit quaternion (x, y, z, w) of rotation vector ``v`` (axis * angle, rad)."""
+    angle = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    k = 0.5 - angle * angle / 48.0 if angle < 1e-6 else math.sin(angle / 2.0) / angle   # sin(a/2)/a
+    return v[0] * k, v[1] * k, v[2] * k, math.cos(angle / 2.0)
+
+
+def quat_product(a, b) -> tuple:
+    """The Hamilton product a b of quaternions (x, y, z, w), renormalised: b's rotation after a's, in a's frame."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    q = (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+         aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
+    n = math.sqrt(sum(c * c for c in q))
+    return tuple(c / n for c in q)
+
+
+def apply(world: World, control: str, action: np.ndarray, scale: ActionScale) -> MoveResult:
+    """Make the move that ``action`` (checked) asks for under ``control`` (tool | joints)."""
+    if control == "tool":
+        return world.move_j_pose(tool_target(world.pose, action, scale))
+    return world.move_joints(world.joints + action * scale.joint_step_rad)
