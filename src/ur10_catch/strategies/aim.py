@@ -28,12 +28,14 @@ class AimConfig:
     ``samples`` flight times from the launch down to ``min_height_m`` above the floor; a candidate's cost
     is its largest joint change (rad, what a movej's time follows); the cheapest one whose manipulability
     is at least ``min_manipulability`` (m^3; about 0.3 at the start pose, 0 at a singularity) and whose
-    path is collision-free wins.
+    path is collision-free wins. Catch poses near the base's axis (short coursework throws) are only reached
+    worse conditioned: when none is well conditioned, ``fallback_manipulability`` is the bar instead.
     """
 
     samples: int = 16
     min_height_m: float = 0.2
     min_manipulability: float = 0.1
+    fallback_manipulability: float = 0.005
     check_step_rad: float = MotionConfig().check_step_rad   # joint step of the path check, as the simulation's
     max_checked: int = 12            # candidates collision-checked before giving up
     max_tried: int = 40              # catch poses (in a given order) tried for IK before giving up
@@ -105,12 +107,21 @@ class Aim:
 
     def first_catch(self, positions, hands, times, q_now) -> Target | None:
         """The first of these catch poses (in the order given: best first) that the arm reaches, well
-        conditioned and collision-free; each pose's cheapest IK solution first. Checks a few."""
+        conditioned and collision-free; each pose's cheapest IK solution first. Checks a few; with none
+        well conditioned, the first one reached at the fallback conditioning."""
+        c = self.config
+        target = self._first_catch(positions, hands, times, q_now, c.min_manipulability)
+        if target is None and c.fallback_manipulability < c.min_manipulability:
+            target = self._first_catch(positions, hands, times, q_now, c.fallback_manipulability)
+        return target
+
+    def _first_catch(self, positions, hands, times, q_now, min_manipulability: float) -> Target | None:
+        """first_catch at one conditioning bar (m^3)."""
         q_now = np.asarray(q_now, dtype=float)
         checked = 0
         for position, hand, t in list(zip(positions, hands, times))[:self.config.max_tried]:
             candidates = [Target(position, hand, q, float(t)) for q in self.solutions(position, hand, q_now)]
-            good = [c for c in candidates if manipulability(c.joints, self.model) >= self.config.min_manipulability]
+            good = [c for c in candidates if manipulability(c.joints, self.model) >= min_manipulability]
             for target in good[:2]:
                 if self.path_free(q_now, target.joints):
                     return target
