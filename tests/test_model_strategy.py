@@ -12,8 +12,8 @@ from ur10_catch.feedback import closest_time
 from ur10_catch.profiles import COURSEWORK, EXACT, ExactProfile
 from ur10_catch.runner import run_throw, run_throws
 from ur10_catch.strategies import make_strategy
-from ur10_catch.strategies.aim import Aim
-from ur10_catch.strategies.choose import ChoiceConfig, candidate_poses, choose_catch
+from ur10_catch.strategies.aim import Aim, AimConfig
+from ur10_catch.strategies.choose import ChoiceConfig, candidate_poses, choose_catch, two_attempt_scores
 from ur10_catch.strategies.fit import FitConfig, TrajectoryFit
 from ur10_catch.strategies.forward import Reading, ThrowSpace
 from ur10_catch.strategies.model import ModelConfig, ModelStrategy
@@ -302,3 +302,30 @@ def test_first_move_is_the_posterior_best_reachable_candidate(scene):
     assert choice.score == pytest.approx(np.max(scores[[aim.first_catch([p], [h], [t], q_now) is not None
                                                          for t, p, h in zip(times, points, hands)]]))
     assert choice.score > np.median(scores)   # the choice matters: most candidates score less
+
+
+def test_two_attempt_scores_lie_between_the_first_attempts_score_and_one():
+    throw = known_throw(0.05, 0.5, 1.5, 0.8, 15.0, -5.0)
+    q_now = np.array((-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0))
+    posterior = Posterior(ThrowSpace(), PosteriorConfig(prior_particles=20000))
+    posterior.add(reading(throw, kinematics.forward(q_now)[:3, 3], kinematics.forward(q_now)[:3, 2]))
+    config = ChoiceConfig(lookahead=4)
+    _, points, hands = candidate_poses(posterior, config)
+    w, theta, caught = posterior.catch_matrix(points, hands, CATCH, config.soft, config.score_particles)
+    top = np.argsort(-(w @ caught))[:4]
+    values = two_attempt_scores(posterior, points[top], hands[top], w, theta, caught, caught[:, top], config)
+    assert np.all(values >= w @ caught[:, top] - 1e-12) and np.all(values <= 1.0 + 1e-9)
+    assert np.any(values > w @ caught[:, top] + 0.01)   # a second attempt adds something after a miss
+
+
+def test_a_catch_pose_near_the_base_axis_is_reached_below_the_usual_conditioning(scene):
+    # A short coursework throw: Reach catches it only at manipulability 0.02-0.05, under AimConfig's 0.1.
+    throw = Throw(np.array([0.0, 0.0, 2.0]), np.array([0.1175471, 0.5251249, -0.06128546]), 9.81)
+    times, points, hands = COURSEWORK.flight_targets(throw, 40, 0.2)
+    q_now = np.array((-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0))
+    strict = Aim(scene, config=AimConfig(fallback_manipulability=0.1), profile=COURSEWORK)
+    assert strict.first_catch(points, hands, times, q_now) is None
+    target = Aim(scene, profile=COURSEWORK).first_catch(points, hands, times, q_now)
+    assert target is not None
+    pose = Pose.from_matrix(kinematics.forward(target.joints))
+    assert COURSEWORK.measure(throw, pose, CATCH).caught

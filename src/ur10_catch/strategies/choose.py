@@ -4,7 +4,10 @@ Candidates are points on a few particles' flights with the hand along the flight
 particle would be caught dead centre), within the arm's reach. Each is scored by the posterior's catch
 score (strategies.posterior: the weighted share of particles it catches, counting those caught near a
 threshold less, so the winner is the centre of the catch region, not its edge); the best-scoring one the
-arm reaches without collision is taken.
+arm reaches without collision is taken. With ``lookahead`` K > 0, the K best-scoring candidates are
+ordered instead by the chance of a catch within two attempts: their own score plus, for the particles they
+miss, the best second candidate's score among the particles whose reading there would look alike (a
+Gaussian kernel on the predicted readings), so a first attempt that tells the flights apart wins.
 """
 
 from __future__ import annotations
@@ -31,6 +34,9 @@ class ChoiceConfig:
     score_particles: int = 250
     soft: float = 0.3
     seed: int = 3
+    lookahead: int = 0                   # top candidates re-ranked by P(catch within two attempts); 0: off
+    lookahead_distance_m: float = 0.01   # kernel widths telling readings at the first candidate apart
+    lookahead_angle_deg: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -62,10 +68,36 @@ def choose_catch(posterior: Posterior, aim: Aim, q_now, catch: CatchConfig, conf
     times, points, hands = candidate_poses(posterior, config)
     if len(times) == 0:
         return Choice(None, 0.0)
-    scores = posterior.catch_scores(points, hands, catch, config.soft, config.score_particles)
+    w, theta, caught = posterior.catch_matrix(points, hands, catch, config.soft, config.score_particles)
+    scores = w @ caught
     order = np.argsort(-scores, kind="stable")
+    if config.lookahead > 0:
+        order = _looked_ahead(order, posterior, points, hands, w, theta, caught, config)
     target = aim.first_catch(points[order], hands[order], times[order], q_now)
     if target is None:
         return Choice(None, 0.0)
     i = order[[np.array_equal(points[k], target.position) for k in order].index(True)]
     return Choice(target, float(scores[i]))
+
+
+def _looked_ahead(order, posterior: Posterior, points, hands, w, theta, caught, config: ChoiceConfig) -> np.ndarray:
+    """``order`` with its first ``lookahead`` candidates sorted by two_attempt_scores, best first."""
+    top = order[:config.lookahead]
+    values = two_attempt_scores(posterior, points[top], hands[top], w, theta, caught, caught[:, top], config)
+    return np.concatenate([top[np.argsort(-values, kind="stable")], order[config.lookahead:]])
+
+
+def two_attempt_scores(posterior: Posterior, points, hands, w, theta, caught, first, config: ChoiceConfig):
+    """P(catch at a first candidate) + P(missed there, then caught by the best second candidate given the
+    reading the first gives), for K first candidates; ``caught`` (S x N) and ``first`` (S x K) are the
+    particles' soft catches of all candidates and of the first ones."""
+    d, a = posterior.space.predict(theta, points, hands)                         # S x K
+    values = np.empty(len(points))
+    for k in range(len(points)):
+        z = ((d[:, k, None] - d[None, :, k]) / config.lookahead_distance_m) ** 2 \
+            + ((a[:, k, None] - a[None, :, k]) / config.lookahead_angle_deg) ** 2
+        missed = w * (1.0 - first[:, k])                                         # S: weight left after a miss
+        alike = np.exp(-0.5 * z) * missed[None, :]                               # S (true) x S (alike)
+        second = np.max(alike @ caught, axis=1) / np.maximum(alike.sum(axis=1), 1e-300)
+        values[k] = w @ first[:, k] + missed @ second
+    return values

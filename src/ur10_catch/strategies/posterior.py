@@ -185,13 +185,23 @@ class Posterior:
     def catch_scores(self, positions, hands, catch: CatchConfig, soft: float, sample: int) -> np.ndarray:
         """Posterior catch score of N tool poses: the weighted mean over (up to ``sample``) particles of
         clip(min(1 - d / d_max, 1 - a / a_max) / soft, 0, 1): 1 well inside both thresholds, 0 outside."""
+        w, _, caught = self.catch_matrix(positions, hands, catch, soft, sample)
+        return w @ caught
+
+    def scoring_particles(self, sample: int) -> tuple:
+        """(weights, thetas) of up to ``sample`` particles drawn by weight (reproducibly): what scores use."""
         w, theta = self.weights, self.thetas()
         if len(w) > sample:
             keep = systematic(w, sample, np.random.default_rng(self.config.seed + 2))
             theta, w = theta[keep], np.full(sample, 1.0 / sample)
+        return w, theta
+
+    def catch_matrix(self, positions, hands, catch: CatchConfig, soft: float, sample: int) -> tuple:
+        """(weights S, thetas S x 6, soft catch S x N in [0, 1]) of the scoring particles at N tool poses."""
+        w, theta = self.scoring_particles(sample)
         d, a = self.space.predict(theta, positions, hands)
         margin = np.minimum(1.0 - d / catch.distance_threshold_m, 1.0 - a / catch.angle_threshold_deg)
-        return w @ np.clip(margin / soft, 0.0, 1.0)
+        return w, theta, np.clip(margin / soft, 0.0, 1.0)
 
 
 def _spread(u: np.ndarray) -> np.ndarray:
