@@ -8,6 +8,7 @@ saves a refused move), and manipulability to keep away from badly conditioned co
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import islice
 
 import numpy as np
 
@@ -121,8 +122,9 @@ class Aim:
         checked = 0
         for position, hand, t in list(zip(positions, hands, times))[:self.config.max_tried]:
             candidates = [Target(position, hand, q, float(t)) for q in self.solutions(position, hand, q_now)]
-            good = [c for c in candidates if manipulability(c.joints, self.model) >= min_manipulability]
-            for target in good[:2]:
+            good = list(islice((c for c in candidates
+                                if manipulability(c.joints, self.model) >= min_manipulability), 2))  # lazily: costly
+            for target in good:
                 if self.path_free(q_now, target.joints):
                     return target
             checked += bool(good)
