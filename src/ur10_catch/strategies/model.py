@@ -161,12 +161,15 @@ class ModelStrategy(Strategy):
         return (target, what) if target is not None else self._start_search()
 
     def _posterior_target(self) -> tuple:
-        """The posterior's best catch attempt; with none reachable, more candidates, then a probe."""
+        """The posterior's best catch attempt; with none reachable, the best particle's or the fit's flight's
+        cheapest catch pose, then a probe."""
         c = self.config
         choice = choose_catch(self.posterior, self.aim, self._joints, c.catch, c.choice)
         if choice.target is None:     # the most likely flight's cheapest reachable catch pose
             best = self.posterior.space.throw(self.posterior.thetas()[np.argmax(self.posterior.cloud.loglik)])
             choice = Choice(self.aim.catch_target(best, self._joints), 0.0)
+        if choice.target is None:     # the fitted flight's: the fit is exact where the particles are coarse
+            choice = Choice(self.aim.catch_target(self.fit.fit().throw, self._joints), 0.0)
         self.log(f"FIT: posterior over {len(self.posterior.readings)} readings, best rms "
                  f"{self.posterior.best_rms():.3g}, catch score {choice.score:.2f}")
         if choice.target is not None:
