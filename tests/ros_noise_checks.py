@@ -63,9 +63,13 @@ class SimNoise(unittest.TestCase):
         self.assertTrue(np.all(told != truth), f"told {told}, true {truth}")
         self.assertLess(abs(told[0] - truth[0]), 0.06)           # 6 standard deviations
         self.assertLess(abs(told[1] - truth[1]), 6.0)
-        feedback = self.topics.next("feedback", since=mark)
+        # The move's /feedback (its tool pose): a new throw's may land after the mark too, in another message.
+        at = response.pose.position
+        feedback = self.topics.next("feedback", lambda m: np.allclose(
+            [m.tool_pose.position.x, m.tool_pose.position.y, m.tool_pose.position.z], [at.x, at.y, at.z],
+            atol=1e-9), since=mark)
         self.assertEqual((feedback.distance_error, feedback.angular_error), tuple(told))
-        self.assertEqual(self.topics.next("distance_error").data, told[0])
+        self.topics.next("distance_error", lambda m: m.data == told[0], since=mark)
         asked = self.ball_traj(response.pose)                     # another reading of the same pose: other noise
         self.assertNotEqual(asked.ee_trans_error, np.float32(told[0]))
 
