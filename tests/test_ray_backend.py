@@ -136,3 +136,14 @@ def test_without_ray_installed_the_error_says_how_to_install_it(monkeypatch):
 def test_a_node_with_other_code_is_refused(suite):
     with pytest.raises(RayBackendError, match="runs other ur10_catch code"):
         ray_backend.run_chunk(tasks_for(SHORT, suite)[:1], expected="0" * 16)
+
+
+def test_a_sweep_on_ray_gives_the_local_sweep_s_records(ray_session):
+    """Every cell of a sweep (both profiles, noisy and exact readings) goes through the Ray backend unchanged."""
+    from ur10_catch.bench import sweep
+    axes = sweep.parse_sweep(["profile=exact,coursework", "noise=0:0,0.01:1"])
+    options = dataclasses.replace(SHORT, throws=2)
+    local = sweep.run_sweep(dataclasses.replace(options, workers=1), axes, say=lambda _line: None)
+    on_ray = sweep.run_sweep(dataclasses.replace(options, backend="ray"), axes, say=lambda _line: None)
+    assert [c.options.sim for c in on_ray] == [c.options.sim for c in local] and len(on_ray) == 4
+    assert [without_wall_times(c.records) for c in on_ray] == [without_wall_times(c.records) for c in local]
