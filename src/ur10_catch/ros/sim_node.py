@@ -100,6 +100,7 @@ class ThrowSimNode:
         self._readings = ThrowReadings()      # the publisher thread's own
         self._drawn = None                            # the last state in self._readings
         self._markers_stale, self._next_markers = False, 0.0
+        self._sent = {}                               # topic key -> the value last published on it
         with self._lock:
             self._changed()           # the state exists before any request can come in
         rospy.Service("move_j_pose", MovePose, lambda req: self._move_pose(req, self.world.move_j_pose))
@@ -229,13 +230,15 @@ class ThrowSimNode:
                     self._publish_changes()
                     dirty, next_change = False, now + CHANGE_PERIOD_S
                 self._publish_markers(now)
-                if send or now >= next_state:
-                    self._publish(state, reveal=state.throw_id != published_throw)
-                    published_throw, next_state = state.throw_id, now + state_period
-                if send or now >= next_joints:
-                    self._pubs["joints"].publish(conversions.joint_state(self.world.scene.shown_joints,
-                                                                         rospy.Time.now()))
-                    next_joints = max(next_joints + joint_period, now)
+                tick, new_throw = now >= next_state, state.throw_id != published_throw
+                if send or tick:
+                    self._publish(state, everything=tick or new_throw, reveal=new_throw)
+                    published_throw = state.throw_id
+                    next_state = now + state_period if tick or new_throw else next_state
+                joints_due = now >= next_joints
+                if send or joints_due:
+                    self._publish_joints(everything=joints_due)
+                    next_joints = max(next_joints + joint_period, now) if joints_due else next_joints
             except rospy.ROSException:    # the topics close as rospy shuts down (Ctrl-C): end quietly
                 if rospy.is_shutdown() or rospy.core.is_shutdown_requested():
                     return
@@ -255,16 +258,32 @@ class ThrowSimNode:
             self._wake.clear()
         return dirty
 
-    def _publish(self, state: _State, reveal: bool) -> None:
+    def _publish(self, state: _State, everything: bool, reveal: bool) -> None:
+        """The state topics: all of them (a republishing tick, a new throw), else only those whose value a
+        change changed (a move leaves /throw_id and /caught as they were: re-sending them cost moves time)."""
         f, now = state.feedback, rospy.Time.now()
         # /throw_id first: whatever a client receives on the other topics after a new id is of the new throw.
-        self._pubs["throw_id"].publish(UInt32(state.throw_id))
-        self._pubs["distance"].publish(Float64(f.distance_error_m))
-        self._pubs["angle"].publish(Float64(f.angular_error_deg))
-        self._pubs["caught"].publish(Bool(f.caught))
-        self._pubs["pose"].publish(conversions.pose_stamped(state.pose, now))
+        topics = (("throw_id", state.throw_id, lambda: UInt32(state.throw_id)),
+                  ("distance", f.distance_error_m, lambda: Float64(f.distance_error_m)),
+                  ("angle", f.angular_error_deg, lambda: Float64(f.angular_error_deg)),
+                  ("caught", f.caught, lambda: Bool(f.caught)),
+                  ("pose", (*state.pose.position, *state.pose.orientation),
+                   lambda: conversions.pose_stamped(state.pose, now)))
+        for key, value, message in topics:
+            self._send_if(key, value, message, everything)
         if reveal and "throw" in self._pubs:
             self._pubs["throw"].publish(conversions.throw_msg(state.throw))
+
+    def _publish_joints(self, everything: bool) -> None:
+        """/joint_states: at its rate (``everything``), and after a change only if the joints moved."""
+        joints = tuple(float(q) for q in self.world.scene.shown_joints)
+        self._send_if("joints", joints, lambda: conversions.joint_state(joints, rospy.Time.now()), everything)
+
+    def _send_if(self, key: str, value, message, everything: bool) -> None:
+        """Publish ``message()`` on topic ``key`` if ``everything``, or if ``value`` is not the one last sent."""
+        if everything or self._sent.get(key) != value:
+            self._pubs[key].publish(message())
+            self._sent[key] = value
 
     def _publish_changes(self) -> None:
         """/feedback once for every change captured since the last call, in order; each is a reading."""
