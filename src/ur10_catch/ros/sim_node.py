@@ -60,8 +60,8 @@ class _State:
 class ThrowSimNode:
     """The catch game over ROS. Moves are served one at a time; state goes out on latched topics.
 
-    Publishers (latched; published after every change, at most every CHANGE_PERIOD_S with the latest state,
-    and republished at ~publish_rate):
+    Publishers (latched; after every change the topics it changed (a new throw: all), at most every
+    CHANGE_PERIOD_S with the latest state, and all republished at ~publish_rate):
         /distance_error (std_msgs/Float64, m), /angular_error (std_msgs/Float64, deg),
         /caught (std_msgs/Bool), /throw_id (std_msgs/UInt32: throws drawn so far),
         /ee_pose (geometry_msgs/PoseStamped, base),
