@@ -17,6 +17,7 @@ from typing import ClassVar
 import numpy as np
 
 from .config import CatchConfig, ThrowConfig
+from .error_gradients import errors_with_gradients
 from .feedback import Feedback
 from .feedback import errors as exact_errors
 from .throws import Throw, fall_time, launch_velocity
@@ -29,6 +30,7 @@ class Profile(ABC):
 
     name: ClassVar[str] = "profile"
     hand_is_tool_z: ClassVar[bool] = True   # the hand is tool0's +z: wrist 3 turns the tool about it, freely
+    errors_are_smooth: ClassVar[bool] = True  # the errors vary smoothly with the throw (a Jacobian means something)
     throw: ThrowConfig = field(default_factory=ThrowConfig)
 
     @abstractmethod
@@ -42,6 +44,11 @@ class Profile(ABC):
     @abstractmethod
     def errors(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
         """Distance errors (M x N, m) and angular errors (M x N, deg) of M throws at N tool poses."""
+
+    def errors_with_gradients(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
+        """errors() and their derivatives by (x0, y0, z0, vx, vy, vz): M x N x 6 each (m and deg per unit);
+        only where ``errors_are_smooth``."""
+        raise NotImplementedError(f"profile {self.name}: its errors have no derivatives")
 
     @abstractmethod
     def flight_targets(self, throw: Throw, count: int, min_height_m: float = 0.0) -> tuple:
@@ -95,6 +102,9 @@ class ExactProfile(Profile):
     def errors(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
         return exact_errors(launch_points, velocities, gravity_mps2, points, hands)
 
+    def errors_with_gradients(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
+        return errors_with_gradients(launch_points, velocities, gravity_mps2, points, hands)
+
     def flight_targets(self, throw: Throw, count: int, min_height_m: float = 0.0) -> tuple:
         t_end = fall_time(throw.launch_point[2], throw.launch_velocity[2], throw.gravity_mps2, min_height_m)
         times = np.linspace(0.0, float(t_end), count)
@@ -122,6 +132,7 @@ class CourseworkProfile(Profile):
 
     name: ClassVar[str] = "coursework"
     hand_is_tool_z: ClassVar[bool] = False   # -R^T z: turning wrist 3 turns the hand too
+    errors_are_smooth: ClassVar[bool] = False  # the nearest of 10 ms samples: the errors jump between samples
     throw: ThrowConfig = field(default_factory=coursework_throw)
     sample_dt_s: float = 0.01
 

@@ -76,7 +76,7 @@ def choose_catch(posterior: Posterior, aim: Aim, q_now, catch: CatchConfig, conf
     target = aim.first_catch(points[order], hands[order], times[order], q_now)
     if target is None:
         return Choice(None, 0.0)
-    i = order[[np.array_equal(points[k], target.position) for k in order].index(True)]
+    i = order[np.flatnonzero(np.all(points[order] == target.position, axis=1))[0]]
     return Choice(target, float(scores[i]))
 
 

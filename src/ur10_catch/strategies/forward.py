@@ -94,6 +94,31 @@ class ThrowSpace:
         p0, v0 = self.launch_state(np.atleast_2d(theta))
         return self.profile.errors(p0, v0, self.gravity_mps2, positions, hands)
 
+    def predict_with_gradients(self, u, positions, hands) -> tuple:
+        """(distance M x N m, angle M x N deg, their derivatives M x N x n by the free unit coordinates u (M x n))
+        of throws at N tool poses; for profiles whose errors are smooth (Profile.errors_with_gradients)."""
+        theta = self.params(u)
+        p0, v0 = self.launch_state(theta)
+        d, a, dd, da = self.profile.errors_with_gradients(p0, v0, self.gravity_mps2, positions, hands)
+        chain = self._state_by_params(theta)[:, None] * (self.upper - self.lower)            # M x 1 x 6 x 6
+        chain = chain[..., self.free]
+        return d, a, np.einsum("mnk,mnkj->mnj", dd, chain), np.einsum("mnk,mnkj->mnj", da, chain)
+
+    def _state_by_params(self, theta: np.ndarray) -> np.ndarray:
+        """d(launch point, velocity) / d(parameters) (M x 6 x 6): identity for the point; the velocity's by
+        speed, down and lateral angle by central differences of the profile's launch_velocity."""
+        m = len(theta)
+        out = np.zeros((m, 6, 6))
+        out[:, [0, 1, 2], [0, 1, 2]] = 1.0
+        steps = np.array([1e-6, 1e-5, 1e-5])                   # speed m/s, down and lateral deg
+        shifted = np.repeat(theta[None], 6, axis=0)            # +step and -step for each of the three
+        for j in range(3):
+            shifted[j, :, 3 + j] += steps[j]
+            shifted[3 + j, :, 3 + j] -= steps[j]
+        v = self.profile.launch_velocity(shifted[..., 3], shifted[..., 4], shifted[..., 5])   # 6 x M x 3
+        out[:, 3:, 3:] = ((v[:3] - v[3:]) / (2 * steps[:, None, None])).transpose(1, 2, 0)
+        return out
+
     def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
         """n free-coordinate vectors drawn uniformly, as the simulation draws its throws."""
         return rng.uniform(0.0, 1.0, size=(n, int(self.free.sum())))

@@ -200,6 +200,8 @@ class ModelStrategy(Strategy):
         if result.success:
             self._pose = result.pose
             self._joints = np.asarray(arm.joints(), dtype=float)
+            if result.caught:          # the throw is over: its reading would inform nothing
+                return result
             reading = Reading.of(result.pose, f, self.config.profile)
             self._add(reading)
             if self._searching:

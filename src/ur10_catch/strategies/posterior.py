@@ -6,6 +6,10 @@ kernel (the tolerance that keeps exact readings from making the posterior a set 
 soft-l1 tail so one odd reading cannot wipe out every particle. A new reading is assimilated in tempered
 steps (each keeping the effective sample size up), each followed by a resampling and Metropolis moves
 (a Gaussian random walk shaped by the particles' own spread), the resample-move scheme of SMC samplers.
+With exact readings on a profile whose errors are smooth, every reading after the first is taken instead by
+projection (strategies.projection): the prior draws that explain all the readings best, moved onto the throws
+that explain them exactly. Weighted particles degenerate on that set of measure zero (their catch scores were
+confident beyond what they caught); the projected ones stay spread along it.
 """
 
 from __future__ import annotations
@@ -16,6 +20,7 @@ import numpy as np
 
 from ..config import CatchConfig, NoiseConfig
 from .forward import Reading, ThrowSpace
+from .projection import ProjectionConfig, project
 
 
 @dataclass(frozen=True)
@@ -27,6 +32,10 @@ class PosteriorConfig:
     tempered steps keeping the effective sample size at ``ess_fraction`` of the particles, at most
     ``max_stages`` of them, each followed by ``moves`` Metropolis steps of scale ``move_scale`` times the
     particles' spread. ``tail`` (sigmas) is where the soft-l1 loss turns from quadratic to linear.
+    With ``project_exact`` (and exact readings, smooth errors), later readings are taken by projection: the
+    ``pool`` prior draws nearest the first reading are kept, the ``projected`` of them nearest every reading so
+    far (summed squares in ``projection``'s metric) are projected, and those that reach its tolerance (at least
+    the ``min_projected`` nearest) are the particles, equally weighted.
     """
 
     prior_particles: int = 60000
@@ -39,6 +48,11 @@ class PosteriorConfig:
     moves: int = 3
     move_scale: float = 0.6
     seed: int = 0
+    project_exact: bool = True
+    pool: int = 5000
+    projected: int = 300
+    min_projected: int = 10
+    projection: ProjectionConfig = field(default_factory=ProjectionConfig)
 
     def sigmas(self, noise: NoiseConfig) -> tuple:
         """(distance m, angle deg) sigmas of a reading's residuals: the noise and the kernel combined."""
@@ -82,6 +96,7 @@ class Posterior:
         self.rng = np.random.default_rng(config.seed)
         self.prior = space.sample(np.random.default_rng(config.seed), config.prior_particles)
         self._prior_cache: dict = {}
+        self.projecting = config.project_exact and not noise.enabled and space.profile.errors_are_smooth
         self.reset()
 
     def reset(self) -> None:
@@ -89,6 +104,7 @@ class Posterior:
         self.rng = np.random.default_rng(self.config.seed + 1)
         self.readings: list = []
         self.cloud = _Cloud(self.prior, np.zeros(len(self.prior)))
+        self._pool = self._pool_cost = None   # with projection: prior draws near the readings, their summed squares
 
     def loglik(self, u: np.ndarray, readings: list) -> np.ndarray:
         """Log-likelihood (N x R) of each of R ``readings`` for particles u (N x n): soft-l1 on the
@@ -108,14 +124,42 @@ class Posterior:
         za2 = (angle_residual_deg / self.sigma_angle_deg) ** 2
         return -c2 * (np.sqrt(1.0 + zd2 / c2) + np.sqrt(1.0 + za2 / c2) - 2.0)
 
-    def _prior_loglik(self, reading: Reading) -> np.ndarray:
-        """The prior draws' log-likelihood of a reading, their predictions cached by tool pose."""
+    def _prior_predictions(self, reading: Reading) -> tuple:
+        """The prior draws' predicted distance (m) and angle (deg) at a reading's pose, cached by tool pose
+        (every throw starts at the same one)."""
         key = (reading.position.tobytes(), reading.hand.tobytes())
         if key not in self._prior_cache:
             q, h = reading.position[None], reading.hand[None]
             self._prior_cache[key] = [x[:, 0] for x in self.space.predict(self.space.params(self.prior), q, h)]
-        d, a = self._prior_cache[key]
+        return self._prior_cache[key]
+
+    def _prior_loglik(self, reading: Reading) -> np.ndarray:
+        """The prior draws' log-likelihood of a reading."""
+        d, a = self._prior_predictions(reading)
         return self._rho(d - reading.distance_m, a - reading.angle_deg)
+
+    def _squares(self, d, a, reading: Reading) -> np.ndarray:
+        """Squared residuals in the projection's metric of predictions d (m), a (deg) against a reading."""
+        p = self.config.projection
+        return ((d - reading.distance_m) / p.sigma_distance_m) ** 2 + ((a - reading.angle_deg) / p.sigma_angle_deg) ** 2
+
+    def _add_projected(self, reading: Reading) -> None:
+        """A later exact reading: the pool's nearest draws, projected onto the throws that explain every reading."""
+        c = self.config
+        if self._pool is None:     # the pool: the prior draws nearest the first reading
+            cost = self._squares(*self._prior_predictions(self.readings[0]), self.readings[0])
+            keep = np.argpartition(cost, min(c.pool, len(cost)) - 1)[:c.pool]
+            self._pool, self._pool_cost = self.prior[keep], cost[keep]
+        q, h = reading.position[None], reading.hand[None]
+        d, a = self.space.predict(self.space.params(self._pool), q, h)
+        self._pool_cost = self._pool_cost + self._squares(d[:, 0], a[:, 0], reading)
+        nearest = np.argsort(self._pool_cost, kind="stable")[:c.projected]
+        u, rms = project(self.space, self.readings, self._pool[nearest], c.projection)
+        on = rms < c.projection.tolerance
+        if on.sum() < c.min_projected:
+            on = np.argsort(rms, kind="stable")[:c.min_projected]
+        u = u[on]
+        self.cloud = _Cloud(u, self.loglik(u, self.readings).sum(axis=1))
 
     def add(self, reading: Reading) -> None:
         """Assimilate a reading: tempered reweighting, each step resampled and moved.
@@ -124,6 +168,9 @@ class Posterior:
         """
         self.readings.append(reading)
         first = self.cloud.u is self.prior
+        if self.projecting and not first:
+            self._add_projected(reading)
+            return
         new = self._prior_loglik(reading) if first else self.loglik(self.cloud.u, [reading])[:, 0]
         beta = 0.0
         for stage in range(self.config.max_stages):
