@@ -56,6 +56,14 @@ class Profile(ABC):
         points on the flight there (n x 3, m) and the direction this profile measures there (n x 3): where a
         hand along that direction has both errors zero."""
 
+    def flights_targets(self, launch_points, velocities, gravity_mps2: float, count: int,
+                        min_height_m: float = 0.0) -> tuple:
+        """flight_targets of M throws (launch points, velocities M x 3), concatenated: times (n, s), points
+        (n x 3, m) and directions (n x 3)."""
+        parts = [self.flight_targets(Throw(p, v, gravity_mps2), count, min_height_m)
+                 for p, v in zip(np.atleast_2d(launch_points), np.atleast_2d(velocities))]
+        return tuple(np.concatenate([part[i] for part in parts]) for i in range(3))
+
     @abstractmethod
     def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
         """A tool rotation (3 x 3) whose hand vector is ``direction``; ``roll_rad`` turns it about the hand."""
@@ -109,6 +117,16 @@ class ExactProfile(Profile):
         t_end = fall_time(throw.launch_point[2], throw.launch_velocity[2], throw.gravity_mps2, min_height_m)
         times = np.linspace(0.0, float(t_end), count)
         return times, throw.position(times), throw.velocity(times)
+
+    def flights_targets(self, launch_points, velocities, gravity_mps2: float, count: int,
+                        min_height_m: float = 0.0) -> tuple:
+        """As the base's, the M flights' times in one batch (the same values as flight_targets')."""
+        p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
+        t_end = fall_time(p0[:, 2], v[:, 2], gravity_mps2, min_height_m)
+        t = np.linspace(0.0, t_end, count, axis=1)[..., None]                       # M x count x 1
+        down = np.array([0.0, 0.0, -gravity_mps2])
+        points = p0[:, None] + v[:, None] * t + 0.5 * down * t * t
+        return t.reshape(-1), points.reshape(-1, 3), (v[:, None] + down * t).reshape(-1, 3)
 
     def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
         return frame_with_z(direction, roll_rad)

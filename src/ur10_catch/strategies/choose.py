@@ -51,16 +51,12 @@ def candidate_poses(posterior: Posterior, config: ChoiceConfig) -> tuple:
     """(times s, positions m, hands) of catch poses on distinct particles' flights, in the arm's reach."""
     rng = np.random.default_rng(config.seed)
     picks = np.unique(systematic(posterior.weights, config.flights, rng))
-    thetas = posterior.thetas()[picks]
-    times, points, hands = [], [], []
-    for theta in thetas:
-        t, p, h = posterior.space.profile.flight_targets(posterior.space.throw(theta), config.points,
-                                                        config.min_height_m)
-        near = kinematics.in_reach(p)
-        times.append(t[near])
-        points.append(p[near])
-        hands.append(h[near] / np.linalg.norm(h[near], axis=1, keepdims=True))
-    return np.concatenate(times), np.concatenate(points), np.concatenate(hands)
+    space = posterior.space
+    p0, v0 = space.launch_state(posterior.thetas()[picks])
+    times, points, hands = space.profile.flights_targets(p0, v0, space.gravity_mps2, config.points,
+                                                         config.min_height_m)
+    near = kinematics.in_reach(points)
+    return times[near], points[near], hands[near] / np.linalg.norm(hands[near], axis=1, keepdims=True)
 
 
 def choose_catch(posterior: Posterior, aim: Aim, q_now, catch: CatchConfig, config: ChoiceConfig) -> Choice:

@@ -236,12 +236,17 @@ class Posterior:
         return w @ caught
 
     def scoring_particles(self, sample: int) -> tuple:
-        """(weights, thetas) of up to ``sample`` particles drawn by weight (reproducibly): what scores use."""
+        """(weights, thetas) of up to ``sample`` particles drawn by weight (reproducibly), each distinct one
+        once with its draws' weight: what scores use (a resampled cloud repeats particles)."""
         w, theta = self.weights, self.thetas()
         if len(w) > sample:
             keep = systematic(w, sample, np.random.default_rng(self.config.seed + 2))
             theta, w = theta[keep], np.full(sample, 1.0 / sample)
-        return w, theta
+        theta, first, inverse = np.unique(theta, axis=0, return_index=True, return_inverse=True)
+        order = np.argsort(first, kind="stable")          # the draws' order, not the sorted one
+        rank = np.empty_like(order)
+        rank[order] = np.arange(len(order))
+        return np.bincount(rank[inverse.reshape(-1)], weights=w, minlength=len(order)), theta[order]
 
     def catch_matrix(self, positions, hands, catch: CatchConfig, soft: float, sample: int) -> tuple:
         """(weights S, thetas S x 6, soft catch S x N in [0, 1]) of the scoring particles at N tool poses."""

@@ -24,7 +24,8 @@ class ProjectionConfig:
 
     ``iterations`` damped Gauss-Newton steps (``damping`` on J^T J, each step at most ``max_step`` in unit
     coordinates, finite differences of ``fd_step``); a point whose residual RMS (in the metric's units) is
-    below ``tolerance`` explains the readings.
+    below ``tolerance`` explains the readings; one below a tenth of it, or (after ``patience`` steps) no longer
+    falling to ``progress`` times its last, stops moving.
     """
 
     sigma_distance_m: float = 0.01
@@ -34,6 +35,8 @@ class ProjectionConfig:
     max_step: float = 0.2
     fd_step: float = 1e-6
     tolerance: float = 0.05
+    patience: int = 3          # steps after which a point whose RMS fell less than to ``progress`` times stops
+    progress: float = 0.8
 
 
 def residuals(space: ThrowSpace, readings: list, u: np.ndarray, config: ProjectionConfig) -> np.ndarray:
@@ -71,13 +74,15 @@ def project(space: ThrowSpace, readings: list, u: np.ndarray, config: Projection
     rms = np.full(k, np.inf)
     moving = np.arange(k)
     eye = np.eye(n)
-    for _ in range(config.iterations + 1):
+    for i in range(config.iterations + 1):
         if n == 0 or len(moving) == 0:
             break
         r, jac = residuals_and_jacobian(space, readings, u[moving], config)
-        rms[moving] = np.sqrt(np.mean(r * r, axis=1))
+        before, rms[moving] = rms[moving], np.sqrt(np.mean(r * r, axis=1))
         keep = rms[moving] > 0.1 * config.tolerance
-        if _ == config.iterations or not keep.any():
+        if i >= config.patience:    # a point no longer closing in has found its own (wrong) minimum
+            keep &= rms[moving] < config.progress * before
+        if i == config.iterations or not keep.any():
             break
         moving, r, jac = moving[keep], np.nan_to_num(r[keep]), np.nan_to_num(jac[keep])
         jt = jac.transpose(0, 2, 1)
