@@ -1,5 +1,6 @@
 """The straightforward implementations that the fast paths replaced, kept as references for their tests:
-kinematics (numpy, main 57ee01d), and what else the tests compare against."""
+kinematics (numpy, main 57ee01d), the exact errors (feedback, main 041e5bc), and what else the tests compare
+against."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import numpy as np
 
 from ur10_catch import kinematics
 from ur10_catch.kinematics import Ur10Model, WristSingularity
+from ur10_catch.throws import fall_time
 
 
 def _dh_matrix(theta: float, d: float, a: float, alpha: float) -> np.ndarray:
@@ -121,3 +123,56 @@ def contacts(scene) -> list:
     scene._p.performCollisionDetection()
     raw = scene._p.getContactPoints(scene.robot, scene.robot) + scene._p.getContactPoints(scene.robot, scene.floor)
     return [scene._contact(c) for c in raw if c[8] < 0.0]
+
+
+def cubic_real_roots(a, b, c) -> np.ndarray:
+    """main's feedback.cubic_real_roots: real roots (3 x ...; NaN where absent) of t^3 + a t^2 + b t + c,
+    both closed-form branches everywhere, then np.where, Newton-polished."""
+    p = b - a * a / 3.0
+    q = (2.0 * a * a / 27.0 - b / 3.0) * a + c
+    disc = q * q / 4.0 + p * p * p / 27.0
+    three = disc < 0.0
+    sq = np.sqrt(np.abs(disc))
+    one = np.cbrt(-q / 2.0 + sq) + np.cbrt(-q / 2.0 - sq)
+    m = 2.0 * np.sqrt(np.maximum(-p / 3.0, 0.0))
+    phase = np.arccos(np.clip(3.0 * q / np.where(three, p * m, 1.0), -1.0, 1.0)) / 3.0
+    s = np.empty((3,) + np.shape(b))
+    s[0] = np.where(three, m * np.cos(phase), one)
+    s[1] = np.where(three, m * np.cos(phase - 2.0 * np.pi / 3.0), np.nan)
+    s[2] = np.where(three, m * np.cos(phase - 4.0 * np.pi / 3.0), np.nan)
+    t = s - a / 3.0
+    f = ((t + a) * t + b) * t + c
+    df = (3.0 * t + 2.0 * a) * t + b
+    return t - f / np.where(np.abs(df) > 1e-12, df, np.inf)
+
+
+def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> tuple:
+    """main's feedback.closest_approach: closest times (M x N, s) and distances (M x N, m) of M throws to N
+    points, from the five candidate times stacked (5 x M x N) and np.argmin."""
+    g = gravity_mps2
+    p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
+    vx, vy, vz = v[:, 0:1], v[:, 1:2], v[:, 2:3]
+    q = np.atleast_2d(np.asarray(points, dtype=float))
+    rx, ry, rz = p0[:, 0:1] - q[:, 0], p0[:, 1:2] - q[:, 1], p0[:, 2:3] - q[:, 2]
+    T = fall_time(p0[:, 2:3], vz, g)
+    times = np.zeros((5,) + rx.shape)
+    times[1] = T
+    roots = cubic_real_roots(-3.0 * vz / g, 2.0 * (vx * vx + vy * vy + vz * vz - g * rz) / (g * g),
+                             2.0 * (rx * vx + ry * vy + rz * vz) / (g * g))
+    times[2:] = np.where((roots > 0.0) & (roots < T), roots, 0.0)
+    ox, oy = rx + vx * times, ry + vy * times
+    oz = rz + (vz - 0.5 * g * times) * times
+    d2 = ox * ox + oy * oy + oz * oz
+    best = np.argmin(d2, axis=0)
+    return np.choose(best, times), np.sqrt(np.min(d2, axis=0))
+
+
+def errors_array(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
+    """main's feedback.errors_array: distance (M x N, m) and angular (M x N, deg) errors of M throws at N
+    tool positions with unit hand vectors (N x 3)."""
+    t, distance = closest_approach(launch_points, velocities, gravity_mps2, points)
+    v = np.atleast_2d(velocities)
+    vx, vy, wz = v[:, 0:1], v[:, 1:2], v[:, 2:3] - gravity_mps2 * t
+    h = np.atleast_2d(np.asarray(hands, dtype=float))
+    cos = (vx * h[:, 0] + vy * h[:, 1] + wz * h[:, 2]) / np.sqrt(vx * vx + vy * vy + wz * wz)
+    return distance, np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))

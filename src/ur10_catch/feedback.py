@@ -11,6 +11,11 @@ from .throws import Throw, fall_time
 from .transforms import Pose
 
 
+# Throws x poses per block of errors_array: a block's temporaries (8 bytes each) stay in the L2 cache, where
+# the elementwise operations run about twice as fast as streaming whole arrays from memory (bench in tests).
+BLOCK_ELEMENTS = 16384
+
+
 @dataclass(frozen=True)
 class Feedback:
     """Distance error (m), angular error (deg) and caught, for one tool pose and one throw."""
@@ -38,18 +43,51 @@ class MoveResult:
 
 def cubic_real_roots(a, b, c) -> np.ndarray:
     """Real roots (3 x ...; NaN where absent) of t^3 + a t^2 + b t + c, in closed form, Newton-polished."""
+    a, b, c = (np.reshape(x, (-1, 1)) for x in np.broadcast_arrays(a, b, c))
+    first, three, others = _cubic_roots(a, b, c)
+    roots = np.full((3, first.size), np.nan)
+    roots[0], roots[1:, three] = first.ravel(), others
+    return roots.reshape((3,) + np.shape(np.broadcast(a, b, c))[:-1])
+
+
+def _cubic_roots(a, b, c) -> tuple:
+    """cubic_real_roots for a (M x 1) and b, c (M x N), sparse: the first root (M x N), the flat indices
+    (K) of the cubics with three real roots, and their other two roots (2 x K).
+
+    Each branch's transcendental functions (most of the cost) are taken only where it applies and the
+    other two roots polished only where they exist; flat indices gather and scatter much faster than
+    boolean masks. Every root's operations are the dense formula's, so its bits are too.
+    """
     p = b - a * a / 3.0
     q = (2.0 * a * a / 27.0 - b / 3.0) * a + c
     disc = q * q / 4.0 + p * p * p / 27.0
-    three = disc < 0.0                                   # implies p < 0: three real roots (trigonometric)
-    sq = np.sqrt(np.abs(disc))
-    one = np.cbrt(-q / 2.0 + sq) + np.cbrt(-q / 2.0 - sq)
+    p, q, disc = p.reshape(-1), q.reshape(-1), disc.reshape(-1)
+    negative = disc < 0.0                              # implies p < 0: three real roots (trigonometric)
+    three, one = np.flatnonzero(negative), np.flatnonzero(~negative)
+    s, others = np.empty(disc.size), _trigonometric_roots(p[three], q[three])
+    s[three], s[one] = others[0], _cardano_root(q[one], disc[one])
+    first = _polished(s.reshape(b.shape), a, b, c)
+    throw = three // b.shape[1]
+    return first, three, _polished(others[1:], a.reshape(-1)[throw], b.reshape(-1)[three], c.reshape(-1)[three])
+
+
+def _trigonometric_roots(p, q) -> np.ndarray:
+    """The three real roots (3 x K) of s^3 + p s + q where its discriminant is negative (so p < 0)."""
     m = 2.0 * np.sqrt(np.maximum(-p / 3.0, 0.0))
-    phase = np.arccos(np.clip(3.0 * q / np.where(three, p * m, 1.0), -1.0, 1.0)) / 3.0
-    s = np.empty((3,) + np.shape(b))
-    s[0] = np.where(three, m * np.cos(phase), one)
-    s[1] = np.where(three, m * np.cos(phase - 2.0 * np.pi / 3.0), np.nan)
-    s[2] = np.where(three, m * np.cos(phase - 4.0 * np.pi / 3.0), np.nan)
+    phase = np.arccos(np.clip(3.0 * q / (p * m), -1.0, 1.0)) / 3.0
+    return np.array([m * np.cos(phase), m * np.cos(phase - 2.0 * np.pi / 3.0),
+                     m * np.cos(phase - 4.0 * np.pi / 3.0)])
+
+
+def _cardano_root(q, disc):
+    """The one real root of s^3 + p s + q where its discriminant ``disc`` is >= 0 (Cardano's formula)."""
+    sq = np.sqrt(np.abs(disc))
+    half = -q / 2.0
+    return np.cbrt(half + sq) + np.cbrt(half - sq)
+
+
+def _polished(s, a, b, c):
+    """The root s - a / 3 of t^3 + a t^2 + b t + c after one Newton step (none where the slope is ~0)."""
     t = s - a / 3.0
     f = ((t + a) * t + b) * t + c
     df = (3.0 * t + 2.0 * a) * t + b
@@ -60,7 +98,8 @@ def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> 
     """For M throws and N points: the closest times (M x N, s) and distances (M x N, m), exactly.
 
     Launch points (M x 3, m) and velocities (M x 3, m/s) in base, points N x 3 (m). d/dt |p(t) - q|^2 = 0
-    is a cubic in t; its real roots in (0, flight time) and both end points are the candidates.
+    is a cubic in t; its real roots in (0, flight time) and both end points are the candidates, in the order
+    0, flight time, roots, the first least kept (as argmin over them all would).
     """
     g = gravity_mps2
     p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
@@ -68,17 +107,56 @@ def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> 
     q = np.atleast_2d(np.asarray(points, dtype=float))
     rx, ry, rz = p0[:, 0:1] - q[:, 0], p0[:, 1:2] - q[:, 1], p0[:, 2:3] - q[:, 2]   # M x N, m
     T = fall_time(p0[:, 2:3], vz, g)                                                 # flight time, M x 1
-    times = np.zeros((5,) + rx.shape)
-    times[1] = T
+    offset = _Offset(rx, ry, rz, vx, vy, vz, g)
+    d2_0 = rx * rx + ry * ry + rz * rz   # offset.squared(0.0), in fewer operations
+    d2_T = offset.squared(T)
+    best_t, best_d2 = np.where(d2_T < d2_0, T, 0.0), np.minimum(d2_0, d2_T)
     # The cubic divided by its leading coefficient g^2 / 2 (gravity (0, 0, -g)).
-    roots = cubic_real_roots(-3.0 * vz / g, 2.0 * (vx * vx + vy * vy + vz * vz - g * rz) / (g * g),
-                             2.0 * (rx * vx + ry * vy + rz * vz) / (g * g))
-    times[2:] = np.where((roots > 0.0) & (roots < T), roots, 0.0)
-    ox, oy = rx + vx * times, ry + vy * times
-    oz = rz + (vz - 0.5 * g * times) * times
-    d2 = ox * ox + oy * oy + oz * oz                                                  # 5 x M x N
-    best = np.argmin(d2, axis=0)
-    return np.choose(best, times), np.sqrt(np.min(d2, axis=0))
+    first, three, others = _cubic_roots(-3.0 * vz / g, 2.0 * (vx * vx + vy * vy + vz * vz - g * rz) / (g * g),
+                                        2.0 * (rx * vx + ry * vy + rz * vz) / (g * g))
+    # A root outside (0, T) is time 0 again: never strictly nearer than time 0 itself.
+    d2 = offset.squared(first)
+    nearer = (first > 0.0) & (first < T) & (d2 < best_d2)
+    best_t, best_d2 = np.where(nearer, first, best_t), np.where(nearer, d2, best_d2)
+    inside = (others > 0.0) & (others < T.reshape(-1)[three // rx.shape[1]])
+    for root, mask in zip(others, inside):
+        j = np.flatnonzero(mask)
+        if j.size:
+            offset.keep_nearer(best_t.reshape(-1), best_d2.reshape(-1), three[j], root[j])
+    return best_t, np.sqrt(best_d2)
+
+
+@dataclass(frozen=True)
+class _Offset:
+    """The object's offset from the points at launch (M x N, m), its velocity (M x 1, m/s), gravity (m/s^2)."""
+
+    rx: np.ndarray
+    ry: np.ndarray
+    rz: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    vz: np.ndarray
+    g: float
+
+    def squared(self, t) -> np.ndarray:
+        """|p(t) - q|^2 (m^2), M x N, at times t (s, broadcasting to M x N)."""
+        return _squared(self.rx, self.ry, self.rz, self.vx, self.vy, self.vz, self.g, t)
+
+    def keep_nearer(self, best_t, best_d2, at, t) -> None:
+        """Where time t (s) at the flat indices ``at`` is strictly nearer than best_d2 (m^2), take it:
+        best_t and best_d2 are flat views of M x N arrays, changed in place."""
+        throw = at // self.rx.shape[1]
+        d2 = _squared(*(x.ravel()[at] for x in (self.rx, self.ry, self.rz)),
+                      *(x.ravel()[throw] for x in (self.vx, self.vy, self.vz)), self.g, t)
+        nearer = d2 < best_d2[at]
+        best_t[at[nearer]], best_d2[at[nearer]] = t[nearer], d2[nearer]
+
+
+def _squared(rx, ry, rz, vx, vy, vz, g: float, t):
+    """|p(t) - q|^2 (m^2) from the offset r (m) at launch, the velocity v (m/s), gravity g (m/s^2), t (s)."""
+    ox, oy = rx + vx * t, ry + vy * t
+    oz = rz + (vz - 0.5 * g * t) * t
+    return ox * ox + oy * oy + oz * oz
 
 
 def errors(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
@@ -142,11 +220,22 @@ def _cubic_roots_one(a: float, b: float, c: float) -> tuple:
 
 
 def errors_array(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
-    """errors() for arrays of throws and poses."""
-    t, distance = closest_approach(launch_points, velocities, gravity_mps2, points)
-    v = np.atleast_2d(velocities)
+    """errors() for arrays of throws and poses, in blocks of throws whose temporaries stay in the cache."""
+    p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
+    q, h = np.atleast_2d(np.asarray(points, dtype=float)), np.atleast_2d(np.asarray(hands, dtype=float))
+    rows = max(1, BLOCK_ELEMENTS // len(q))
+    if len(p0) <= rows:
+        return _errors_block(p0, v, gravity_mps2, q, h)
+    distance, angle = np.empty((len(p0), len(q))), np.empty((len(p0), len(q)))
+    for i in range(0, len(p0), rows):
+        distance[i:i + rows], angle[i:i + rows] = _errors_block(p0[i:i + rows], v[i:i + rows], gravity_mps2, q, h)
+    return distance, angle
+
+
+def _errors_block(p0, v, gravity_mps2: float, q, h) -> tuple:
+    """errors() for throws p0, v (M x 3; m, m/s) at tool positions q (N x 3, m) with hands h (N x 3)."""
+    t, distance = closest_approach(p0, v, gravity_mps2, q)
     vx, vy, wz = v[:, 0:1], v[:, 1:2], v[:, 2:3] - gravity_mps2 * t
-    h = np.atleast_2d(np.asarray(hands, dtype=float))
     cos = (vx * h[:, 0] + vy * h[:, 1] + wz * h[:, 2]) / np.sqrt(vx * vx + vy * vy + wz * wz)
     return distance, np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
 
