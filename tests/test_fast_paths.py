@@ -160,6 +160,87 @@ def test_feedback_for_one_pose_equals_the_arrays_bit_for_bit():
             assert np.array_equal(g, w, equal_nan=True), (p0, v, point, hand)
 
 
+def flights(rng, n: int) -> tuple:
+    """n throws (launch points m, velocities m/s): the profile's ranges and wider, launched at the floor,
+    with vz = 0, straight up or down, nearly still and still."""
+    from ur10_catch.profiles import EXACT
+    from ur10_catch.strategies.forward import ThrowSpace
+    space = ThrowSpace(EXACT)
+    wide = space.widened(1.0)
+    p0, v = (np.vstack(x) for x in zip(space.launch_state(space.params(space.sample(rng, n // 2))),
+                                          wide.launch_state(wide.params(wide.sample(rng, n - n // 2)))))
+    kind = rng.integers(0, 8, n)
+    p0[kind == 1, 2] = 0.0                                   # at the floor
+    v[kind == 2, 2] = 0.0                                    # level
+    v[kind == 3, :2] = 0.0                                   # straight up or down
+    v[kind == 4] *= rng.choice([1e-12, 0.0], (np.sum(kind == 4), 1))
+    p0[kind == 5] = rng.uniform([-1.0, 1.0, 0.0], [1.0, 3.0, 2.5], (np.sum(kind == 5), 3))
+    v[kind == 5] = rng.normal(0.0, 4.0, (np.sum(kind == 5), 3))
+    return p0, v
+
+
+def points_for(rng, p0, v, n: int) -> np.ndarray:
+    """n points (m) for the throws: near and far, on a throw's flight (near its launch, its landing and in
+    between) and at its launch point, so that roots fall near 0, near the flight time and inside."""
+    from ur10_catch.throws import fall_time
+    q = rng.uniform([-0.5, 0.3, 0.5], [0.5, 1.0, 1.5], (n, 3)) * rng.choice([1.0, 4.0], (n, 1))
+    i = rng.integers(0, len(p0), n)
+    T = fall_time(p0[i, 2], v[i, 2], 9.81)
+    t = T * rng.choice([0.0, 1e-9, 1e-4, 0.3, 0.5, 1.0 - 1e-9, 1.0], n)
+    on = p0[i] + v[i] * t[:, None] - 0.5 * 9.81 * (t * t)[:, None] * np.array([0.0, 0.0, 1.0])
+    on += rng.normal(0.0, 1.0, (n, 1)) * rng.choice([0.0, 1e-9, 1e-3], (n, 1)) * rng.normal(size=(n, 3))
+    kind = rng.integers(0, 3, n)
+    return np.where((kind == 0)[:, None], q, np.where((kind == 1)[:, None], on, p0[i]))
+
+
+def unit_hands(rng, n: int) -> np.ndarray:
+    h = rng.normal(size=(n, 3))
+    return h / np.linalg.norm(h, axis=1, keepdims=True)
+
+
+@pytest.mark.parametrize("throws, poses", [(300, 40), (250, 160), (600, 1), (600, 3), (60000, 1)])
+def test_errors_array_equals_main_s_bit_for_bit(throws, poses):
+    """Distances and angles as main's stacked errors_array gives them, in one block and (250 x 160,
+    60000 x 1) in several."""
+    from ur10_catch.feedback import errors_array
+    rng = np.random.default_rng(throws + poses)
+    p0, v = flights(rng, throws)
+    q, h = points_for(rng, p0, v, poses), unit_hands(rng, poses)
+    got, want = errors_array(p0, v, 9.81, q, h), ref.errors_array(p0, v, 9.81, q, h)
+    for g, w in zip(got, want):
+        assert g.shape == w.shape == (throws, poses)
+        bad = ~((g == w) | (np.isnan(g) & np.isnan(w)))
+        assert not bad.any(), (np.argwhere(bad)[:3], g[bad][:3], w[bad][:3])
+
+
+def test_closest_approach_equals_main_s_on_every_kind_of_candidate():
+    """Times and distances bit for bit; the inputs give the end points, interior roots and ties each."""
+    from ur10_catch.feedback import closest_approach
+    from ur10_catch.throws import fall_time
+    rng = np.random.default_rng(11)
+    p0, v = flights(rng, 400)
+    q = points_for(rng, p0, v, 120)
+    (t, d), (t_ref, d_ref) = closest_approach(p0, v, 9.81, q), ref.closest_approach(p0, v, 9.81, q)
+    assert np.array_equal(t, t_ref) and np.array_equal(d, d_ref)
+    T = fall_time(p0[:, 2:3], v[:, 2:3], 9.81)
+    inside, at_end = (t > 0.0) & (t < T), (t == T) & (T > 0.0)
+    assert inside.sum() > 1000 and at_end.sum() > 1000 and (t == 0.0).sum() > 1000
+    assert np.sum((t == 0.0) & (T == 0.0)) > 100   # a tie of the end points: time 0 kept, as argmin keeps it
+
+
+def test_cubic_roots_equal_main_s_in_both_branches():
+    from ur10_catch.feedback import cubic_real_roots
+    rng = np.random.default_rng(12)
+    a = rng.normal(0.0, 2.0, (200, 1)) * rng.choice([1.0, 1e-6, 0.0], (200, 1))
+    b, c = rng.normal(0.0, 2.0, (2, 200, 50)) * rng.choice([1.0, 1e-6, 0.0], (2, 200, 50))
+    b[:20], c[:20] = a[:20] ** 2 / 3.0, a[:20] ** 3 / 27.0   # (t + a / 3)^3: triple roots
+    got, want = cubic_real_roots(a, b, c), ref.cubic_real_roots(a, b, c)
+    assert got.shape == want.shape == (3, 200, 50)
+    assert np.array_equal(got, want, equal_nan=True)
+    three = ~np.isnan(want[1])
+    assert 0.2 < three.mean() < 0.8
+
+
 def test_collision_checks_equal_main_s_placing(scene):
     """first_collision and contacts with one multi-DOF reset against six single resets, on configurations
     near collision (the elbow folded, the arm low) and the limits; the arm is shown where it was after."""

@@ -10,9 +10,8 @@ import numpy as np
 from .throws import Throw, fall_time
 from .transforms import Pose
 
-
-# Throws x poses per block of errors_array: a block's temporaries (8 bytes each) stay in the L2 cache, where
-# the elementwise operations run about twice as fast as streaming whole arrays from memory (bench in tests).
+# Throws x poses per block of errors_array, so that a block's M x N temporaries (8 bytes an element) stay in
+# the cache: 60000 x 1 took 12.8 ms in one block, 9.8 ms in blocks of 16384 (8192: 10.7, 32768: 9.8 ms).
 BLOCK_ELEMENTS = 16384
 
 
@@ -43,11 +42,11 @@ class MoveResult:
 
 def cubic_real_roots(a, b, c) -> np.ndarray:
     """Real roots (3 x ...; NaN where absent) of t^3 + a t^2 + b t + c, in closed form, Newton-polished."""
-    a, b, c = (np.reshape(x, (-1, 1)) for x in np.broadcast_arrays(a, b, c))
-    first, three, others = _cubic_roots(a, b, c)
+    shape = np.broadcast_shapes(np.shape(a), np.shape(b), np.shape(c))
+    first, three, others = _cubic_roots(*(np.reshape(x, (-1, 1)) for x in np.broadcast_arrays(a, b, c)))
     roots = np.full((3, first.size), np.nan)
     roots[0], roots[1:, three] = first.ravel(), others
-    return roots.reshape((3,) + np.shape(np.broadcast(a, b, c))[:-1])
+    return roots.reshape((3,) + shape)
 
 
 def _cubic_roots(a, b, c) -> tuple:
