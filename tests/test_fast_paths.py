@@ -162,7 +162,7 @@ def test_feedback_for_one_pose_equals_the_arrays_bit_for_bit():
 
 def flights(rng, n: int) -> tuple:
     """n throws (launch points m, velocities m/s): the profile's ranges and wider, launched at the floor,
-    with vz = 0, straight up or down, nearly still and still."""
+    with vz = 0, straight up or down, nearly still and still, up from the floor and back (end points tie)."""
     from ur10_catch.profiles import EXACT
     from ur10_catch.strategies.forward import ThrowSpace
     space = ThrowSpace(EXACT)
@@ -176,6 +176,7 @@ def flights(rng, n: int) -> tuple:
     v[kind == 4] *= rng.choice([1e-12, 0.0], (np.sum(kind == 4), 1))
     p0[kind == 5] = rng.uniform([-1.0, 1.0, 0.0], [1.0, 3.0, 2.5], (np.sum(kind == 5), 3))
     v[kind == 5] = rng.normal(0.0, 4.0, (np.sum(kind == 5), 3))
+    p0[kind == 6, 2], v[kind == 6] = 0.0, [0.0, 0.0, 9.81 / 2.0]   # back at its launch point at T = 1 s exactly
     return p0, v
 
 
@@ -225,7 +226,8 @@ def test_closest_approach_equals_main_s_on_every_kind_of_candidate():
     T = fall_time(p0[:, 2:3], v[:, 2:3], 9.81)
     inside, at_end = (t > 0.0) & (t < T), (t == T) & (T > 0.0)
     assert inside.sum() > 1000 and at_end.sum() > 1000 and (t == 0.0).sum() > 1000
-    assert np.sum((t == 0.0) & (T == 0.0)) > 100   # a tie of the end points: time 0 kept, as argmin keeps it
+    ties = (t == 0.0) & (T == 1.0) & (q[:, 2] <= 0.0)   # up from the floor and back, the point below: ties
+    assert ties.sum() > 100 and np.sum((t == 0.0) & (T == 0.0)) > 100   # time 0 kept, as argmin keeps it
 
 
 def test_cubic_roots_equal_main_s_in_both_branches():
