@@ -11,8 +11,9 @@ from .throws import Throw, fall_time
 from .transforms import Pose
 
 # Throws x poses per block of errors_array, so that a block's M x N temporaries (8 bytes an element) stay in
-# the cache: 60000 x 1 took 12.8 ms in one block, 9.8 ms in blocks of 16384 (8192: 10.7, 32768: 9.8 ms).
-BLOCK_ELEMENTS = 16384
+# the cache. Measured (best of 5, tests/errors_speed.py's inputs): 250 x 160 took 7.5 ms in blocks of 10240,
+# 8.0 of 8192, 8.8 of 12288, 10.3 of 16384; 60000 x 1 11.4 ms in blocks of 10240, 12.2 of 8192, 10.7 of 16384.
+BLOCK_ELEMENTS = 10240
 
 
 @dataclass(frozen=True)
@@ -58,8 +59,14 @@ def _cubic_roots(a, b, c) -> tuple:
     boolean masks. Every root's operations are the dense formula's, so its bits are too.
     """
     p = b - a * a / 3.0
-    q = (2.0 * a * a / 27.0 - b / 3.0) * a + c
-    disc = q * q / 4.0 + p * p * p / 27.0
+    q = np.subtract(2.0 * a * a / 27.0, b / 3.0)   # (2 a^2 / 27 - b / 3) a + c, in place from here
+    q *= a
+    q += c
+    disc, cube = q * q, p * p
+    disc /= 4.0
+    cube *= p
+    cube /= 27.0
+    disc += cube                                   # q^2 / 4 + p^3 / 27
     p, q, disc = p.reshape(-1), q.reshape(-1), disc.reshape(-1)
     negative = disc < 0.0                              # implies p < 0: three real roots (trigonometric)
     three, one = np.flatnonzero(negative), np.flatnonzero(~negative)
@@ -86,11 +93,23 @@ def _cardano_root(q, disc):
 
 
 def _polished(s, a, b, c):
-    """The root s - a / 3 of t^3 + a t^2 + b t + c after one Newton step (none where the slope is ~0)."""
+    """The root s - a / 3 of t^3 + a t^2 + b t + c after one Newton step (none where the slope is ~0).
+
+    In place (the same operations as ((t + a) t + b) t + c and (3 t + 2 a) t + b, in fewer temporaries).
+    """
     t = s - a / 3.0
-    f = ((t + a) * t + b) * t + c
-    df = (3.0 * t + 2.0 * a) * t + b
-    return t - f / np.where(np.abs(df) > 1e-12, df, np.inf)
+    f = t + a
+    f *= t
+    f += b
+    f *= t
+    f += c
+    df = 3.0 * t
+    df += 2.0 * a
+    df *= t
+    df += b
+    f /= np.where(np.abs(df) > 1e-12, df, np.inf)
+    t -= f
+    return t
 
 
 def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> tuple:
@@ -111,8 +130,7 @@ def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> 
     d2_T = offset.squared(T)
     best_t, best_d2 = np.where(d2_T < d2_0, T, 0.0), np.minimum(d2_0, d2_T)
     # The cubic divided by its leading coefficient g^2 / 2 (gravity (0, 0, -g)).
-    first, three, others = _cubic_roots(-3.0 * vz / g, 2.0 * (vx * vx + vy * vy + vz * vz - g * rz) / (g * g),
-                                        2.0 * (rx * vx + ry * vy + rz * vz) / (g * g))
+    first, three, others = _cubic_roots(-3.0 * vz / g, *_cubic_b_c(rx, ry, rz, vx, vy, vz, g))
     # A root outside (0, T) is time 0 again: never strictly nearer than time 0 itself.
     d2 = offset.squared(first)
     nearer = (first > 0.0) & (first < T) & (d2 < best_d2)
@@ -123,6 +141,20 @@ def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> 
         if j.size:
             offset.keep_nearer(best_t.reshape(-1), best_d2.reshape(-1), three[j], root[j])
     return best_t, np.sqrt(best_d2)
+
+
+def _cubic_b_c(rx, ry, rz, vx, vy, vz, g: float) -> tuple:
+    """The closest-approach cubic's b = 2 (|v|^2 - g rz) / g^2 and c = 2 (r . v) / g^2 (M x N), in place."""
+    b = g * rz
+    np.subtract(vx * vx + vy * vy + vz * vz, b, out=b)
+    b *= 2.0
+    b /= g * g
+    c = rx * vx
+    c += ry * vy
+    c += rz * vz
+    c *= 2.0
+    c /= g * g
+    return b, c
 
 
 @dataclass(frozen=True)
@@ -155,7 +187,12 @@ def _squared(rx, ry, rz, vx, vy, vz, g: float, t):
     """|p(t) - q|^2 (m^2) from the offset r (m) at launch, the velocity v (m/s), gravity g (m/s^2), t (s)."""
     ox, oy = rx + vx * t, ry + vy * t
     oz = rz + (vz - 0.5 * g * t) * t
-    return ox * ox + oy * oy + oz * oz
+    ox *= ox                                       # ox^2 + oy^2 + oz^2, in place
+    oy *= oy
+    oz *= oz
+    ox += oy
+    ox += oz
+    return ox
 
 
 def errors(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
@@ -235,8 +272,15 @@ def _errors_block(p0, v, gravity_mps2: float, q, h) -> tuple:
     """errors() for throws p0, v (M x 3; m, m/s) at tool positions q (N x 3, m) with hands h (N x 3)."""
     t, distance = closest_approach(p0, v, gravity_mps2, q)
     vx, vy, wz = v[:, 0:1], v[:, 1:2], v[:, 2:3] - gravity_mps2 * t
-    cos = (vx * h[:, 0] + vy * h[:, 1] + wz * h[:, 2]) / np.sqrt(vx * vx + vy * vy + wz * wz)
-    return distance, np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+    cos = vx * h[:, 0]              # (v . h) / |v| at the closest time, in place
+    cos += vy * h[:, 1]
+    speed = wz * h[:, 2]
+    cos += speed
+    np.multiply(wz, wz, out=speed)
+    speed += vx * vx + vy * vy
+    cos /= np.sqrt(speed, out=speed)
+    np.clip(cos, -1.0, 1.0, out=cos)
+    return distance, np.degrees(np.arccos(cos, out=cos), out=cos)
 
 
 def closest_time(throw: Throw, point) -> float:

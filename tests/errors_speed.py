@@ -1,0 +1,51 @@
+"""errors_array against main's (reference_impl.errors_array), side by side in one process: per shape (throws x
+poses), 5 interleaved rounds of old then new, each the best of 3 repeats; medians and their ratio.
+
+Run: ``build/venv/bin/python tests/errors_speed.py`` (seeded; throws of the exact profile's ranges)."""
+
+from __future__ import annotations
+
+import statistics
+import sys
+import timeit
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).parent))
+import reference_impl as ref  # noqa: E402
+
+from ur10_catch.feedback import errors_array  # noqa: E402
+from ur10_catch.profiles import EXACT  # noqa: E402
+from ur10_catch.strategies.forward import ThrowSpace  # noqa: E402
+
+SHAPES = ((250, 160), (600, 1), (600, 3), (60000, 1))
+
+
+def inputs(throws: int, poses: int, seed: int = 0) -> tuple:
+    """Launch points, velocities, g, tool positions and unit hands, as the model strategy's forward model."""
+    rng, space = np.random.default_rng(seed), ThrowSpace(EXACT)
+    p0, v0 = space.launch_state(space.params(space.sample(rng, throws)))
+    hands = rng.normal(size=(poses, 3))
+    return p0, v0, 9.81, rng.uniform([-0.5, 0.3, 0.5], [0.5, 1.0, 1.5], (poses, 3)), \
+        hands / np.linalg.norm(hands, axis=1, keepdims=True)
+
+
+def seconds(f, args: tuple, number: int) -> float:
+    return min(timeit.repeat(lambda: f(*args), number=number, repeat=3)) / number
+
+
+def main(rounds: int = 5) -> None:
+    for throws, poses in SHAPES:
+        args = inputs(throws, poses)
+        number = max(1, 200000 // (throws * poses))
+        old, new = [], []
+        for _ in range(rounds):
+            old.append(seconds(ref.errors_array, args, number))
+            new.append(seconds(errors_array, args, number))
+        o, n = statistics.median(old), statistics.median(new)
+        print(f"{throws} x {poses}: main {o * 1e3:.3f} ms, now {n * 1e3:.3f} ms: {o / n:.2f}x")
+
+
+if __name__ == "__main__":
+    main()
