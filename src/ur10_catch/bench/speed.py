@@ -1,4 +1,5 @@
-"""Speed of the in-process simulation, one process: moves, IK solves, collision checks, feedback per second.
+"""Speed of the in-process simulation, one process: moves, IK solves, collision checks, feedback per second,
+and the exact errors of many throws at many poses at once.
 
 Seeded and headless; each figure is a count divided by the wall time (perf_counter) of one loop. Part of
 every ``--report``; on its own: ``python -m ur10_catch.bench.speed [--json FILE]``. ``--compare TREE ...``
@@ -24,6 +25,9 @@ from .. import kinematics
 from ..arm import InProcessArm
 from ..bullet import BulletScene
 from ..config import SimConfig
+from ..feedback import errors_array
+from ..profiles import EXACT
+from ..strategies.forward import ThrowSpace
 from ..transforms import Pose, rotation_angle
 from .worker import fresh_world
 
@@ -38,6 +42,9 @@ class SpeedOptions:
     feedbacks: int = 5000
     moves: int = 600
     move_step_m: float = 0.05
+    error_throws: int = 250      # the model strategy's forward model: throws x tool poses at once
+    error_poses: int = 160
+    error_calls: int = 20
 
 
 @dataclass(frozen=True)
@@ -52,6 +59,7 @@ class SpeedFigures:
     ik_max_error_deg: float
     collision_checks_per_s: float
     feedbacks_per_s: float
+    error_pairs_per_s: float
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -82,6 +90,18 @@ def ik_figures(rng, n: int) -> tuple:
     return rate, len(solved) / n, float(position), float(np.degrees(turn))
 
 
+def error_pairs_rate(rng, options: SpeedOptions) -> float:
+    """Throw-pose pairs per second of the exact errors for many throws at many poses at once
+    (feedback.errors_array), on throws of the exact profile's ranges and random tool poses."""
+    space = ThrowSpace(EXACT)
+    p0, v0 = space.launch_state(space.params(space.sample(rng, options.error_throws)))
+    points = rng.uniform([-0.5, 0.3, 0.5], [0.5, 1.0, 1.5], (options.error_poses, 3))
+    hands = rng.normal(size=(options.error_poses, 3))
+    hands /= np.linalg.norm(hands, axis=1, keepdims=True)
+    pairs = options.error_throws * options.error_poses * options.error_calls
+    return _rate(pairs, lambda: [errors_array(p0, v0, 9.81, points, hands) for _ in range(options.error_calls)])
+
+
 def measure_speed(options: SpeedOptions = SpeedOptions(), sim: SimConfig = SimConfig()) -> SpeedFigures:
     """Run every loop once and return the figures."""
     rng = np.random.default_rng(options.seed)
@@ -101,7 +121,9 @@ def measure_speed(options: SpeedOptions = SpeedOptions(), sim: SimConfig = SimCo
         refused = world.refused
     finally:
         scene.close()
-    return SpeedFigures(moves, int(refused), ik_rate, ik_success, ik_error_m, ik_error_deg, checks, feedbacks)
+    error_pairs = error_pairs_rate(np.random.default_rng(options.seed), options)   # its own draws: the rest as before
+    return SpeedFigures(moves, int(refused), ik_rate, ik_success, ik_error_m, ik_error_deg, checks, feedbacks,
+                        error_pairs)
 
 
 def speed_lines(figures: SpeedFigures) -> list:
@@ -113,7 +135,9 @@ def speed_lines(figures: SpeedFigures) -> list:
             f"({100 * f.ik_success_rate:.1f}% solved; worst error {f.ik_max_error_m:.1e} m, "
             f"{f.ik_max_error_deg:.1e} deg)",
             f"collision checks/s (self and floor, one configuration): {f.collision_checks_per_s:.0f}",
-            f"feedback evaluations/s (exact closest point and angle): {f.feedbacks_per_s:.0f}"]
+            f"feedback evaluations/s (exact closest point and angle): {f.feedbacks_per_s:.0f}",
+            f"throw-pose error pairs/s ({SpeedOptions().error_throws} throws x {SpeedOptions().error_poses} poses "
+            f"at once, the model strategy's forward model): {f.error_pairs_per_s:.3g}"]
 
 
 # Run inside another checkout's interpreter: its measure_speed as JSON on stdout (older trees have no --json).
