@@ -6,7 +6,7 @@ kernel (the tolerance that keeps exact readings from making the posterior a set 
 soft-l1 tail so one odd reading cannot wipe out every particle. A new reading is assimilated in tempered
 steps (each keeping the effective sample size up), each followed by a resampling and Metropolis moves
 (a Gaussian random walk shaped by the particles' own spread), the resample-move scheme of SMC samplers.
-With exact readings on a profile whose errors are smooth, every reading after the first is taken instead by
+With exact readings on a profile whose errors are smooth, every reading is taken instead by
 projection (strategies.projection): the prior draws that explain all the readings best, moved onto the throws
 that explain them exactly. Weighted particles degenerate on that set of measure zero (their catch scores were
 confident beyond what they caught); the projected ones stay spread along it.
@@ -32,10 +32,11 @@ class PosteriorConfig:
     tempered steps keeping the effective sample size at ``ess_fraction`` of the particles, at most
     ``max_stages`` of them, each followed by ``moves`` Metropolis steps of scale ``move_scale`` times the
     particles' spread. ``tail`` (sigmas) is where the soft-l1 loss turns from quadratic to linear.
-    With ``project_exact`` (and exact readings, smooth errors), later readings are taken by projection: the
-    ``pool`` prior draws nearest the first reading are kept, the ``projected`` of them nearest every reading so
-    far (summed squares in ``projection``'s metric) are projected, and those that reach its tolerance (at least
-    the ``min_projected`` nearest) are the particles, equally weighted.
+    With ``project_exact`` (and exact readings, smooth errors), readings are taken by projection: the ``pool``
+    prior draws nearest the first reading are kept, the ``projected`` of them nearest every reading so far
+    (summed squares in ``projection``'s metric; ``projected_first`` for the first reading alone, 0: weigh the
+    prior draws instead) are projected, and those that reach its tolerance (at least the ``min_projected``
+    nearest) are the particles, equally weighted.
     """
 
     prior_particles: int = 60000
@@ -51,6 +52,7 @@ class PosteriorConfig:
     project_exact: bool = True
     pool: int = 5000
     projected: int = 300
+    projected_first: int = 0
     min_projected: int = 10
     projection: ProjectionConfig = field(default_factory=ProjectionConfig)
 
@@ -144,16 +146,18 @@ class Posterior:
         return ((d - reading.distance_m) / p.sigma_distance_m) ** 2 + ((a - reading.angle_deg) / p.sigma_angle_deg) ** 2
 
     def _add_projected(self, reading: Reading) -> None:
-        """A later exact reading: the pool's nearest draws, projected onto the throws that explain every reading."""
+        """An exact reading: the pool's nearest draws, projected onto the throws that explain every reading."""
         c = self.config
         if self._pool is None:     # the pool: the prior draws nearest the first reading
             cost = self._squares(*self._prior_predictions(self.readings[0]), self.readings[0])
             keep = np.argpartition(cost, min(c.pool, len(cost)) - 1)[:c.pool]
             self._pool, self._pool_cost = self.prior[keep], cost[keep]
-        q, h = reading.position[None], reading.hand[None]
-        d, a = self.space.predict(self.space.params(self._pool), q, h)
-        self._pool_cost = self._pool_cost + self._squares(d[:, 0], a[:, 0], reading)
-        nearest = np.argsort(self._pool_cost, kind="stable")[:c.projected]
+        if len(self.readings) > 1:
+            q, h = reading.position[None], reading.hand[None]
+            d, a = self.space.predict(self.space.params(self._pool), q, h)
+            self._pool_cost = self._pool_cost + self._squares(d[:, 0], a[:, 0], reading)
+        count = c.projected if len(self.readings) > 1 else c.projected_first
+        nearest = np.argsort(self._pool_cost, kind="stable")[:count]
         u, rms = project(self.space, self.readings, self._pool[nearest], c.projection)
         on = rms < c.projection.tolerance
         if on.sum() < c.min_projected:
@@ -168,7 +172,7 @@ class Posterior:
         """
         self.readings.append(reading)
         first = self.cloud.u is self.prior
-        if self.projecting and not first:
+        if self.projecting and (not first or self.config.projected_first):
             self._add_projected(reading)
             return
         new = self._prior_loglik(reading) if first else self.loglik(self.cloud.u, [reading])[:, 0]
