@@ -147,3 +147,16 @@ def test_posterior_projects_exact_readings_only():
     position, velocity = THROW.position(t), THROW.velocity(t)
     score = exact.catch_scores(position[None], (velocity / np.linalg.norm(velocity))[None], CatchConfig(), 0.3, 250)
     assert score[0] > 0.0
+
+
+def test_projected_first_puts_the_first_readings_particles_on_it():
+    """With projected_first, the start reading's particles reproduce it to the projection's tolerance; the
+    weighted particles (the default) only to the likelihood's kernel (2 mm)."""
+    reading = readings_of(THROW, POSES[:1])[0]
+    spread = {}
+    for first in (0, 200):
+        posterior = Posterior(ThrowSpace(EXACT), PosteriorConfig(prior_particles=20000, projected_first=first))
+        posterior.add(reading)
+        d, _ = posterior.space.predict(posterior.thetas(), reading.position[None], reading.hand[None])
+        spread[first] = float(np.max(np.abs(d[:, 0] - reading.distance_m)))
+    assert spread[200] < 0.01 * ProjectionConfig().tolerance * 2 < spread[0]

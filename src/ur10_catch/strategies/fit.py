@@ -84,13 +84,19 @@ class TrajectoryFit:
         """Forget the readings (a new throw)."""
         self.readings: list = []
         self._particle_cost = np.zeros(len(self.particles))
+        self._scored = 0       # readings in _particle_cost: scored when starts are wanted (most throws never fit)
         self.best: Solution | None = None
 
     def add(self, reading: Reading) -> None:
-        """Add a reading and score every prior particle on it."""
+        """Add a reading (the prior particles are scored on it when starting points are next wanted)."""
         self.readings.append(reading)
-        r = self.residuals(self._particle_theta, [reading])
-        self._particle_cost += np.sum(self._rho(r * r), axis=1)
+
+    def _score_particles(self) -> None:
+        """Score every prior particle on the readings not yet scored."""
+        for reading in self.readings[self._scored:]:     # one at a time: the same sums as when added
+            r = self.residuals(self._particle_theta, [reading])
+            self._particle_cost += np.sum(self._rho(r * r), axis=1)
+        self._scored = len(self.readings)
 
     def residuals(self, theta, readings=None) -> np.ndarray:
         """Weighted residuals (M x 2N): predicted minus read distance and angle, over the sigmas."""
@@ -112,6 +118,7 @@ class TrajectoryFit:
         if self.particles.shape[1] == 0:
             return [self.particles[0]]    # every range is a single value: nothing to fit
         chosen = [np.clip(np.asarray(u, dtype=float), 0.0, 1.0) for u in extra][:count]
+        self._score_particles()
         for i in np.argsort(self._particle_cost):
             if len(chosen) >= count:
                 break
