@@ -165,12 +165,27 @@ def test_ros_mode_matches_in_process(tmp_path, seed_11):
     doc = run_bench(tmp_path, "--seed", "11", "--throws", "2", "--ros", "--ros-throws", "2", "--floor-calls", "30")
     ros = doc["ros"]
     assert ros["throws"] == 2 and len(ros["records"]) == 2
-    assert set(ros["floor_ms"]) == {"canned", "canned_and_publishes", "canned_and_thread_publishes"}
+    assert set(ros["floor_ms"]) == {"canned", "canned_and_publishes", "canned_and_thread_publishes",
+                                    "process_boundary"}
     assert all(0 < ms < 1000 for ms in ros["floor_ms"].values())
     row = ros["comparison"][0]
     assert row["same_outcome"] == 2 and row["ros_ms_per_move"] > 0 and row["moves"] == sum(
         r["moves"] for r in doc["records"])
     assert [r["throw"] for r in ros["records"]] == [r["throw"] for r in seed_11["records"][:2]]
+
+
+def test_floors_add_the_process_boundary_measured_on_the_same_throws(monkeypatch):
+    from ur10_catch.bench import report
+    from ur10_catch.bench.suite import make_suite
+    from ur10_catch.ros import floor_bench
+
+    canned = {"canned": 0.1, "canned_and_publishes": 0.3, "canned_and_thread_publishes": 0.2}
+    monkeypatch.setattr(floor_bench, "measure", lambda calls, rounds: dict(canned))   # no ROS needed here
+    options = options_from(parser().parse_args(["--max-moves", "40", "--seed", "5"]))
+    floor = ros_bench.floors(options, RosOptions(floor_rounds=1), make_suite(2, 5, options.sim))
+    assert {k: floor[k] for k in canned} == canned
+    assert 0 < floor["process_boundary"] < 100
+    assert f"{floor['process_boundary']:.3f} ms per move for any process boundary" in report._floor_lines(floor)[0]
 
 
 def test_also_profile_runs_the_course_model_beside_the_first(tmp_path, seed_11):

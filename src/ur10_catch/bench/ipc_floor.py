@@ -106,10 +106,11 @@ class Child:
         self.process.join(5.0)
 
 
-def measure(options: IpcOptions = IpcOptions()) -> dict:
-    """{"in_process", "pipe", "overhead"}: ms per move, medians over interleaved rounds."""
-    sim = SimConfig()
-    suite = make_suite(options.throws, options.seed, sim)
+def measure(options: IpcOptions = IpcOptions(), sim: SimConfig | None = None, suite: list | None = None) -> dict:
+    """{"in_process", "pipe", "overhead"}: ms per move, medians over interleaved rounds; on ``suite`` (Throws)
+    under ``sim`` if given (the bench's own), else ``options.throws`` drawn with ``options.seed``."""
+    sim = sim or SimConfig()
+    suite = suite if suite is not None else make_suite(options.throws, options.seed, sim)
     local, piped = [], []
     with Child(sim, suite, options.seed) as conn:
         for _ in range(options.rounds):

@@ -34,8 +34,9 @@ TOP_FIELDS = (
                               "(per strategy: in_process_ms_per_move, ros_ms_per_move, ratio, "
                               "move_call_ms_in_process, move_call_ms_over_ros, overhead_ms_per_move, "
                               "same_outcome), and floor_ms (rospy's own floor per move, ms, by variant: "
-                              "canned, canned_and_publishes, canned_and_thread_publishes; null with "
-                              "--floor-calls 0)"),
+                              "canned, canned_and_publishes, canned_and_thread_publishes; and "
+                              "process_boundary: what any process boundary costs per move, bench.ipc_floor's "
+                              "overhead on the same throws; null with --floor-calls 0)"),
 )
 
 # (field, JSON type, meaning): one per-throw record.

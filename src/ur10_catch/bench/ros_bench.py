@@ -226,9 +226,20 @@ def compare(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
         records += there
         rows.append(_row(name, throws, there, [r for r in before if r.strategy == name],
                          [r for r in after if r.strategy == name]))
-    from ..ros.floor_bench import measure  # child processes too; no rospy in this one
-    floor = measure(ros.floor_calls, ros.floor_rounds) if ros.floor_calls > 0 else None
+    floor = floors(options, ros, suite[:throws]) if ros.floor_calls > 0 else None
     return {"throws": throws, "records": records, "comparison": rows, "floor_ms": floor}
+
+
+def floors(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
+    """What the ROS overhead is judged against (ms): rospy's own floor per call (ros.floor_bench's variants),
+    and ``process_boundary``, what any process boundary costs per move (bench.ipc_floor's overhead: the World
+    in a forked child over a pipe, no ROS) on the same throws."""
+    from ..ros.floor_bench import measure  # child processes too; no rospy in this one
+    from .ipc_floor import IpcOptions
+    from .ipc_floor import measure as pipe_measure
+    pipe = pipe_measure(IpcOptions(throws=len(suite), rounds=ros.floor_rounds, seed=options.seed,
+                                   max_moves=options.max_moves), options.sim, suite)
+    return {**measure(ros.floor_calls, ros.floor_rounds), "process_boundary": pipe["overhead"]}
 
 
 def failures(section: dict) -> list:
