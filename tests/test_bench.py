@@ -162,14 +162,15 @@ def test_ros_client_says_when_the_simulation_never_comes_up():
 
 @pytest.mark.skipif(not SETUP.is_file(), reason="needs the catkin workspace (make setup)")
 def test_ros_mode_matches_in_process(tmp_path, seed_11):
-    doc = run_bench(tmp_path, "--seed", "11", "--throws", "2", "--ros", "--ros-throws", "2", "--floor-calls", "30")
+    doc = run_bench(tmp_path, "--seed", "11", "--throws", "2", "--ros", "--ros-throws", "2", "--floor-calls", "30",
+                   "--ros-rounds", "2")
     ros = doc["ros"]
     assert ros["throws"] == 2 and len(ros["records"]) == 2
     assert set(ros["floor_ms"]) == {"canned", "canned_and_publishes", "canned_and_thread_publishes",
                                     "process_boundary"}
     assert all(0 < ms < 1000 for ms in ros["floor_ms"].values())
     row = ros["comparison"][0]
-    assert row["same_outcome"] == 2 and row["ros_ms_per_move"] > 0 and row["moves"] == sum(
+    assert row["rounds"] == 2 and row["same_outcome"] == 2 and row["ros_ms_per_move"] > 0 and row["moves"] == sum(
         r["moves"] for r in doc["records"])
     assert [r["throw"] for r in ros["records"]] == [r["throw"] for r in seed_11["records"][:2]]
 
@@ -186,6 +187,13 @@ def test_floors_add_the_process_boundary_measured_on_the_same_throws(monkeypatch
     assert {k: floor[k] for k in canned} == canned
     assert 0 < floor["process_boundary"] < 100
     assert f"{floor['process_boundary']:.3f} ms per move for any process boundary" in report._floor_lines(floor)[0]
+
+
+def test_paired_rounds_give_the_median_of_each_rounds_own_overhead():
+    rows = [{"strategy": "greedy", "same_outcome": same, **dict.fromkeys(ros_bench.MEDIAN_KEYS, 1.0),
+             "overhead_ms_per_move": overhead} for same, overhead in ((3, 0.9), (2, 0.2), (3, 0.4))]
+    row = ros_bench._median_row(rows)
+    assert row["overhead_ms_per_move"] == 0.4 and row["same_outcome"] == 2 and row["rounds"] == 3
 
 
 def test_also_profile_runs_the_course_model_beside_the_first(tmp_path, seed_11):

@@ -79,6 +79,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--floor-calls", type=int, default=RosOptions.floor_calls, metavar="N",
                    help="with --ros, also measure rospy's own floor per move (ur10_catch.ros.floor_bench) with N calls "
                         f"per round (default {RosOptions.floor_calls}; 0: not measured)")
+    p.add_argument("--ros-rounds", type=int, default=RosOptions.rounds, metavar="N",
+                   help=f"with --ros, paired ROS and in-process rounds, figures their medians (default "
+                        f"{RosOptions.rounds})")
     p.add_argument("--ros-timeout", type=float, default=30.0,
                    help="s to wait for roscore and the simulation to come up (default 30)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -105,6 +108,8 @@ def options_from(args) -> BenchOptions:
         raise UsageError(str(error)) from None
     if args.record_throw is not None and not 0 <= args.record_throw < options.throws:
         raise UsageError(f"--record-throw {args.record_throw} is not in the suite (0 to {options.throws - 1})")
+    if args.ros_rounds < 1:
+        raise UsageError(f"--ros-rounds {args.ros_rounds}: at least one round is needed")
     return options
 
 
@@ -177,7 +182,7 @@ def _over_ros(args, options: BenchOptions, suite: list) -> tuple:
     """(the JSON ros section, its table cells, failed rows) of the --ros comparison, printed."""
     from .ros_bench import RosOptions, compare, failures, ros_cells
     section = compare(options, RosOptions(throws=args.ros_throws, timeout_s=args.ros_timeout,
-                                          floor_calls=args.floor_calls), suite)
+                                          floor_calls=args.floor_calls, rounds=args.ros_rounds), suite)
     cells = ros_cells(section)
     _say("\nover ROS (same throws, own roscore and throw_sim):")
     _say(text_table([], cells))

@@ -113,6 +113,8 @@ def measure(options: IpcOptions = IpcOptions(), sim: SimConfig | None = None, su
     suite = suite if suite is not None else make_suite(options.throws, options.seed, sim)
     local, piped = [], []
     with Child(sim, suite, options.seed) as conn:
+        run_records(options, sim, suite[:1])          # warm-up, both ways: a first run pays first-use costs
+        run_records(options, sim, suite[:1], conn)
         for _ in range(options.rounds):
             local.append(ms_per_move(run_records(options, sim, suite)))
             piped.append(ms_per_move(run_records(options, sim, suite, conn)))

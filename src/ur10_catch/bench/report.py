@@ -158,11 +158,12 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
         out += ["## The same over ROS", "",
                 f"The first {doc['ros']['throws']} throws of the suite through the real nodes (own roscore, "
                 "`throw_sim`, the strategy on `RosArm` with persistent service connections), against in-process "
-                "runs of the same throws just before and just after (averaged). A move call is the arm's move "
-                "as the strategy sees it (in-process: the simulation's planning, path checks and feedback; over "
-                "ROS: the same in the node, plus the service round trip); ROS overhead = move call ms over ROS "
-                "minus in-process, the strategy's own thinking left out (target: at most 0.3 ms). The whole-run "
-                "ms/move columns include the thinking, which varies from run to run.", "", ros_table, "",
+                "runs of the same throws just before and just after (averaged), in paired rounds (the figures: "
+                "medians over the rounds, the overhead the median of each round's own difference). A move call "
+                "is the arm's move as the strategy sees it (in-process: the simulation's planning, path checks and "
+                "feedback; over ROS: the same in the node, plus the service round trip); ROS overhead = move call "
+                "ms over ROS minus in-process, the strategy's own thinking left out (target: at most 0.3 ms). The "
+                "whole-run ms/move columns include the thinking, which varies from run to run.", "", ros_table, "",
                 *_floor_lines(doc["ros"].get("floor_ms"))]
         for row in (c for c in doc["ros"]["comparison"] if c.get("error")):
             out += [f"{row['strategy']} failed over ROS:", "", "```", row["error"], "```", ""]

@@ -32,8 +32,10 @@ TOP_FIELDS = (
                                 "(as above); the first cell is also the document's suite, summary and records"),
     ("ros", "object or null", "with --ros: throws, records (same fields, plus from_start) and comparison "
                               "(per strategy: in_process_ms_per_move, ros_ms_per_move, ratio, "
-                              "move_call_ms_in_process, move_call_ms_over_ros, overhead_ms_per_move, "
-                              "same_outcome), and floor_ms (rospy's own floor per move, ms, by variant: "
+                              "move_call_ms_in_process, move_call_ms_over_ros, overhead_ms_per_move: medians over "
+                              "the paired ROS and in-process rounds, the overhead that of the rounds' own "
+                              "differences; same_outcome: the worst round's; rounds: --ros-rounds), and "
+                              "floor_ms (rospy's own floor per move, ms, by variant: "
                               "canned, canned_and_publishes, canned_and_thread_publishes; and "
                               "process_boundary: what any process boundary costs per move, bench.ipc_floor's "
                               "overhead on the same throws; null with --floor-calls 0)"),

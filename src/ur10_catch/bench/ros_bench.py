@@ -4,9 +4,9 @@ It starts its own ROS master (``rosmaster --core``, no rosout: roscpp's rosout l
 whatever ROS_IP says) on a free loopback port, then per strategy a fresh ``throw_sim`` (``~seed`` = the suite's
 seed, a short ``~catch_pause``) and the client ``ur10_catch.ros.bench_client`` (RosArm, persistent service
 connections) in the ROS environment sourced from the workspace. Each of these runs in its own process
-group, and every one is stopped in a ``finally``. The in-process reference runs the same throws in this
-process just before and just after (averaged, as the machine's load drifts), so ROS cost per move =
-ROS wall ms per move - in-process wall ms per move.
+group, and every one is stopped in a ``finally``. Rounds are paired: each ROS round runs between two
+in-process runs of the same throws in this process (averaged, as the machine's load drifts), so a round's
+ROS cost per move = its ROS ms per move - its in-process ms per move; the figures are medians over rounds.
 No rospy here: everything ROS happens in the child processes.
 """
 
@@ -16,6 +16,7 @@ import json
 import os
 import signal
 import socket
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -50,6 +51,7 @@ class RosOptions:
     # which then measured about 3 ms slower; the pause itself is spent outside any measured move.
     catch_pause_s: float = 0.05
     floor_calls: int = 1000          # rospy's own floor (ros.floor_bench), measured beside: calls per round
+    rounds: int = 3                  # paired ROS and in-process rounds; the figures are their medians
     floor_rounds: int = 3
     setup_bash: Path = REPO / "build" / "ws" / "devel" / "setup.bash"
 
@@ -206,26 +208,41 @@ def _row(name: str, throws: int, there: list, before: list, after: list) -> dict
             "same_outcome": sum(_same(x, y) for x, y in zip(there, before)), "caught_over_ros": b.caught}
 
 
-def compare(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
-    """The ROS run and an in-process run of the same throws, side by side: the JSON ``ros`` section.
+MEDIAN_KEYS = ("in_process_ms_per_move", "ros_ms_per_move", "ratio", "move_call_ms_in_process",
+               "move_call_ms_over_ros", "overhead_ms_per_move")
 
-    A strategy whose ROS client failed gets a row with ``error`` set (its message) and no figures.
+
+def _median_row(rows: list) -> dict:
+    """A strategy's row over paired rounds: each figure's median over the rounds (the overhead the median of
+    the rounds' own differences), the worst round's same_outcome."""
+    return {**rows[0], **{k: statistics.median(r[k] for r in rows) for k in MEDIAN_KEYS},
+            "same_outcome": min(r["same_outcome"] for r in rows), "rounds": len(rows)}
+
+
+def compare(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
+    """``ros.rounds`` ROS runs, each between in-process runs of the same throws: the JSON ``ros`` section
+    (the records: the first round's).
+
+    A strategy whose ROS client failed in any round gets a row with ``error`` set (its message), no figures.
     """
     throws = min(ros.throws, len(suite))
     ros = replace(ros, throws=throws)
     local_options = replace(options, throws=throws, workers=1, progress=False)
-    before = run_suite(local_options, suite[:throws])
-    over_ros = run_ros(options, ros, suite)
-    after = run_suite(local_options, suite[:throws])  # before and after: machine load drifts, so average
+    local = [run_suite(local_options, suite[:throws])]
+    over_ros = []
+    for _ in range(ros.rounds):   # before and after each round: machine load drifts, so average
+        over_ros.append(run_ros(options, ros, suite))
+        local.append(run_suite(local_options, suite[:throws]))
     rows, records = [], []
     for name in options.strategies:
-        there = over_ros[name]
-        if isinstance(there, RosBenchError):
-            rows.append({"strategy": name, "throws": throws, "error": str(there)})
+        failed = next((r[name] for r in over_ros if isinstance(r[name], RosBenchError)), None)
+        if failed is not None:
+            rows.append({"strategy": name, "throws": throws, "error": str(failed)})
             continue
-        records += there
-        rows.append(_row(name, throws, there, [r for r in before if r.strategy == name],
-                         [r for r in after if r.strategy == name]))
+        records += over_ros[0][name]
+        mine = [[r for r in run if r.strategy == name] for run in local]
+        rows.append(_median_row([_row(name, throws, there[name], mine[i], mine[i + 1])
+                                 for i, there in enumerate(over_ros)]))
     floor = floors(options, ros, suite[:throws]) if ros.floor_calls > 0 else None
     return {"throws": throws, "records": records, "comparison": rows, "floor_ms": floor}
 
