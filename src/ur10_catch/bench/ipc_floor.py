@@ -106,12 +106,15 @@ class Child:
         self.process.join(5.0)
 
 
-def measure(options: IpcOptions = IpcOptions()) -> dict:
-    """{"in_process", "pipe", "overhead"}: ms per move, medians over interleaved rounds."""
-    sim = SimConfig()
-    suite = make_suite(options.throws, options.seed, sim)
+def measure(options: IpcOptions = IpcOptions(), sim: SimConfig | None = None, suite: list | None = None) -> dict:
+    """{"in_process", "pipe", "overhead"}: ms per move, medians over interleaved rounds; on ``suite`` (Throws)
+    under ``sim`` if given (the bench's own), else ``options.throws`` drawn with ``options.seed``."""
+    sim = sim or SimConfig()
+    suite = suite if suite is not None else make_suite(options.throws, options.seed, sim)
     local, piped = [], []
     with Child(sim, suite, options.seed) as conn:
+        run_records(options, sim, suite[:1])          # warm-up, both ways: a first run pays first-use costs
+        run_records(options, sim, suite[:1], conn)
         for _ in range(options.rounds):
             local.append(ms_per_move(run_records(options, sim, suite)))
             piped.append(ms_per_move(run_records(options, sim, suite, conn)))

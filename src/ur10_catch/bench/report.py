@@ -112,7 +112,17 @@ def _floor_lines(floor: dict | None) -> list:
     return ["rospy's own floor, measured the same way just after (`python -m ur10_catch.ros.floor_bench`: its "
             "own master on loopback, a persistent MovePose service, median of interleaved rounds): "
             f"{floor['canned']:.3f} ms per call with a canned reply, {floor['canned_and_thread_publishes']:.3f} ms "
-            "with the six state topics published by a thread after each call, as the simulation node does.", ""]
+            "with the six state topics published by a thread after each call, as the simulation node does"
+            + _boundary_words(floor.get("process_boundary")) + ".", ""]
+
+
+def _boundary_words(ms: float | None) -> str:
+    """What any process boundary costs per move beside rospy's floor, when it was measured."""
+    if ms is None:
+        return ""
+    return (f"; and {ms:.3f} ms per move for any process boundary, no ROS (`python -m ur10_catch.bench.ipc_floor`: "
+            "the same throws with the World in a forked child over a pipe, minus in-process, median of "
+            "interleaved rounds)")
 
 
 def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list | None = None,
@@ -148,11 +158,12 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
         out += ["## The same over ROS", "",
                 f"The first {doc['ros']['throws']} throws of the suite through the real nodes (own roscore, "
                 "`throw_sim`, the strategy on `RosArm` with persistent service connections), against in-process "
-                "runs of the same throws just before and just after (averaged). A move call is the arm's move "
-                "as the strategy sees it (in-process: the simulation's planning, path checks and feedback; over "
-                "ROS: the same in the node, plus the service round trip); ROS overhead = move call ms over ROS "
-                "minus in-process, the strategy's own thinking left out (target: at most 0.3 ms). The whole-run "
-                "ms/move columns include the thinking, which varies from run to run.", "", ros_table, "",
+                "runs of the same throws just before and just after (averaged), in paired rounds (the figures: "
+                "medians over the rounds, the overhead the median of each round's own difference). A move call "
+                "is the arm's move as the strategy sees it (in-process: the simulation's planning, path checks and "
+                "feedback; over ROS: the same in the node, plus the service round trip); ROS overhead = move call "
+                "ms over ROS minus in-process, the strategy's own thinking left out (target: at most 0.3 ms). The "
+                "whole-run ms/move columns include the thinking, which varies from run to run.", "", ros_table, "",
                 *_floor_lines(doc["ros"].get("floor_ms"))]
         for row in (c for c in doc["ros"]["comparison"] if c.get("error")):
             out += [f"{row['strategy']} failed over ROS:", "", "```", row["error"], "```", ""]
