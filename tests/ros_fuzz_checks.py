@@ -251,8 +251,14 @@ def success_problem(request: Request, response, joints: np.ndarray | None) -> st
 
 
 def at_pose(pose: Pose):
-    """A predicate on joints (rad): whether tool0 is at ``pose``'s position there (1e-9 m)."""
-    return lambda q: np.linalg.norm(kinematics.forward(q)[:3, 3] - pose.position) <= 1e-9
+    """A predicate on joints (rad): whether tool0 is at ``pose`` there (1e-9 m, 1e-8 rad). Orientation too: a
+    move that only turns the hand keeps the position, and a republish of the joints before it must not pass."""
+    target = (np.asarray(pose.position, dtype=float), np.asarray(pose.orientation, dtype=float))
+
+    def reached(q) -> bool:
+        dp, dr = pose_error(kinematics.forward(q), target)
+        return dp <= 1e-9 and dr <= 1e-8
+    return reached
 
 
 class FuzzServices(unittest.TestCase):
