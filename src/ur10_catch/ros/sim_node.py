@@ -37,6 +37,12 @@ MARKER_PERIOD_S = 0.05     # /catch_markers at most this often (s); the last cha
 # a move's publishes cost about as much as the move, so a client moving 1000 times a second gets the latest
 # state each 5 ms rather than every state; a single move still goes out at once.
 CHANGE_PERIOD_S = 0.005
+# Moves in a run (changes come within a period and are still coming at its end): the round waits for them to
+# pause for CHANGE_QUIET_S, up to CHANGE_MAX_DELAY_S past the period: a client moving flat out gets the state
+# every 50 ms (publishing was most of what ROS cost it per move), one that waits for the topics after each
+# move pauses, so it gets them at the period's end as before.
+CHANGE_QUIET_S = 0.002
+CHANGE_MAX_DELAY_S = 0.05
 CHANGES_KEPT = 1000        # changes waiting for /feedback (a bound, never reached at any real move rate)
 _ROSOUT = {"info": rospy.loginfo, "warn": rospy.logwarn, "error": rospy.logerr}
 
@@ -61,7 +67,8 @@ class ThrowSimNode:
     """The catch game over ROS. Moves are served one at a time; state goes out on latched topics.
 
     Publishers (latched; after every change the topics it changed (a new throw: all), at most every
-    CHANGE_PERIOD_S with the latest state, and all republished at ~publish_rate):
+    CHANGE_PERIOD_S with the latest state (moves in a run: when they pause, at least every CHANGE_MAX_DELAY_S),
+    and all republished at ~publish_rate):
         /distance_error (std_msgs/Float64, m), /angular_error (std_msgs/Float64, deg),
         /caught (std_msgs/Bool), /throw_id (std_msgs/UInt32: throws drawn so far),
         /ee_pose (geometry_msgs/PoseStamped, base),
@@ -100,6 +107,7 @@ class ThrowSimNode:
         self._readings = ThrowReadings()      # the publisher thread's own
         self._drawn = None                            # the last state in self._readings
         self._markers_stale, self._next_markers = False, 0.0
+        self._first_change_s = None                   # monotonic s of the first change not yet sent
         self._sent = {}                               # topic key -> the value last published on it
         with self._lock:
             self._changed()           # the state exists before any request can come in
@@ -203,6 +211,9 @@ class ThrowSimNode:
         """Capture the state for the topics and wake the publisher (call with the lock held)."""
         w = self.world
         self._state = _State(w.feedback, w.pose, w.throws, w.throw, rospy.Time.now())
+        self._last_change_s = time.monotonic()
+        if self._first_change_s is None:     # the first change the next round will carry
+            self._first_change_s = self._last_change_s
         self._changes.append(self._state)
         if self._drawing is not None:   # PyBullet is not thread-safe: drawn here, under the lock, by the mover
             self._drawing.show(Reading(w.throws, w.pose, w.feedback), w.throw if self.options.reveal_throw else None)
@@ -210,7 +221,8 @@ class ThrowSimNode:
 
     def _publish_loop(self) -> None:
         """The housekeeping thread: the state topics soon after every change (coalesced: at most one round
-        every CHANGE_PERIOD_S, always with the latest state, the last change never left out) and at
+        every CHANGE_PERIOD_S, held while moves come in a run, always with the latest state, the last change
+        never left out) and at
         ~publish_rate otherwise, /joint_states at ~joint_state_rate too, and the next throw after a catch's
         pause; services never wait on it (it reads the last captured state without the lock)."""
         state_period, joint_period = 1.0 / self.options.publish_rate_hz, 1.0 / self.options.joint_state_rate_hz
@@ -219,14 +231,15 @@ class ThrowSimNode:
         published_throw, dirty = None, False
         while not rospy.is_shutdown():
             pending = self._rethrow
-            due = min(next_state, next_joints, next_change if dirty else np.inf,
+            due = min(next_state, next_joints, self._change_due(next_change) if dirty else np.inf,
                       pending[0] if pending is not None else np.inf)
             dirty = self._wait(due, dirty, next_change)
             self._rethrow_if_due()
             state, now = self._state, time.monotonic()   # read after the wake is cleared: no change is missed
-            send = dirty and now >= next_change
+            send = dirty and now >= self._change_due(next_change)
             try:
                 if send:
+                    self._first_change_s = None
                     self._publish_changes()
                     dirty, next_change = False, now + CHANGE_PERIOD_S
                 self._publish_markers(now)
@@ -243,6 +256,14 @@ class ThrowSimNode:
                 if rospy.is_shutdown() or rospy.core.is_shutdown_requested():
                     return
                 raise
+
+    def _change_due(self, next_change: float) -> float:
+        """When waiting changes may go out (monotonic s): at ``next_change``, the period's end; for moves in a
+        run, once they pause for CHANGE_QUIET_S, or CHANGE_MAX_DELAY_S past the period's end at the latest."""
+        first = self._first_change_s
+        if first is None or first >= next_change or time.monotonic() < next_change:
+            return next_change
+        return min(max(self._last_change_s + CHANGE_QUIET_S, next_change), next_change + CHANGE_MAX_DELAY_S)
 
     def _wait(self, due: float, dirty: bool, next_change: float) -> bool:
         """Until ``due`` (monotonic s), or a change; whether a change is waiting. Before ``next_change``, or
