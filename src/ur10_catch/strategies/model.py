@@ -78,7 +78,7 @@ class ModelStrategy(Strategy):
         self.probes = Probes(config.probes)
         self.search = LocalSearch(config.search)
         self.fallbacks = 0             # throws on which the local search was taken, over this instance's life
-        self.scores: list = []
+        self.scores: list = []         # the current throw's posterior attempts (see _begin)
         self._joints = np.zeros(6)     # the arm's joints (rad), read from the arm at each throw's start
 
     def close(self) -> None:
@@ -107,7 +107,7 @@ class ModelStrategy(Strategy):
         self._pose = arm.tool_pose()
         self._joints = np.asarray(arm.joints(), dtype=float)
         self._moves = self._attempts = self._poor = self._posterior_attempts = 0
-        self.scores: list = []         # this throw's posterior attempts: (move number, own catch score 0-1)
+        self.scores = []               # this throw's posterior attempts: (move number, own catch score 0-1)
         self._searching = False
         start = arm.feedback()
         self._add(Reading.of(self._pose, start, self.config.profile))

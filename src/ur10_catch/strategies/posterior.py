@@ -6,10 +6,11 @@ kernel (the tolerance that keeps exact readings from making the posterior a set 
 soft-l1 tail so one odd reading cannot wipe out every particle. A new reading is assimilated in tempered
 steps (each keeping the effective sample size up), each followed by a resampling and Metropolis moves
 (a Gaussian random walk shaped by the particles' own spread), the resample-move scheme of SMC samplers.
-With exact readings on a profile whose errors are smooth, every reading is taken instead by
-projection (strategies.projection): the prior draws that explain all the readings best, moved onto the throws
-that explain them exactly. Weighted particles degenerate on that set of measure zero (their catch scores were
-confident beyond what they caught); the projected ones stay spread along it.
+With exact readings on a profile whose errors are smooth, every reading after the first (the first too, with
+projected_first) is taken instead by projection (strategies.projection): the prior draws that explain all the
+readings best, moved onto the throws that explain them exactly. Weighted particles degenerate on that set
+of measure zero (their catch scores were confident beyond what they caught); the projected ones stay spread
+along it.
 """
 
 from __future__ import annotations
