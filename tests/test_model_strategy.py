@@ -188,8 +188,13 @@ def test_model_catches_the_course_model_within_the_budget(make_world):
 
 # Issue "hardening": the bench made a model strategy, and with it a physics client, per throw.
 def live_connections() -> int:
-    """PyBullet clients connected in this process (client ids are reused from 0 on, so 256 covers them)."""
+    """PyBullet clients connected in this process (client ids are reused from 0 on, so 256 covers them),
+    after a garbage collection: an earlier test's scene left in a reference cycle would otherwise close
+    whenever the collector happens to run (it did, in the middle of a count, on a fresh Debian 12)."""
+    import gc
+
     import pybullet
+    gc.collect()
     return sum(pybullet.getConnectionInfo(physicsClientId=i)["isConnected"] for i in range(256))
 
 
