@@ -9,7 +9,7 @@ import pytest
 from ur10_catch.config import CatchConfig, NoiseConfig
 from ur10_catch.error_gradients import errors_with_gradients
 from ur10_catch.feedback import errors_array
-from ur10_catch.profiles import COURSEWORK, EXACT
+from ur10_catch.profiles import COURSEWORK, EXACT, Profile
 from ur10_catch.strategies.forward import Reading, ThrowSpace
 from ur10_catch.strategies.posterior import Posterior, PosteriorConfig
 from ur10_catch.strategies.projection import ProjectionConfig, project, residuals_and_jacobian
@@ -123,9 +123,10 @@ def test_finite_differences_serve_profiles_without_gradients():
     r, jac = residuals_and_jacobian(space, readings, start, config)
 
     class NoGradients(type(EXACT)):
-        errors_are_smooth = False
+        errors_with_gradients = Profile.errors_with_gradients
 
     rough = ThrowSpace(NoGradients())
+    assert EXACT.has_gradients and not rough.profile.has_gradients
     r2, jac2 = residuals_and_jacobian(rough, readings, start, config)
     assert np.allclose(r, r2) and np.allclose(jac, jac2, atol=1e-3 * np.max(np.abs(jac)))
 

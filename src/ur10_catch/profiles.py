@@ -30,7 +30,9 @@ class Profile(ABC):
 
     name: ClassVar[str] = "profile"
     hand_is_tool_z: ClassVar[bool] = True   # the hand is tool0's +z: wrist 3 turns the tool about it, freely
-    errors_are_smooth: ClassVar[bool] = True  # the errors vary smoothly with the throw (a Jacobian means something)
+    # Whether the errors vary smoothly with the throw (a Jacobian means something; the model strategy then
+    # projects exact readings): a profile opts in; errors_with_gradients gives the derivatives, if it has them.
+    errors_are_smooth: ClassVar[bool] = False
     throw: ThrowConfig = field(default_factory=ThrowConfig)
 
     @abstractmethod
@@ -47,8 +49,13 @@ class Profile(ABC):
 
     def errors_with_gradients(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
         """errors() and their derivatives by (x0, y0, z0, vx, vy, vz): M x N x 6 each (m and deg per unit);
-        only where ``errors_are_smooth``."""
+        only where ``has_gradients``."""
         raise NotImplementedError(f"profile {self.name}: its errors have no derivatives")
+
+    @property
+    def has_gradients(self) -> bool:
+        """Whether errors_with_gradients is implemented (else a Jacobian is taken by finite differences)."""
+        return type(self).errors_with_gradients is not Profile.errors_with_gradients
 
     @abstractmethod
     def flight_targets(self, throw: Throw, count: int, min_height_m: float = 0.0) -> tuple:
@@ -99,6 +106,7 @@ class ExactProfile(Profile):
     """This package's model: exact closest point of the continuous flight; the hand is tool0's +z."""
 
     name: ClassVar[str] = "exact"
+    errors_are_smooth: ClassVar[bool] = True
     throw: ThrowConfig = field(default_factory=ThrowConfig)
 
     def launch_velocity(self, speed_mps, down_angle_deg, lateral_angle_deg) -> np.ndarray:

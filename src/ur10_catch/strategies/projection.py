@@ -53,7 +53,7 @@ def residuals_and_jacobian(space: ThrowSpace, readings: list, u: np.ndarray, con
     """(residuals K x 2R, their Jacobian K x 2R x n by u) in the metric's units: exact derivatives where the
     profile's errors have them, else forward differences (one batch of errors per unknown)."""
     k, n = u.shape
-    if space.profile.errors_are_smooth:
+    if space.profile.has_gradients:
         q = np.array([r.position for r in readings])
         h = np.array([r.hand for r in readings])
         d, a, dd, da = space.predict_with_gradients(u, q, h)
