@@ -6,7 +6,7 @@ import os
 import threading
 import time
 from collections import deque
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import rospy
@@ -26,6 +26,7 @@ from ..feedback import Feedback, MoveResult
 from ..gui_drawing import GuiDrawing
 from ..readings import Reading, ThrowReadings
 from ..script_runner import ProgramRunner
+from ..throttle import ThrottledLog
 from ..throws import Throw
 from ..transforms import Pose
 from ..world import World
@@ -44,6 +45,9 @@ CHANGE_PERIOD_S = 0.005
 CHANGE_QUIET_S = 0.002
 CHANGE_MAX_DELAY_S = 0.05
 CHANGES_KEPT = 1000        # changes waiting for /feedback (a bound, never reached at any real move rate)
+# Refused moves on rosout at most once a second (s), the first at once, then with the count of those left out:
+# a line on rosout costs about 1 ms, twice a move, and a search refused often paid it on every refusal.
+REFUSAL_LOG_PERIOD_S = 1.0
 _ROSOUT = {"info": rospy.loginfo, "warn": rospy.logwarn, "error": rospy.logerr}
 
 
@@ -52,9 +56,9 @@ def _rosout(level: str, text: str) -> None:
     _ROSOUT.get(level, rospy.loginfo)(text)
 
 
-@dataclass(frozen=True)
-class _State:
-    """What the topics carry, captured under the lock and published outside it."""
+class _State(NamedTuple):
+    """What the topics carry, captured under the lock and published outside it (a tuple: one is made on
+    every move, a third of the time of a frozen dataclass)."""
 
     feedback: Feedback
     pose: Pose
@@ -83,6 +87,8 @@ class ThrowSimNode:
     Services:
         /move_j_pose, /move_l (ur10_catch/MovePose), /move_joints (ur10_catch/MoveJoints),
         /new_throw (std_srvs/Trigger), /ball_traj (robot_control_simulation/ball_traj: the course's).
+        A refused move answers success False and its reason; on rosout, refusals go at most once a second
+        (REFUSAL_LOG_PERIOD_S), each with the count of those left out before it.
     Parameters: ~profile (coursework | exact), ~seed (int, -1 random), ~gui, ~real_time, ~publish_rate
         (Hz), ~joint_state_rate (Hz), ~catch_pause (s), ~reveal_throw, ~throw_x_range, ~throw_y_range,
         ~throw_z_range (m), ~speed_range (m/s), ~down_angle_range, ~lateral_angle_range (deg), ~gravity
@@ -109,6 +115,7 @@ class ThrowSimNode:
         self._markers_stale, self._next_markers = False, 0.0
         self._first_change_s = None                   # monotonic s of the first change not yet sent
         self._sent = {}                               # topic key -> the value last published on it
+        self._refusals = ThrottledLog(rospy.loginfo, REFUSAL_LOG_PERIOD_S)   # refused moves, on rosout
         with self._lock:
             self._changed()           # the state exists before any request can come in
         rospy.Service("move_j_pose", MovePose, lambda req: self._move_pose(req, self.world.move_j_pose))
@@ -150,7 +157,7 @@ class ThrowSimNode:
             result = move()
             self._changed()
             if not result.success:
-                rospy.loginfo("move %d %s", self.world.moves, result.message)
+                self._refusals(f"move {self.world.moves} {result.message}")
             elif self.world.catches > catches:   # this move made the catch (not a touch of a caught throw)
                 self._on_catch()
         return result
