@@ -166,27 +166,33 @@ def test_ros_mode_matches_in_process(tmp_path, seed_11):
                    "--ros-rounds", "2")
     ros = doc["ros"]
     assert ros["throws"] == 2 and len(ros["records"]) == 2
-    assert set(ros["floor_ms"]) == {"canned", "canned_and_publishes", "canned_and_thread_publishes",
-                                    "process_boundary"}
+    assert set(ros["floor_ms"]) == {"canned", "canned_and_publishes", "canned_and_thread_publishes"}
     assert all(0 < ms < 1000 for ms in ros["floor_ms"].values())
     row = ros["comparison"][0]
+    assert 0 < row["process_boundary_ms_per_move"] < 100
     assert row["rounds"] == 2 and row["same_outcome"] == 2 and row["ros_ms_per_move"] > 0 and row["moves"] == sum(
         r["moves"] for r in doc["records"])
     assert [r["throw"] for r in ros["records"]] == [r["throw"] for r in seed_11["records"][:2]]
 
 
-def test_floors_add_the_process_boundary_measured_on_the_same_throws(monkeypatch):
-    from ur10_catch.bench import report
+def test_each_strategy_gets_its_own_process_boundary_on_the_same_throws(monkeypatch):
+    from ur10_catch.bench import ipc_floor
     from ur10_catch.bench.suite import make_suite
-    from ur10_catch.ros import floor_bench
 
-    canned = {"canned": 0.1, "canned_and_publishes": 0.3, "canned_and_thread_publishes": 0.2}
-    monkeypatch.setattr(floor_bench, "measure", lambda calls, rounds: dict(canned))   # no ROS needed here
-    options = options_from(parser().parse_args(["--max-moves", "40", "--seed", "5"]))
-    floor = ros_bench.floors(options, RosOptions(floor_rounds=1), make_suite(2, 5, options.sim))
-    assert {k: floor[k] for k in canned} == canned
-    assert 0 < floor["process_boundary"] < 100
-    assert f"{floor['process_boundary']:.3f} ms per move for any process boundary" in report._floor_lines(floor)[0]
+    seen, real = [], ipc_floor.measure
+
+    def measure(options, sim, suite):
+        seen.append((options.strategy, options.strategy_options, len(suite)))
+        return real(options, sim, suite)
+    monkeypatch.setattr(ipc_floor, "measure", measure)
+    options = options_from(parser().parse_args(["--max-moves", "40", "--seed", "5", "--strategies", "greedy",
+                                                "--strategy-options", "{home_selection: fixed}"]))
+    ms = ros_bench.process_boundary("greedy", options, RosOptions(floor_rounds=1), make_suite(2, 5, options.sim))
+    assert seen == [("greedy", {"home_selection": "fixed"}, 2)] and 0 < ms < 100
+    row = {"strategy": "greedy", "throws": 2, "caught_over_ros": 2, "moves": 9, "same_outcome": 2,
+           **dict.fromkeys(ros_bench.MEDIAN_KEYS, 1.0), "process_boundary_ms_per_move": ms}
+    headings, (cells,) = ros_bench.ros_cells({"comparison": [row]})
+    assert cells[headings.index("any process boundary ms/move")] == f"{ms:.2f}"
 
 
 def test_paired_rounds_give_the_median_of_each_rounds_own_overhead():

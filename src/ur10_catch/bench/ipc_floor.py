@@ -28,13 +28,14 @@ ARM_CALLS = ("move_j_pose", "move_l", "move_joints", "feedback", "tool_pose", "j
 
 @dataclass(frozen=True)
 class IpcOptions:
-    """Throws per round, interleaved rounds, the strategy, the suite's seed and move budget."""
+    """Throws per round, interleaved rounds, the strategy (and its options), the suite's seed and move budget."""
 
     throws: int = 10
     rounds: int = 3
     strategy: str = "greedy"
     seed: int = 2026
     max_moves: int = 300
+    strategy_options: dict | None = None
 
 
 def _serve(conn, sim: SimConfig, suite: list, seed: int) -> None:
@@ -71,7 +72,7 @@ PipeArm.__abstractmethods__ = frozenset()
 
 def run_records(options: IpcOptions, sim: SimConfig, suite: list, conn=None) -> list:
     """The strategy's records on ``suite``, in-process or (``conn``) with the World in the child."""
-    strategy = worker_strategy(options.strategy, sim.profile)
+    strategy = worker_strategy(options.strategy, sim.profile, options.strategy_options, sim.noise)
     records = []
     for i in range(len(suite)):
         if conn is None:

@@ -112,17 +112,11 @@ def _floor_lines(floor: dict | None) -> list:
     return ["rospy's own floor, measured the same way just after (`python -m ur10_catch.ros.floor_bench`: its "
             "own master on loopback, a persistent MovePose service, median of interleaved rounds): "
             f"{floor['canned']:.3f} ms per call with a canned reply, {floor['canned_and_thread_publishes']:.3f} ms "
-            "with the six state topics published by a thread after each call, as the simulation node does"
-            + _boundary_words(floor.get("process_boundary")) + ".", ""]
-
-
-def _boundary_words(ms: float | None) -> str:
-    """What any process boundary costs per move beside rospy's floor, when it was measured."""
-    if ms is None:
-        return ""
-    return (f"; and {ms:.3f} ms per move for any process boundary, no ROS (`python -m ur10_catch.bench.ipc_floor`: "
-            "the same throws with the World in a forked child over a pipe, minus in-process, median of "
-            "interleaved rounds)")
+            "with the six state topics published by a thread after each call, as the simulation node does. "
+            "The column \"any process boundary\" is what the same strategy's moves cost over any process "
+            "boundary, no ROS (`python -m ur10_catch.bench.ipc_floor --strategy NAME`: the same throws with the "
+            "World in a forked child over a pipe, minus in-process, median of interleaved rounds): a move after "
+            "long thinking wakes a colder process than one of a run of quick moves.", ""]
 
 
 def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list | None = None,

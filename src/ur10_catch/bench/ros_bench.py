@@ -243,20 +243,25 @@ def compare(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
         mine = [[r for r in run if r.strategy == name] for run in local]
         rows.append(_median_row([_row(name, throws, there[name], mine[i], mine[i + 1])
                                  for i, there in enumerate(over_ros)]))
-    floor = floors(options, ros, suite[:throws]) if ros.floor_calls > 0 else None
+    floor = None
+    if ros.floor_calls > 0:
+        from ..ros.floor_bench import measure  # child processes too; no rospy in this one
+        floor = measure(ros.floor_calls, ros.floor_rounds)
+        for row in rows:
+            row["process_boundary_ms_per_move"] = None if row.get("error") else process_boundary(
+                row["strategy"], options, ros, suite[:throws])
     return {"throws": throws, "records": records, "comparison": rows, "floor_ms": floor}
 
 
-def floors(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
-    """What the ROS overhead is judged against (ms): rospy's own floor per call (ros.floor_bench's variants),
-    and ``process_boundary``, what any process boundary costs per move (bench.ipc_floor's overhead: the World
-    in a forked child over a pipe, no ROS) on the same throws."""
-    from ..ros.floor_bench import measure  # child processes too; no rospy in this one
+def process_boundary(strategy: str, options: BenchOptions, ros: RosOptions, suite: list) -> float:
+    """What any process boundary costs ``strategy`` per move (ms) on the same throws: bench.ipc_floor's
+    overhead (the World in a forked child over a pipe, no ROS). Per strategy: a move after long thinking
+    (the model's) wakes a colder process than one of a run of quick moves (greedy's)."""
     from .ipc_floor import IpcOptions
     from .ipc_floor import measure as pipe_measure
-    pipe = pipe_measure(IpcOptions(throws=len(suite), rounds=ros.floor_rounds, seed=options.seed,
-                                   max_moves=options.max_moves), options.sim, suite)
-    return {**measure(ros.floor_calls, ros.floor_rounds), "process_boundary": pipe["overhead"]}
+    return pipe_measure(IpcOptions(throws=len(suite), rounds=ros.floor_rounds, strategy=strategy, seed=options.seed,
+                                   max_moves=options.max_moves, strategy_options=options.options_of(strategy)),
+                        options.sim, suite)["overhead"]
 
 
 def failures(section: dict) -> list:
@@ -275,8 +280,13 @@ ROS_COLUMNS = (
     ("move call ms in-process", lambda c: f"{c['move_call_ms_in_process']:.2f}"),
     ("move call ms over ROS", lambda c: f"{c['move_call_ms_over_ros']:.2f}"),
     ("ROS overhead ms/move", lambda c: f"{c['overhead_ms_per_move']:.2f}"),
+    ("any process boundary ms/move", lambda c: _ms(c.get("process_boundary_ms_per_move"))),
     ("same outcome as in-process", lambda c: f"{c['same_outcome']}/{c['throws']}"),
 )
+
+
+def _ms(value: float | None) -> str:
+    return "-" if value is None else f"{value:.2f}"
 
 
 def _cells_of(row: dict) -> list:
