@@ -13,7 +13,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, UInt32
 from std_srvs.srv import Trigger
 
-from ur10_catch.srv import MoveJoints, MovePose
+from ur10_catch.srv import MoveJoints, MovePose, MovePoseRequest
 
 from .. import kinematics
 from ..arm import Arm, checked_motion
@@ -91,6 +91,7 @@ class RosArm(Arm):
         self.timeout_s = timeout_s
         self._ns = namespace
         self._latest = _Latest()
+        self._request = MovePoseRequest()
         rospy.on_shutdown(self._latest.wake)
         for topic, kind in TOPICS.items():
             rospy.Subscriber(self._name(topic), kind, self._latest.callback(topic), queue_size=1, tcp_nodelay=True)
@@ -171,11 +172,19 @@ class RosArm(Arm):
         self._commanded = None if self._last.success else self._commanded
         return self._last
 
+    def _pose_request(self, pose: Pose, speed_scale: float) -> MovePoseRequest:
+        """The one MovePose request, filled in: the call serializes it before returning, so each move
+        reuses it rather than making four messages (RosArm, like a persistent ServiceProxy, serves one
+        thread)."""
+        conversions.set_pose_msg(self._request.target, pose)
+        self._request.speed_scale = speed_scale
+        return self._request
+
     def move_j_pose(self, pose: Pose, speed_scale: float = 0.0) -> MoveResult:
-        return self._move("move_j_pose", conversions.pose_to_msg(pose), speed_scale)
+        return self._move("move_j_pose", self._pose_request(pose, speed_scale))
 
     def move_l(self, pose: Pose, speed_scale: float = 0.0) -> MoveResult:
-        return self._move("move_l", conversions.pose_to_msg(pose), speed_scale)
+        return self._move("move_l", self._pose_request(pose, speed_scale))
 
     def move_joints(self, positions, speed_scale: float = 0.0) -> MoveResult:
         commanded = [float(q) for q in positions]

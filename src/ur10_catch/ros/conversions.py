@@ -25,10 +25,18 @@ def pose_from_msg(msg: PoseMsg) -> Pose:
 
 
 def pose_to_msg(pose: Pose) -> PoseMsg:
-    """geometry_msgs/Pose from a core Pose (every move's request and response make one: positional
-    arguments and tolist take half the time of keywords and a float() per value)."""
+    """geometry_msgs/Pose from a core Pose (every move's response makes one: positional arguments and
+    tolist take half the time of keywords and a float() per value)."""
     return PoseMsg(Point(*np.asarray(pose.position, dtype=float).tolist()),
                    Quaternion(*np.asarray(pose.orientation, dtype=float).tolist()))
+
+
+def set_pose_msg(msg: PoseMsg, pose: Pose) -> PoseMsg:
+    """Write a core Pose into an existing geometry_msgs/Pose (a reused request: no messages made)."""
+    p, q = msg.position, msg.orientation
+    p.x, p.y, p.z = np.asarray(pose.position, dtype=float).tolist()
+    q.x, q.y, q.z, q.w = np.asarray(pose.orientation, dtype=float).tolist()
+    return msg
 
 
 def pose_stamped(pose: Pose, stamp) -> PoseStamped:
