@@ -314,11 +314,15 @@ class ThrowSimNode:
             self._sent[key] = value
 
     def _publish_changes(self) -> None:
-        """/feedback once for every change captured since the last call, in order; each is a reading."""
+        """/feedback once for every change captured since the last call, in order; each is a reading. With no
+        subscriber, only the last change's message is made (the latched one a later subscriber gets): making
+        one for each change of a run of moves took the interpreter from the moves themselves."""
+        publisher = self._pubs["feedback"]
+        listened = publisher.get_num_connections() > 0
         while self._changes:
             state = self._changes.popleft()
-            self._pubs["feedback"].publish(conversions.feedback_msg(state.throw_id, state.feedback, state.pose,
-                                                                    state.stamp))
+            if listened or not self._changes:
+                publisher.publish(conversions.feedback_msg(state.throw_id, state.feedback, state.pose, state.stamp))
             self._readings.add(Reading(state.throw_id, state.pose, state.feedback))
             self._drawn, self._markers_stale = state, True
 
