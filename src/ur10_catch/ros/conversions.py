@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
-from geometry_msgs.msg import Point, PoseStamped, Quaternion
 from geometry_msgs.msg import Pose as PoseMsg
+from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Header
 
@@ -25,14 +25,14 @@ def pose_from_msg(msg: PoseMsg) -> Pose:
 
 
 def pose_to_msg(pose: Pose) -> PoseMsg:
-    """geometry_msgs/Pose from a core Pose (every move's response makes one: positional arguments and
-    tolist take half the time of keywords and a float() per value)."""
-    return PoseMsg(Point(*np.asarray(pose.position, dtype=float).tolist()),
-                   Quaternion(*np.asarray(pose.orientation, dtype=float).tolist()))
+    """geometry_msgs/Pose from a core Pose."""
+    return set_pose_msg(PoseMsg(), pose)
 
 
 def set_pose_msg(msg: PoseMsg, pose: Pose) -> PoseMsg:
-    """Write a core Pose into an existing geometry_msgs/Pose (a reused request: no messages made)."""
+    """Write a core Pose into a geometry_msgs/Pose, in place (every move's request and response carry one:
+    setting the fields from tolist takes a quarter of the time of messages made with keywords and a float()
+    per value); a position that is not 3 values or a quaternion that is not 4 raises ValueError."""
     p, q = msg.position, msg.orientation
     p.x, p.y, p.z = np.asarray(pose.position, dtype=float).tolist()
     q.x, q.y, q.z, q.w = np.asarray(pose.orientation, dtype=float).tolist()
