@@ -28,4 +28,5 @@
   <exec_depend>python3-yaml</exec_depend>   <!-- the strategy options (YAML or JSON) -->
 
   <test_depend>rostest</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>   <!-- tests/ros_sim_checks.py reads /rosout -->
 </package>

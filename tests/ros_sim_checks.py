@@ -2,12 +2,14 @@
 """rostest checks of throw_sim: responses match the topics, refusals keep the arm, a catch brings a new throw."""
 
 import threading
+import time
 import unittest
 
 import numpy as np
 import rospy
 import rostest
 from geometry_msgs.msg import Pose as PoseMsg
+from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, UInt32
 from ur10_catch.srv import MoveJoints, MovePose
@@ -16,6 +18,7 @@ from ur10_catch import kinematics
 from ur10_catch.bullet import BulletScene
 from ur10_catch.reach import Reach
 from ur10_catch.ros import conversions, params
+from ur10_catch.ros.sim_node import REFUSAL_LOG_PERIOD_S
 from ur10_catch.throws import Throw
 
 TIMEOUT_S = 20.0
@@ -94,6 +97,29 @@ class SimServices(unittest.TestCase):
         self.assertIn("collision", folded.message)
         after = self.topics.next("joint_states").position
         np.testing.assert_allclose(after, before, atol=1e-12)
+
+    def test_a_burst_of_refusals_is_logged_once_and_counted_in_the_next_line(self):
+        lines = []
+        rosout = rospy.Subscriber("/rosout", Log, lambda m: lines.append(m.msg)
+                                  if m.name.endswith("throw_sim") and m.msg.startswith("move ") else None)
+        deadline = time.monotonic() + TIMEOUT_S
+        while rosout.get_num_connections() == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(REFUSAL_LOG_PERIOD_S + 0.2)     # earlier tests' refusals are a period behind
+        nan = PoseMsg()
+        nan.position.x, nan.orientation.w = float("nan"), 1.0
+        for _ in range(5):
+            self.assertFalse(self.move_j_pose(nan, 0.0).success)
+        time.sleep(0.5)
+        self.assertEqual(len(lines), 1, lines)
+        self.assertIn("NaN", lines[0])
+        time.sleep(REFUSAL_LOG_PERIOD_S)
+        self.assertFalse(self.move_j_pose(nan, 0.0).success)
+        while len(lines) < 2 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        rosout.unregister()
+        self.assertEqual(len(lines), 2, lines)
+        self.assertTrue(lines[1].endswith("(4 more since the last logged)"), lines[1])
 
     def test_extreme_requests_are_refused_and_the_node_keeps_serving(self):
         far = PoseMsg()
