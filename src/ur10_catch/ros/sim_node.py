@@ -46,7 +46,7 @@ CHANGE_QUIET_S = 0.002
 CHANGE_MAX_DELAY_S = 0.05
 CHANGES_KEPT = 1000        # changes waiting for /feedback (a bound, never reached at any real move rate)
 # Refused moves on rosout at most once a second (s), the first at once, then with the count of those left out:
-# a line on rosout costs about 1 ms, twice a move, and a search refused often paid it on every refusal.
+# a line on rosout costs about 1 ms (two whole moves), and a search refused often paid it on every refusal.
 REFUSAL_LOG_PERIOD_S = 1.0
 _ROSOUT = {"info": rospy.loginfo, "warn": rospy.logwarn, "error": rospy.logerr}
 
