@@ -52,7 +52,7 @@ class PosteriorConfig:
     seed: int = 0
     project_exact: bool = True
     pool: int = 5000
-    projected: int = 300
+    projected: int = 150            # 300 cost a quarter more time for the same moves (1000 tuning throws)
     projected_first: int = 0
     min_projected: int = 10
     projection: ProjectionConfig = field(default_factory=ProjectionConfig)

@@ -30,7 +30,7 @@ class ProjectionConfig:
 
     sigma_distance_m: float = 0.01
     sigma_angle_deg: float = 1.0
-    iterations: int = 5
+    iterations: int = 4        # a fifth step changed no outcome on 600 tuning throws
     damping: float = 1e-6
     max_step: float = 0.2
     fd_step: float = 1e-6
