@@ -176,3 +176,36 @@ def errors_array(launch_points, velocities, gravity_mps2: float, points, hands) 
     h = np.atleast_2d(np.asarray(hands, dtype=float))
     cos = (vx * h[:, 0] + vy * h[:, 1] + wz * h[:, 2]) / np.sqrt(vx * vx + vy * vy + wz * wz)
     return distance, np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+
+
+def frame_with_z(z_axis, roll_rad: float = 0.0) -> np.ndarray:
+    """transforms.frame_with_z with numpy's cross products (main 07795dd)."""
+    from ur10_catch.transforms import axis_rotation
+    z = np.asarray(z_axis, dtype=float)
+    z = z / np.linalg.norm(z)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = np.cross(helper, z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    return np.column_stack([x, y, z]) @ axis_rotation(2, roll_rad)
+
+
+def position_jacobian(q, model: Ur10Model = kinematics.UR10, eps: float = 1e-6) -> np.ndarray:
+    """tool0's positional Jacobian (3 x 6) by forward differences of forward kinematics (main 07795dd)."""
+    p0 = forward(q, model)[:3, 3]
+    J = np.empty((3, 6))
+    for i in range(6):
+        dq = np.array(q, dtype=float)
+        dq[i] += eps
+        J[:, i] = (forward(dq, model)[:3, 3] - p0) / eps
+    return J
+
+
+def scoring_rows(theta: np.ndarray, w: np.ndarray) -> tuple:
+    """(weights, rows) of the distinct rows of theta in order of first occurrence, each with its copies'
+    summed weight, by np.unique(axis=0) (Posterior.scoring_particles, main 07795dd)."""
+    rows, first, inverse = np.unique(theta, axis=0, return_index=True, return_inverse=True)
+    order = np.argsort(first, kind="stable")
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    return np.bincount(rank[inverse.reshape(-1)], weights=w, minlength=len(order)), rows[order]

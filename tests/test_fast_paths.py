@@ -269,3 +269,70 @@ def test_collision_checks_equal_main_s_placing(scene):
     assert 100 < hits < len(qs) - 100
     ref.place_each(scene, shown)
     assert scene.link_pose("tool0") is not None
+
+
+@pytest.mark.parametrize("radius_m", [0.05, 0.3])
+def test_errors_near_are_the_arrays_where_near_and_inf_only_where_far(radius_m):
+    """errors_near: errors_array's bits wherever it computes, inf only where the exact distance is at least
+    the radius (may_pass_within never rules out a near pair), and most far pairs ruled out."""
+    from ur10_catch.feedback import errors_array, errors_near, may_pass_within
+    rng = np.random.default_rng(31)
+    p0, v = flights(rng, 300)
+    q = points_for(rng, p0, v, 200)
+    near_flight = p0[rng.integers(0, 300, 100)] + rng.normal(0.0, 0.03, (100, 3))   # points near launches
+    q, h = np.vstack([q, near_flight]), unit_hands(rng, 300)
+    (d, a), (dn, an) = errors_array(p0, v, 9.81, q, h), errors_near(p0, v, 9.81, q, h, radius_m)
+    computed = np.isfinite(dn)
+    assert np.array_equal(computed, may_pass_within(p0, v, 9.81, q, radius_m))
+    assert np.array_equal(dn[computed], d[computed]) and np.array_equal(an[computed], a[computed], equal_nan=True)
+    assert np.all(d[~computed] >= radius_m) and np.all(np.isinf(an[~computed]))
+    near, far = d < radius_m, d >= radius_m
+    assert near.sum() > 300 and np.mean(~computed[far]) > 0.5
+
+
+def test_errors_pairs_equal_the_arrays_bit_for_bit():
+    from ur10_catch.feedback import errors_array, errors_pairs
+    rng = np.random.default_rng(32)
+    p0, v = flights(rng, 200)
+    q, h = points_for(rng, p0, v, 60), unit_hands(rng, 60)
+    d, a = errors_array(p0, v, 9.81, q, h)
+    i, j = rng.integers(0, 200, 5000), rng.integers(0, 60, 5000)
+    dp, ap = errors_pairs(p0[i], v[i], 9.81, q[j], h[j])
+    assert np.array_equal(dp, d[i, j]) and np.array_equal(ap, a[i, j], equal_nan=True)
+
+
+def test_frame_with_z_equals_numpy_s_cross_products_bit_for_bit():
+    from ur10_catch.transforms import frame_with_z
+    rng = np.random.default_rng(33)
+    for _ in range(3000):
+        z = rng.normal(size=3) * rng.choice([1.0, 1e-9, 1e9])
+        if rng.random() < 0.2:
+            z = np.eye(3)[rng.integers(0, 3)] * rng.choice([-1.0, 1.0])
+        roll = rng.uniform(0.0, 2 * np.pi)
+        assert np.array_equal(frame_with_z(z, roll), ref.frame_with_z(z, roll)), (z, roll)
+
+
+def test_position_jacobian_is_the_forward_kinematics_derivative():
+    """The exact Jacobian against forward differences (1e-6 rad: their error is ~1e-6 m/rad), and the
+    manipulability built on it against the differences', at random joints and at singular ones."""
+    from ur10_catch.reach import manipulability
+    rng = np.random.default_rng(34)
+    for q in np.vstack([rng.uniform(LOWER, UPPER, size=(300, 6)), special_joints(rng, 300)]):
+        J, J_ref = kinematics.position_jacobian(q), ref.position_jacobian(q)
+        assert np.allclose(J, J_ref, atol=5e-6), q
+        m_ref = np.sqrt(max(np.linalg.det(J_ref @ J_ref.T), 0.0))
+        assert abs(manipulability(q, kinematics.UR10) - m_ref) < 1e-5, q
+
+
+def test_scoring_rows_group_as_numpy_s_unique():
+    from ur10_catch.strategies.posterior import distinct_rows
+    rng = np.random.default_rng(35)
+    for _ in range(300):
+        base = rng.uniform(size=(int(rng.integers(1, 300)), 6))
+        theta = base[rng.integers(0, len(base), 250)]
+        theta[:, rng.integers(0, 6)] = rng.choice([0.5, theta[0, 0]])     # a shared column: ties in one key
+        w = rng.uniform(size=250)
+        first, inverse = distinct_rows(theta)
+        weights, rows = ref.scoring_rows(theta, w)
+        assert np.array_equal(theta[first], rows)
+        assert np.array_equal(np.bincount(inverse, weights=w, minlength=len(first)), weights)

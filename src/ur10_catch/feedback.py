@@ -119,12 +119,15 @@ def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> 
     is a cubic in t; its real roots in (0, flight time) and both end points are the candidates, in the order
     0, flight time, roots, the first least kept (as argmin over them all would).
     """
-    g = gravity_mps2
     p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
-    vx, vy, vz = v[:, 0:1], v[:, 1:2], v[:, 2:3]                                     # M x 1, m/s
     q = np.atleast_2d(np.asarray(points, dtype=float))
     rx, ry, rz = p0[:, 0:1] - q[:, 0], p0[:, 1:2] - q[:, 1], p0[:, 2:3] - q[:, 2]   # M x N, m
-    T = fall_time(p0[:, 2:3], vz, g)                                                 # flight time, M x 1
+    return _closest(rx, ry, rz, v[:, 0:1], v[:, 1:2], v[:, 2:3], fall_time(p0[:, 2:3], v[:, 2:3], gravity_mps2),
+                    gravity_mps2)
+
+
+def _closest(rx, ry, rz, vx, vy, vz, T, g: float) -> tuple:
+    """closest_approach from the offsets at launch r (M x N, m), velocities v and flight times T (M x 1; m/s, s)."""
     offset = _Offset(rx, ry, rz, vx, vy, vz, g)
     d2_0 = rx * rx + ry * ry + rz * rz   # offset.squared(0.0), in fewer operations
     d2_T = offset.squared(T)
@@ -141,6 +144,52 @@ def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> 
         if j.size:
             offset.keep_nearer(best_t.reshape(-1), best_d2.reshape(-1), three[j], root[j])
     return best_t, np.sqrt(best_d2)
+
+
+def may_pass_within(launch_points, velocities, gravity_mps2: float, points, radius_m: float) -> np.ndarray:
+    """Whether each of M flights may come within ``radius_m`` of each of N points (M x N): False only where
+    it certainly does not, so that exact errors need be taken only where True (see _may_pass)."""
+    p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
+    q = np.atleast_2d(np.asarray(points, dtype=float))
+    rx, ry, rz = p0[:, 0:1] - q[:, 0], p0[:, 1:2] - q[:, 1], p0[:, 2:3] - q[:, 2]
+    T = fall_time(p0[:, 2:3], v[:, 2:3], gravity_mps2)
+    return _may_pass(rx, ry, rz, v[:, 0:1], v[:, 1:2], v[:, 2:3], T, gravity_mps2, radius_m)
+
+
+def _may_pass(rx, ry, rz, vx, vy, vz, T, g: float, radius_m: float) -> np.ndarray:
+    """may_pass_within from the offsets at launch r (M x N, m), velocities v and flight times T (M x 1).
+
+    The horizontal motion is a line: the horizontal distance is under the radius only in a window of time
+    around the horizontally nearest one, and there the height must come within the radius too (its range
+    over the window, a parabola's, is exact). A little slack keeps rounding on the safe side; a flight with
+    (almost) no horizontal motion may pass anywhere.
+    """
+    reach = radius_m * (1.0 + 1e-9) + 1e-12
+    level2 = vx * vx + vy * vy                                           # horizontal speed^2, M x 1
+    upright = level2 <= 1e-12
+    inv = 1.0 / np.where(upright, 1.0, level2)
+    side2 = rx * vy - ry * vx                                            # the nearest horizontal distance^2
+    side2 *= side2
+    side2 *= inv
+    mid = rx * vx + ry * vy                                              # minus its time
+    mid *= inv
+    half = np.maximum(reach * reach - side2, 0.0)
+    half *= inv
+    np.sqrt(half, out=half)
+    lo = np.maximum(-mid - half, 0.0)
+    hi = np.minimum(half - mid, T)
+    apex = np.clip(vz / g, lo, hi)               # the height's range over [lo, hi] includes its apex's
+    low = high = None
+    for t in (lo, hi, apex):
+        z = vz - 0.5 * g * t
+        z *= t
+        z += rz                                                          # the height above the point, m
+        low, high = (z, z.copy()) if low is None else (np.minimum(low, z, out=low), np.maximum(high, z, out=high))
+    near = side2 < reach * reach
+    near &= lo <= hi
+    near &= low < reach
+    near &= high > -reach
+    return near | upright
 
 
 def _cubic_b_c(rx, ry, rz, vx, vy, vz, g: float) -> tuple:
@@ -271,16 +320,50 @@ def errors_array(launch_points, velocities, gravity_mps2: float, points, hands) 
 def _errors_block(p0, v, gravity_mps2: float, q, h) -> tuple:
     """errors() for throws p0, v (M x 3; m, m/s) at tool positions q (N x 3, m) with hands h (N x 3)."""
     t, distance = closest_approach(p0, v, gravity_mps2, q)
-    vx, vy, wz = v[:, 0:1], v[:, 1:2], v[:, 2:3] - gravity_mps2 * t
-    cos = vx * h[:, 0]              # (v . h) / |v| at the closest time, in place
-    cos += vy * h[:, 1]
-    speed = wz * h[:, 2]
+    return distance, _angle(v[:, 0:1], v[:, 1:2], v[:, 2:3] - gravity_mps2 * t, h[:, 0], h[:, 1], h[:, 2])
+
+
+def errors_pairs(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
+    """errors() of K (throw, pose) pairs: launch points, velocities, tool positions, hands K x 3 each; the
+    distances (K, m) and angles (K, deg) are errors_array's for the same throw and pose, bit for bit."""
+    p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
+    q, h = np.atleast_2d(np.asarray(points, dtype=float)), np.atleast_2d(np.asarray(hands, dtype=float))
+    r = [p0[:, i:i + 1] - q[:, i:i + 1] for i in range(3)]                            # K x 1 each, m
+    vx, vy, vz = v[:, 0:1], v[:, 1:2], v[:, 2:3]
+    t, distance = _closest(*r, vx, vy, vz, fall_time(p0[:, 2:3], vz, gravity_mps2), gravity_mps2)
+    angle = _angle(vx, vy, vz - gravity_mps2 * t, h[:, 0:1], h[:, 1:2], h[:, 2:3])
+    return distance[:, 0], angle[:, 0]
+
+
+def errors_near(launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
+    """errors_array's (M x N) where a flight may pass within ``radius_m`` of a point (may_pass_within), and
+    inf for both errors elsewhere: the same figures where they are near, for the work of the near pairs."""
+    p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
+    q, h = np.atleast_2d(np.asarray(points, dtype=float)), np.atleast_2d(np.asarray(hands, dtype=float))
+    rx, ry, rz = p0[:, 0:1] - q[:, 0], p0[:, 1:2] - q[:, 1], p0[:, 2:3] - q[:, 2]   # M x N, m
+    vx, vy, vz = v[:, 0:1], v[:, 1:2], v[:, 2:3]
+    T = fall_time(p0[:, 2:3], vz, gravity_mps2)
+    at = np.flatnonzero(_may_pass(rx, ry, rz, vx, vy, vz, T, gravity_mps2, radius_m))
+    i, j = at // len(q), at % len(q)                                                 # throw, pose
+    pair = [x.ravel()[at, None] for x in (rx, ry, rz)] + [x[i] for x in (vx, vy, vz, T)]
+    t, distance = _closest(*pair, gravity_mps2)
+    angle = _angle(pair[3], pair[4], pair[5] - gravity_mps2 * t, h[j, 0:1], h[j, 1:2], h[j, 2:3])
+    d, a = np.full(rx.size, np.inf), np.full(rx.size, np.inf)
+    d[at], a[at] = distance[:, 0], angle[:, 0]
+    return d.reshape(rx.shape), a.reshape(rx.shape)
+
+
+def _angle(vx, vy, wz, hx, hy, hz) -> np.ndarray:
+    """The angle (deg) between the velocity (vx, vy, wz) at the closest time and the hand (hx, hy, hz)."""
+    cos = vx * hx              # (v . h) / |v| at the closest time, in place
+    cos += vy * hy
+    speed = wz * hz
     cos += speed
     np.multiply(wz, wz, out=speed)
     speed += vx * vx + vy * vy
     cos /= np.sqrt(speed, out=speed)
     np.clip(cos, -1.0, 1.0, out=cos)
-    return distance, np.degrees(np.arccos(cos, out=cos), out=cos)
+    return np.degrees(np.arccos(cos, out=cos), out=cos)
 
 
 def closest_time(throw: Throw, point) -> float:

@@ -85,6 +85,17 @@ def forward(q, model: Ur10Model = UR10) -> np.ndarray:
     return T
 
 
+def position_jacobian(q, model: Ur10Model = UR10) -> np.ndarray:
+    """d tool0 position / d q (3 x 6, m/rad), exactly: joint i turns about frame i-1's z axis through its origin."""
+    M = _dh_matrices(q, model)
+    frames = [np.eye(4)]
+    for i in range(6):
+        frames.append(frames[-1] @ M[i])
+    F = np.array(frames[:6])
+    z, arm = F[:, :3, 2], frames[6][:3, 3] - F[:, :3, 3]                 # 6 x 3 each
+    return (z[:, [1, 2, 0]] * arm[:, [2, 0, 1]] - z[:, [2, 0, 1]] * arm[:, [1, 2, 0]]).T   # z x arm
+
+
 def _dh_matrices(q, model: Ur10Model) -> np.ndarray:
     """_dh_matrix of every joint (6 x 4 x 4) for joint angles q (rad): the cosines and sines from numpy on the
     six angles at once, the products in scalar math (the same IEEE operations), one array built from them."""

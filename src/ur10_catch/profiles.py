@@ -20,6 +20,7 @@ from .config import CatchConfig, ThrowConfig
 from .error_gradients import errors_with_gradients
 from .feedback import Feedback
 from .feedback import errors as exact_errors
+from .feedback import errors_near as exact_errors_near
 from .throws import Throw, fall_time, launch_velocity
 from .transforms import Pose, axis_rotation, frame_with_z, quat_to_matrix
 
@@ -46,6 +47,11 @@ class Profile(ABC):
     @abstractmethod
     def errors(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
         """Distance errors (M x N, m) and angular errors (M x N, deg) of M throws at N tool poses."""
+
+    def errors_near(self, launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
+        """errors(), except that pairs certainly farther apart than ``radius_m`` (m) may read inf for both: for
+        scores that count only near pairs, at the cost of those. This default takes every pair."""
+        return self.errors(launch_points, velocities, gravity_mps2, points, hands)
 
     def errors_with_gradients(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
         """errors() and their derivatives by (x0, y0, z0, vx, vy, vz): M x N x 6 each (m and deg per unit);
@@ -117,6 +123,9 @@ class ExactProfile(Profile):
 
     def errors(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
         return exact_errors(launch_points, velocities, gravity_mps2, points, hands)
+
+    def errors_near(self, launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
+        return exact_errors_near(launch_points, velocities, gravity_mps2, points, hands, radius_m)
 
     def errors_with_gradients(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
         return errors_with_gradients(launch_points, velocities, gravity_mps2, points, hands)

@@ -29,14 +29,8 @@ class CatchOption:
 
 
 def manipulability(q, model: Ur10Model) -> float:
-    """Yoshikawa's measure of the positional Jacobian (finite differences): larger is better conditioned."""
-    eps = 1e-6
-    p0 = kinematics.forward(q, model)[:3, 3]
-    J = np.empty((3, 6))
-    for i in range(6):
-        dq = np.array(q, dtype=float)
-        dq[i] += eps
-        J[:, i] = (kinematics.forward(dq, model)[:3, 3] - p0) / eps
+    """Yoshikawa's measure sqrt(det(J J^T)) (m^3) of the positional Jacobian: larger is better conditioned."""
+    J = kinematics.position_jacobian(q, model)
     return float(np.sqrt(max(np.linalg.det(J @ J.T), 0.0)))
 
 

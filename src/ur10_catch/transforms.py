@@ -159,12 +159,17 @@ def frame_with_z(z_axis, roll_rad: float = 0.0) -> np.ndarray:
     """A rotation matrix whose +z is ``z_axis``; ``roll_rad`` turns the frame about that axis."""
     z = np.asarray(z_axis, dtype=float)
     z = z / np.linalg.norm(z)
-    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    x = np.cross(helper, z)
+    helper = (1.0, 0.0, 0.0) if abs(z[0]) < 0.9 else (0.0, 1.0, 0.0)
+    x = np.array(_cross(helper, z.tolist()))
     x /= np.linalg.norm(x)
-    y = np.cross(z, x)
+    y = _cross(z.tolist(), x.tolist())
     R = np.column_stack([x, y, z])
     return R @ axis_rotation(2, roll_rad)
+
+
+def _cross(a, b) -> tuple:
+    """a x b of two 3-sequences of floats: np.cross's operations in scalar math, without its array overhead."""
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 def rotvec_to_quat(rotvec) -> np.ndarray:

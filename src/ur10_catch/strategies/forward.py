@@ -94,6 +94,12 @@ class ThrowSpace:
         p0, v0 = self.launch_state(np.atleast_2d(theta))
         return self.profile.errors(p0, v0, self.gravity_mps2, positions, hands)
 
+    def predict_near(self, theta, positions, hands, radius_m: float) -> tuple:
+        """``predict``, except that pairs certainly farther apart than ``radius_m`` (m) may read inf for both
+        errors (Profile.errors_near): for scores that count only the pairs near a catch."""
+        p0, v0 = self.launch_state(np.atleast_2d(theta))
+        return self.profile.errors_near(p0, v0, self.gravity_mps2, positions, hands, radius_m)
+
     def predict_with_gradients(self, u, positions, hands) -> tuple:
         """(distance M x N m, angle M x N deg, their derivatives M x N x n by the free unit coordinates u (M x n))
         of throws at N tool poses; for profiles whose errors are smooth (Profile.errors_with_gradients)."""

@@ -247,18 +247,31 @@ class Posterior:
         if len(w) > sample:
             keep = systematic(w, sample, np.random.default_rng(self.config.seed + 2))
             theta, w = theta[keep], np.full(sample, 1.0 / sample)
-        theta, first, inverse = np.unique(theta, axis=0, return_index=True, return_inverse=True)
-        order = np.argsort(first, kind="stable")          # the draws' order, not the sorted one
-        rank = np.empty_like(order)
-        rank[order] = np.arange(len(order))
-        return np.bincount(rank[inverse.reshape(-1)], weights=w, minlength=len(order)), theta[order]
+        first, inverse = distinct_rows(theta)
+        return np.bincount(inverse, weights=w, minlength=len(first)), theta[first]
 
     def catch_matrix(self, positions, hands, catch: CatchConfig, soft: float, sample: int) -> tuple:
         """(weights S, thetas S x 6, soft catch S x N in [0, 1]) of the scoring particles at N tool poses."""
         w, theta = self.scoring_particles(sample)
-        d, a = self.space.predict(theta, positions, hands)
+        d, a = self.space.predict_near(theta, positions, hands, catch.distance_threshold_m)   # far: inf, no catch
         margin = np.minimum(1.0 - d / catch.distance_threshold_m, 1.0 - a / catch.angle_threshold_deg)
         return w, theta, np.clip(margin / soft, 0.0, 1.0)
+
+
+def distinct_rows(x: np.ndarray) -> tuple:
+    """(index of each distinct row's first occurrence, in the order they first occur; each row's distinct
+    row number): np.unique(axis=0)'s grouping by a lexicographic sort, without its structured copy."""
+    if len(x) == 0:
+        return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
+    order = np.lexsort(x.T[::-1])                      # stable: a group's first member is its first occurrence
+    ordered = x[order]
+    starts = np.concatenate([[True], np.any(ordered[1:] != ordered[:-1], axis=1)])
+    first = order[starts]
+    rank = np.empty(len(first), dtype=int)
+    rank[np.argsort(first, kind="stable")] = np.arange(len(first))   # groups numbered by first occurrence
+    inverse = np.empty(len(x), dtype=int)
+    inverse[order] = rank[np.cumsum(starts) - 1]
+    return np.sort(first), inverse
 
 
 def _spread(u: np.ndarray) -> np.ndarray:
