@@ -51,7 +51,7 @@ class PosteriorConfig:
     move_scale: float = 0.6
     seed: int = 0
     project_exact: bool = True
-    pool: int = 5000
+    pool: int = 2500                # 5000 cost 1 ms a throw more for the same moves (4000 tuning throws)
     projected: int = 150            # 300 cost a quarter more time for the same moves (1000 tuning throws)
     projected_first: int = 0
     min_projected: int = 10

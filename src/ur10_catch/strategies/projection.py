@@ -30,7 +30,7 @@ class ProjectionConfig:
 
     sigma_distance_m: float = 0.01
     sigma_angle_deg: float = 1.0
-    iterations: int = 4        # a fifth step changed no outcome on 600 tuning throws
+    iterations: int = 3        # a fourth step: mean moves 1.934 against 1.935 on 4000 tuning throws, 1 ms more
     damping: float = 1e-6
     max_step: float = 0.2
     fd_step: float = 1e-6
