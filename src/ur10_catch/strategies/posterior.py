@@ -15,6 +15,7 @@ along it.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -108,6 +109,15 @@ class Posterior:
         self.readings: list = []
         self.cloud = _Cloud(self.prior, np.zeros(len(self.prior)))
         self._pool = self._pool_cost = None   # with projection: prior draws near the readings, their summed squares
+
+    def given(self, readings: list) -> Posterior:
+        """A posterior with this one's prior, settings and caches after ``readings`` alone (this one is left
+        as it is): what it would believe after readings not taken, for looking ahead."""
+        other = copy.copy(self)
+        other.reset()
+        for reading in readings:
+            other.add(reading)
+        return other
 
     def loglik(self, u: np.ndarray, readings: list) -> np.ndarray:
         """Log-likelihood (N x R) of each of R ``readings`` for particles u (N x n): soft-l1 on the
