@@ -1,8 +1,9 @@
 """Speed without changing a single outcome: a short default-suite bench, recorded from main 57ee01d as
 tests/data/bench_outcomes.json (the model's exact-profile records re-recorded when its posterior came to take
 exact readings by projection, when the projection came to move 150 points in 4 steps, and in 3 steps from
-a pool of 2500; greedy's and every suite unchanged), must come out the same (suites, moves, catches, errors
-and traces to 1e-9).
+a pool of 2500; the model's records on both profiles when its particles came to take 2 Metropolis moves a
+stage; greedy's and every suite unchanged), must come out the same (suites, moves, catches, errors and
+traces to 1e-9).
 
 Regenerate (only when an outcome changes on purpose, and say so in the commit):
 ``build/venv/bin/python tests/test_outcomes_fixture.py``.

@@ -48,7 +48,7 @@ class PosteriorConfig:
     tail: float = 3.0
     ess_fraction: float = 0.3
     max_stages: int = 6
-    moves: int = 3
+    moves: int = 2                  # 3: the same mean moves on 7000 throws of both exact cells, 4.5 ms more if noisy
     move_scale: float = 0.6
     seed: int = 0
     project_exact: bool = True
