@@ -119,11 +119,17 @@ def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> 
     is a cubic in t; its real roots in (0, flight time) and both end points are the candidates, in the order
     0, flight time, roots, the first least kept (as argmin over them all would).
     """
+    return _closest(*_offsets(launch_points, velocities, gravity_mps2, points), gravity_mps2)
+
+
+def _offsets(launch_points, velocities, gravity_mps2: float, points) -> tuple:
+    """(rx, ry, rz, vx, vy, vz, T): M throws' offsets from N points at launch (M x N, m), their velocities
+    (M x 1 each, m/s) and flight times (M x 1, s), what _closest and _may_pass work from."""
     p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
     q = np.atleast_2d(np.asarray(points, dtype=float))
-    rx, ry, rz = p0[:, 0:1] - q[:, 0], p0[:, 1:2] - q[:, 1], p0[:, 2:3] - q[:, 2]   # M x N, m
-    return _closest(rx, ry, rz, v[:, 0:1], v[:, 1:2], v[:, 2:3], fall_time(p0[:, 2:3], v[:, 2:3], gravity_mps2),
-                    gravity_mps2)
+    vz = v[:, 2:3]
+    return (p0[:, 0:1] - q[:, 0], p0[:, 1:2] - q[:, 1], p0[:, 2:3] - q[:, 2], v[:, 0:1], v[:, 1:2], vz,
+            fall_time(p0[:, 2:3], vz, gravity_mps2))
 
 
 def _closest(rx, ry, rz, vx, vy, vz, T, g: float) -> tuple:
@@ -149,11 +155,7 @@ def _closest(rx, ry, rz, vx, vy, vz, T, g: float) -> tuple:
 def may_pass_within(launch_points, velocities, gravity_mps2: float, points, radius_m: float) -> np.ndarray:
     """Whether each of M flights may come within ``radius_m`` of each of N points (M x N): False only where
     it certainly does not, so that exact errors need be taken only where True (see _may_pass)."""
-    p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
-    q = np.atleast_2d(np.asarray(points, dtype=float))
-    rx, ry, rz = p0[:, 0:1] - q[:, 0], p0[:, 1:2] - q[:, 1], p0[:, 2:3] - q[:, 2]
-    T = fall_time(p0[:, 2:3], v[:, 2:3], gravity_mps2)
-    return _may_pass(rx, ry, rz, v[:, 0:1], v[:, 1:2], v[:, 2:3], T, gravity_mps2, radius_m)
+    return _may_pass(*_offsets(launch_points, velocities, gravity_mps2, points), gravity_mps2, radius_m)
 
 
 def _may_pass(rx, ry, rz, vx, vy, vz, T, g: float, radius_m: float) -> np.ndarray:
@@ -338,14 +340,12 @@ def errors_pairs(launch_points, velocities, gravity_mps2: float, points, hands) 
 def errors_near(launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
     """errors_array's (M x N) where a flight may pass within ``radius_m`` of a point (may_pass_within), and
     inf for both errors elsewhere: the same figures where they are near, for the work of the near pairs."""
-    p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
-    q, h = np.atleast_2d(np.asarray(points, dtype=float)), np.atleast_2d(np.asarray(hands, dtype=float))
-    rx, ry, rz = p0[:, 0:1] - q[:, 0], p0[:, 1:2] - q[:, 1], p0[:, 2:3] - q[:, 2]   # M x N, m
-    vx, vy, vz = v[:, 0:1], v[:, 1:2], v[:, 2:3]
-    T = fall_time(p0[:, 2:3], vz, gravity_mps2)
-    at = np.flatnonzero(_may_pass(rx, ry, rz, vx, vy, vz, T, gravity_mps2, radius_m))
-    i, j = at // len(q), at % len(q)                                                 # throw, pose
-    pair = [x.ravel()[at, None] for x in (rx, ry, rz)] + [x[i] for x in (vx, vy, vz, T)]
+    h = np.atleast_2d(np.asarray(hands, dtype=float))
+    offsets = _offsets(launch_points, velocities, gravity_mps2, points)
+    rx = offsets[0]                                                                  # M x N, m
+    at = np.flatnonzero(_may_pass(*offsets, gravity_mps2, radius_m))
+    i, j = at // rx.shape[1], at % rx.shape[1]                                       # throw, pose
+    pair = [x.ravel()[at, None] for x in offsets[:3]] + [x[i] for x in offsets[3:]]
     t, distance = _closest(*pair, gravity_mps2)
     angle = _angle(pair[3], pair[4], pair[5] - gravity_mps2 * t, h[j, 0:1], h[j, 1:2], h[j, 2:3])
     d, a = np.full(rx.size, np.inf), np.full(rx.size, np.inf)

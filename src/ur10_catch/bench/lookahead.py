@@ -46,8 +46,12 @@ def best_pose(posterior: Posterior, catch: CatchConfig, choice: ChoiceConfig) ->
 
 def caught(space: ThrowSpace, thetas, points, hands, catch: CatchConfig) -> np.ndarray:
     """Whether each throw (M x 6) is caught at each pose (N): M x N, both errors under their thresholds."""
-    d, a = space.predict(thetas, points, hands)
-    return (d < catch.distance_threshold_m) & (a < catch.angle_threshold_deg)
+    return is_catch(*space.predict(thetas, points, hands), catch)
+
+
+def is_catch(distance_m, angle_deg, catch: CatchConfig) -> np.ndarray:
+    """Where the errors (m, deg) make a catch: profiles.feedback_of's rule, on arrays."""
+    return (distance_m < catch.distance_threshold_m) & (catch.distance_only | (angle_deg < catch.angle_threshold_deg))
 
 
 def look_ahead(posterior: Posterior, candidates: int, samples: int, rng: np.random.Generator,
@@ -59,8 +63,8 @@ def look_ahead(posterior: Posterior, candidates: int, samples: int, rng: np.rand
     points, hands, _ = best_pose(posterior, catch, choice)
     points, hands = points[:candidates], hands[:candidates]
     thetas = posterior.thetas()[rng.choice(len(posterior.weights), 2 * samples, p=posterior.weights)]
-    first = caught(space, thetas, points, hands, catch)                               # 2S x K
     d, a = space.predict(thetas, points, hands)
+    first = is_catch(d, a, catch)                                                     # 2S x K
     within = first.copy()
     for m, k in zip(*np.nonzero(~first)):
         after = posterior.given(start + [Reading(points[k], hands[k], float(d[m, k]), float(a[m, k]))])
