@@ -130,7 +130,7 @@ def test_recording_renders_the_throw(tmp_path, seed_11):
         assert 3 <= image.n_frames == made.frames <= 4 + 3
 
 
-SETUP = RosOptions().setup_bash
+SETUP = Path(__file__).resolve().parents[1] / "build" / "ws" / "devel" / "setup.bash"   # make setup's
 
 
 def test_wait_for_master_says_when_no_master_comes_up():
@@ -163,6 +163,7 @@ def test_ros_client_says_when_the_simulation_never_comes_up():
 @pytest.mark.skipif(not SETUP.is_file(), reason="needs the catkin workspace (make setup)")
 def test_ros_mode_matches_in_process(tmp_path, seed_11):
     doc = run_bench(tmp_path, "--seed", "11", "--throws", "2", "--ros", "--ros-throws", "2", "--floor-calls", "30",
+                   "--ros-setup", str(SETUP),
                    "--ros-rounds", "2")
     ros = doc["ros"]
     assert ros["throws"] == 2 and len(ros["records"]) == 2

@@ -28,8 +28,6 @@ from .runner import run_throw
 from .strategies import make_strategy
 from .world import World
 
-REPO = Path(__file__).resolve().parents[2]
-
 
 @dataclass(frozen=True)
 class PictureOptions:
@@ -129,7 +127,7 @@ def pybullet_picture(path: Path, options: PictureOptions = PictureOptions()) -> 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("out", nargs="?", type=Path, default=REPO / "docs" / "img" / "pybullet.png")
+    parser.add_argument("out", type=Path, help="the PNG to write, e.g. docs/img/pybullet.png")
     parser.add_argument("--seed", type=int, default=PictureOptions.seed)
     parser.add_argument("--moves", type=int, default=PictureOptions.moves)
     args = parser.parse_args(argv)

@@ -82,6 +82,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--ros-rounds", type=int, default=RosOptions.rounds, metavar="N",
                    help=f"with --ros, paired ROS and in-process rounds, figures their medians (default "
                         f"{RosOptions.rounds})")
+    p.add_argument("--ros-setup", type=Path, default=None, metavar="SETUP_BASH",
+                   help="with --ros, the workspace to source (e.g. build/ws/devel/setup.bash); default: this "
+                        "shell's, already sourced")
     p.add_argument("--ros-timeout", type=float, default=30.0,
                    help="s to wait for roscore and the simulation to come up (default 30)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -182,7 +185,8 @@ def _over_ros(args, options: BenchOptions, suite: list) -> tuple:
     """(the JSON ros section, its table cells, failed rows) of the --ros comparison, printed."""
     from .ros_bench import RosOptions, compare, failures, ros_cells
     section = compare(options, RosOptions(throws=args.ros_throws, timeout_s=args.ros_timeout,
-                                          floor_calls=args.floor_calls, rounds=args.ros_rounds), suite)
+                                          floor_calls=args.floor_calls, rounds=args.ros_rounds,
+                                          setup_bash=args.ros_setup), suite)
     cells = ros_cells(section)
     _say("\nover ROS (same throws, own roscore and throw_sim):")
     _say(text_table([], cells))

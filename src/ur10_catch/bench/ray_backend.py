@@ -25,8 +25,8 @@ from pathlib import Path
 from ..exceptions import Ur10CatchError
 from .options import BenchOptions
 
-ROOT = Path(__file__).resolve().parents[3]   # the checkout: src/ur10_catch/bench/ray_backend.py
-SOURCES = ("src/ur10_catch/**/*.py", "src/ur10_catch/**/*.lark", "urdf/**/*")
+ROOT = Path(__file__).resolve().parents[1]   # the installed package: ur10_catch/bench/ray_backend.py
+SOURCES = ("**/*.py", "**/*.lark", "data/**/*")   # the code, the grammar and the URDF
 
 
 class RayBackendError(Ur10CatchError):
@@ -120,7 +120,7 @@ def start(options: BenchOptions, config: RayConfig = RayConfig()):
 
 @functools.cache
 def fingerprint(root: Path = ROOT) -> str:
-    """A short hash of the code and the URDF a record depends on (paths relative to the checkout)."""
+    """A short hash of the code and the URDF a record depends on (paths relative to the package)."""
     digest = hashlib.sha256()
     for path in sorted({p for pattern in SOURCES for p in root.glob(pattern) if p.is_file()}):
         digest.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes())
@@ -132,7 +132,7 @@ def run_chunk(tasks: list, expected: str) -> list:
     from .worker import run_task
     if fingerprint() != expected:
         raise RayBackendError(f"node {socket.gethostname()} runs other ur10_catch code ({fingerprint()}) than "
-                              f"the driver ({expected}): update its checkout ({ROOT})")
+                              f"the driver ({expected}): update its ur10_catch ({ROOT})")
     return [run_task(task) for task in tasks]
 
 

@@ -31,8 +31,6 @@ from .suite import throw_to_list
 from .table import summarise_one
 from .worker import run_suite
 
-REPO = Path(__file__).resolve().parents[3]
-
 
 class RosBenchError(Ur10CatchError):
     """The ROS benchmark could not run: no ROS environment, the master or the simulation did not come up."""
@@ -53,16 +51,22 @@ class RosOptions:
     floor_calls: int = 1000          # rospy's own floor (ros.floor_bench), measured beside: calls per round
     rounds: int = 3                  # paired ROS and in-process rounds; the figures are their medians
     floor_rounds: int = 3
-    setup_bash: Path = REPO / "build" / "ws" / "devel" / "setup.bash"
+    setup_bash: Path | None = None   # a workspace's setup.bash to source; None: this environment, already sourced
 
 
-def ros_environment(setup_bash: Path, port: int, ros_home: Path) -> dict:
-    """This environment with the workspace sourced, the master on loopback ``port``, every node on loopback
-    only, and logs under ``ros_home``."""
-    if not Path(setup_bash).is_file():
+def ros_environment(setup_bash: Path | None, port: int, ros_home: Path) -> dict:
+    """This environment with the workspace sourced (``setup_bash``; None: as it is, which must have one
+    sourced), the master on loopback ``port``, every node on loopback only, and logs under ``ros_home``."""
+    if setup_bash is None:
+        env = dict(os.environ)
+        if "ROS_PACKAGE_PATH" not in env:
+            raise RosBenchError("no ROS workspace in this environment: source one's setup.bash first "
+                                "(make setup builds build/ws) or pass its path (--ros-setup)")
+    elif not Path(setup_bash).is_file():
         raise RosBenchError(f"{setup_bash} not found: run `make setup` to build the catkin workspace")
-    dump = subprocess.run(["bash", "-c", f'source "{setup_bash}" && env -0'], capture_output=True, check=True)
-    env = dict(line.split("=", 1) for line in dump.stdout.decode().split("\0") if "=" in line)
+    else:
+        dump = subprocess.run(["bash", "-c", f'source "{setup_bash}" && env -0'], capture_output=True, check=True)
+        env = dict(line.split("=", 1) for line in dump.stdout.decode().split("\0") if "=" in line)
     env.update(ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1", ROS_HOSTNAME="localhost",
                ROS_HOME=str(ros_home), ROS_LOG_DIR=str(ros_home / "log"))
     return env
@@ -246,7 +250,7 @@ def compare(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
     floor = None
     if ros.floor_calls > 0:
         from ..ros.floor_bench import measure  # child processes too; no rospy in this one
-        floor = measure(ros.floor_calls, ros.floor_rounds)
+        floor = measure(ros.floor_calls, ros.floor_rounds, ros.setup_bash)
         for row in rows:
             row["process_boundary_ms_per_move"] = None if row.get("error") else process_boundary(
                 row["strategy"], options, ros, suite[:throws])

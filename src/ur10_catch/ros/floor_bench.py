@@ -95,14 +95,15 @@ def call(calls: int) -> float:
     return 1000.0 * (time.perf_counter() - start) / calls
 
 
-def measure(calls: int, rounds: int) -> dict:
-    """{variant (PUBLISH): ms per call}: medians over ``rounds`` interleaved rounds."""
-    from ur10_catch.bench.ros_bench import Processes, RosOptions, free_port, ros_environment, wait_for_master
+def measure(calls: int, rounds: int, setup_bash: Path | None = None) -> dict:
+    """{variant (PUBLISH): ms per call}: medians over ``rounds`` interleaved rounds, in the ROS environment of
+    ``setup_bash`` (None: this one, already sourced)."""
+    from ur10_catch.bench.ros_bench import Processes, free_port, ros_environment, wait_for_master
 
     found = {"canned": [], "canned_and_publishes": [], "canned_and_thread_publishes": []}
     with tempfile.TemporaryDirectory(prefix="ur10_catch_floor_") as tmp:
         port = free_port()
-        procs = Processes(ros_environment(RosOptions().setup_bash, port, Path(tmp)), Path(tmp), 5.0)
+        procs = Processes(ros_environment(setup_bash, port, Path(tmp)), Path(tmp), 5.0)
         try:
             core = procs.start("rosmaster", ["rosmaster", "--core", "-p", str(port)])
             wait_for_master(f"http://127.0.0.1:{port}", core, 30.0)

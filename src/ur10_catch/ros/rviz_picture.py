@@ -1,9 +1,9 @@
 """The docs' RViz picture: a throw being worked on, seen in RViz (rviz/catch.rviz) on a private X server.
 
-``python -m ur10_catch.ros.rviz_picture [OUT.png]`` (in a sourced workspace) starts Xvfb, a ROS master on a
+``python -m ur10_catch.ros.rviz_picture OUT.png`` (in a sourced workspace) starts Xvfb, a ROS master on a
 free loopback port (no rosout, as the bench does), ``sim.launch rviz:=true reveal_throw:=true`` on it, then
-makes a few moves of the greedy strategy from this process and writes a screenshot, docs/img/rviz.png by
-default. Everything it starts is stopped in a ``finally``.
+makes a few moves of the greedy strategy from this process and writes a screenshot. Everything it starts is
+stopped in a ``finally``.
 """
 
 from __future__ import annotations
@@ -17,13 +17,11 @@ from pathlib import Path
 import rospy
 
 from ..bench.ros_bench import Processes, RosOptions, free_port, ros_environment, wait_for_master
-from ..pictures import REPO, PictureOptions, screenshot, xvfb
+from ..pictures import PictureOptions, screenshot, xvfb
 from ..profiles import COURSEWORK
 from ..runner import run_throw
 from ..strategies import make_strategy
 from .arm_client import RosArm
-
-LOOPBACK_SHIM = REPO / "build" / "ws" / "devel" / "lib" / "libur10_catch_loopback.so"
 
 
 def rviz_picture(path: Path, options: PictureOptions | None = None, ros: RosOptions | None = None) -> Path:
@@ -32,7 +30,7 @@ def rviz_picture(path: Path, options: PictureOptions | None = None, ros: RosOpti
     with xvfb(options.width, options.height, options.timeout_s) as display, tempfile.TemporaryDirectory() as tmp:
         port = free_port()
         env = ros_environment(ros.setup_bash, port, Path(tmp))
-        env.update(DISPLAY=display, UR10_CATCH_LOOPBACK_PRELOAD=str(LOOPBACK_SHIM if LOOPBACK_SHIM.exists() else ""))
+        env["DISPLAY"] = display   # UR10_CATCH_LOOPBACK_PRELOAD, where the shell has it, goes on (README, "Network")
         procs = Processes(env, Path(tmp), ros.stop_timeout_s)
         try:
             core = procs.start("rosmaster", ["rosmaster", "--core", "-p", str(port)])
@@ -60,7 +58,7 @@ def _work_on_a_throw(env: dict, options: PictureOptions) -> None:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("out", nargs="?", type=Path, default=REPO / "docs" / "img" / "rviz.png")
+    parser.add_argument("out", type=Path, help="the PNG to write, e.g. docs/img/rviz.png")
     parser.add_argument("--seed", type=int, default=PictureOptions.seed)
     parser.add_argument("--moves", type=int, default=PictureOptions.moves)
     args = parser.parse_args(argv)

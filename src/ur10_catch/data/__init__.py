@@ -1,0 +1,1 @@
+"""Data files the package opens at run time: ur10.urdf, the UR10 (also the ROS package's urdf/ur10.urdf)."""
