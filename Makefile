@@ -95,7 +95,8 @@ rostest: setup
 # through the real nodes (--ros), every record in build/bench.json.
 BENCH_ARGS ?=
 bench: setup
-	$(PY) -m ur10_catch.bench --sweep profile=exact,coursework noise=0:0,0.005:0.5,0.01:1 --also-seed 7 --report docs/ --record docs/img/throw.gif --ros --json build/bench.json $(BENCH_ARGS)
+	$(PY) -m ur10_catch.bench --sweep profile=exact,coursework noise=0:0,0.005:0.5,0.01:1 --also-seed 7 --report docs/ \
+	  --record docs/img/throw.gif --ros --ros-setup $(WS)/devel/setup.bash --json build/bench.json $(BENCH_ARGS)
 
 clean:
 	rm -rf $(BUILD)

@@ -1,8 +1,23 @@
-"""Installs the ur10_catch Python package from src/ (called by catkin_python_setup)."""
+"""Installs the ur10_catch Python package from src/, for both ways it is built.
 
-from setuptools import setup
-from catkin_pkg.python_setup import generate_distutils_setup
+- catkin (``catkin_python_setup()`` in CMakeLists.txt): catkin_pkg reads the version from package.xml (catkin
+  requires it here); the package goes to the devel or install space.
+- pip without ROS (``pip install .``): pyproject.toml's [project] holds the metadata, the dependencies and the
+  entry points; this file adds only the packages and their data.
+"""
 
-setup(**generate_distutils_setup(packages=["ur10_catch", "ur10_catch.ros", "ur10_catch.strategies"],
-                                 package_dir={"": "src"},
-                                 package_data={"ur10_catch": ["urscript.lark"]}))  # the URScript grammar
+import setuptools
+
+LAYOUT = {"packages": setuptools.find_packages("src"), "package_dir": {"": "src"},
+          "package_data": {"ur10_catch": ["urscript.lark"], "ur10_catch.data": ["*.urdf"]}}   # grammar, UR10
+# setuptools 61 and later take the metadata from pyproject.toml and warn about any given here too; older ones
+# (Debian 11's 52) know only what setup() is given.
+READS_PYPROJECT = int(setuptools.__version__.split(".")[0]) >= 61
+
+try:
+    from catkin_pkg.python_setup import generate_distutils_setup
+except ImportError:   # no ROS: pip's build, from pyproject.toml
+    setuptools.setup(**LAYOUT)
+else:
+    catkin = generate_distutils_setup(**LAYOUT)
+    setuptools.setup(**({k: catkin[k] for k in ("name", "version", *LAYOUT)} if READS_PYPROJECT else catkin))
