@@ -118,7 +118,7 @@ def start(options: BenchOptions, config: RayConfig = RayConfig()):
     return ray
 
 
-@functools.cache
+@functools.lru_cache(maxsize=None)   # functools.cache is Python >= 3.9
 def fingerprint(root: Path = ROOT) -> str:
     """A short hash of the code and the URDF a record depends on (paths relative to the checkout)."""
     digest = hashlib.sha256()

@@ -5,7 +5,7 @@ docs/benchmarks.md), writing and reading.
 from __future__ import annotations
 
 import json
-from datetime import UTC, datetime
+from datetime import datetime, timezone
 from pathlib import Path
 
 SCHEMA = "ur10_catch.bench/1"
@@ -87,7 +87,7 @@ def document(command: str, options, workers: int, wall_time_s: float, records: l
     return {
         "schema": SCHEMA,
         "command": command,
-        "created": datetime.now(UTC).isoformat(timespec="seconds"),
+        "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "suite": {"throws": options.throws, "seed": options.seed, "max_moves": options.max_moves,
                   "gravity_mps2": options.sim.throw.gravity_mps2, "profile": options.sim.profile.name,
                   "distance_noise_m": options.sim.noise.distance_m, "angle_noise_deg": options.sim.noise.angle_deg},

@@ -9,7 +9,8 @@ in chunks, the parent keeping the first ``throws`` accepted in the stream's orde
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Iterable, Iterator
+from typing import Callable  # collections.abc.Callable is subscriptable only from Python 3.9
 
 import numpy as np
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import time
 from abc import ABC, abstractmethod
-from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Callable  # collections.abc.Callable is subscriptable only from Python 3.9
 
 import numpy as np
 

@@ -165,7 +165,8 @@ class GreedyStrategy(Strategy):
     def _report_refusal(self, result: MoveResult) -> None:
         """One ``REFUSED: <reason>`` line; the world's message already starts with "refused: "."""
         if not result.success:
-            self.log(f"REFUSED: {result.message.removeprefix('refused: ')}")
+            message = result.message     # str.removeprefix is Python >= 3.9
+            self.log(f"REFUSED: {message[len('refused: '):] if message.startswith('refused: ') else message}")
 
 
 def _go_to(arm: Arm, home) -> MoveResult:
