@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .backports import broadcast_shapes, cbrt
 from .throws import Throw, fall_time
 from .transforms import Pose
 
@@ -43,7 +44,7 @@ class MoveResult:
 
 def cubic_real_roots(a, b, c) -> np.ndarray:
     """Real roots (3 x ...; NaN where absent) of t^3 + a t^2 + b t + c, in closed form, Newton-polished."""
-    shape = np.broadcast_shapes(np.shape(a), np.shape(b), np.shape(c))
+    shape = broadcast_shapes(np.shape(a), np.shape(b), np.shape(c))
     first, three, others = _cubic_roots(*(np.reshape(x, (-1, 1)) for x in np.broadcast_arrays(a, b, c)))
     roots = np.full((3, first.size), np.nan)
     roots[0], roots[1:, three] = first.ravel(), others
@@ -296,7 +297,7 @@ def _cubic_roots_one(a: float, b: float, c: float) -> tuple:
         s = (m * math.cos(phase), m * math.cos(phase - 2.0 * np.pi / 3.0), m * math.cos(phase - 4.0 * np.pi / 3.0))
     else:
         sq = math.sqrt(abs(disc))
-        s = (math.cbrt(-q / 2.0 + sq) + math.cbrt(-q / 2.0 - sq), math.nan, math.nan)
+        s = (cbrt(-q / 2.0 + sq) + cbrt(-q / 2.0 - sq), math.nan, math.nan)
     out = []
     for root in s:
         t = root - a / 3.0

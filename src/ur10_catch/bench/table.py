@@ -6,6 +6,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from ..backports import percentile_inverted_cdf
+
 
 @dataclass(frozen=True)
 class StrategySummary:
@@ -44,7 +46,7 @@ def summarise_one(name: str, records: list) -> StrategySummary:
     return StrategySummary(
         strategy=name, throws=len(records), caught=int(sum(bool(get(r, "caught")) for r in records)),
         moves_total=int(moves.sum()), moves_median=float(np.median(moves)),
-        moves_p95=int(np.percentile(moves, 95, method="inverted_cdf")), moves_max=int(moves.max()),
+        moves_p95=int(percentile_inverted_cdf(moves, 95)), moves_max=int(moves.max()),
         sim_time_median_s=float(np.median([get(r, "sim_time_s") for r in records])),
         wall_ms_per_move=1000.0 * float(wall.sum()) / max(1, int(moves.sum())),
         wall_ms_per_throw_median=1000.0 * float(np.median(wall)),

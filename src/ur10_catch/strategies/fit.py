@@ -10,8 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import least_squares
 
+from ..backports import least_squares_until
 from ..throws import Throw
 from .forward import Reading, ThrowSpace
 
@@ -161,14 +161,10 @@ class TrajectoryFit:
         def fun(u):
             return self.residuals(space.params(u)[None, :])[0]
 
-        def done(intermediate_result):
-            if intermediate_result.cost < stop_cost:
-                raise StopIteration
-
-        result = least_squares(fun, np.clip(u0, 1e-9, 1 - 1e-9), jac=lambda u: self.jacobian(u, space=space),
-                               bounds=(0.0, 1.0), method="trf", loss=c.loss, f_scale=c.loss_scale,
-                               max_nfev=c.max_nfev, callback=done)
-        return self._solution(result.x, space)
+        x = least_squares_until(fun, np.clip(u0, 1e-9, 1 - 1e-9), stop_cost,
+                                jac=lambda u: self.jacobian(u, space=space), bounds=(0.0, 1.0), method="trf",
+                                loss=c.loss, f_scale=c.loss_scale, max_nfev=c.max_nfev)
+        return self._solution(x, space)
 
     def _solution(self, u, space: ThrowSpace) -> Solution:
         theta = space.params(u)
