@@ -4,10 +4,18 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from ur10_catch.bullet import BulletScene
 from ur10_catch.config import SimConfig
 from ur10_catch.world import World
+
+# scipy < 1.4 (Noetic's 1.3.3) names Rotation's matrix conversions as_dcm / from_dcm and has no magnitude();
+# the tests use the new names.
+if not hasattr(Rotation, "as_matrix"):
+    Rotation.as_matrix, Rotation.from_matrix = Rotation.as_dcm, Rotation.from_dcm
+if not hasattr(Rotation, "magnitude"):
+    Rotation.magnitude = lambda self: np.linalg.norm(self.as_rotvec(), axis=-1)
 
 # URDF joint limits (rad), the numbers: +-2 pi on every joint but the elbow (+-pi).
 LOWER = np.array([-2 * np.pi, -2 * np.pi, -np.pi, -2 * np.pi, -2 * np.pi, -2 * np.pi])

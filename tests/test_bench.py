@@ -3,6 +3,7 @@ records independent of the worker count, the report with its plots, the GIF, and
 
 from __future__ import annotations
 
+import importlib.util
 import subprocess
 import sys
 import tempfile
@@ -109,6 +110,8 @@ def test_an_unknown_strategy_is_refused(capsys):
     assert "unknown strategy 'no_such'" in capsys.readouterr().err
 
 
+@pytest.mark.skipif(importlib.util.find_spec("gymnasium") is None,
+                    reason="the report times the Gymnasium env: gymnasium is not installed")
 def test_report_embeds_table_and_plots(tmp_path):
     doc = run_bench(tmp_path, "--seed", "11", "--report", str(tmp_path / "docs"))
     text = (tmp_path / "docs" / "benchmarks.md").read_text()
@@ -131,6 +134,8 @@ def test_recording_renders_the_throw(tmp_path, seed_11):
 
 
 SETUP = RosOptions().setup_bash
+# The ROS runs start this Python's nodes: they need rospy here too (make test-compat's Python 3.8 has none).
+NO_ROS = not SETUP.is_file() or importlib.util.find_spec("rospy") is None
 
 
 def test_wait_for_master_says_when_no_master_comes_up():
@@ -143,7 +148,7 @@ def test_wait_for_master_says_when_no_master_comes_up():
         never.wait()
 
 
-@pytest.mark.skipif(not SETUP.is_file(), reason="needs the catkin workspace (make setup)")
+@pytest.mark.skipif(NO_ROS, reason="needs the catkin workspace (make setup) and rospy in this Python")
 def test_ros_client_says_when_the_simulation_never_comes_up():
     with tempfile.TemporaryDirectory() as tmp:
         port = free_port()
@@ -160,7 +165,7 @@ def test_ros_client_says_when_the_simulation_never_comes_up():
             procs.stop_all()
 
 
-@pytest.mark.skipif(not SETUP.is_file(), reason="needs the catkin workspace (make setup)")
+@pytest.mark.skipif(NO_ROS, reason="needs the catkin workspace (make setup) and rospy in this Python")
 def test_ros_mode_matches_in_process(tmp_path, seed_11):
     doc = run_bench(tmp_path, "--seed", "11", "--throws", "2", "--ros", "--ros-throws", "2", "--floor-calls", "30",
                    "--ros-rounds", "2")

@@ -5,14 +5,18 @@ from __future__ import annotations
 import itertools
 import warnings
 
-import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 
-from ur10_catch.envs import ENV_ID, ActionScale, CatchEnv
 from ur10_catch.exceptions import ConfigError
 from ur10_catch.transforms import matrix_to_quat, quat_to_matrix, quat_to_rotvec
+
+# Gymnasium needs numpy >= 1.21: absent from an environment with Noetic's numpy 1.17 (make test-compat).
+gym = pytest.importorskip("gymnasium", reason="gymnasium is not installed (it needs numpy >= 1.21)")
+
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+
+from ur10_catch.envs import ENV_ID, ActionScale, CatchEnv  # noqa: E402
 
 COMBINATIONS = list(itertools.product(("tool", "joints"), ("sparse", "dense")))
 

@@ -63,6 +63,12 @@ def tolerance(q) -> float:
     return SINGULAR_TOL if min(abs(np.sin(q[4])), abs(np.sin(q[2]))) < NEAR_SINGULAR else TOL
 
 
+def equal_nan(a, b) -> bool:
+    """np.array_equal(a, b, equal_nan=True), which numpy < 1.19 lacks: equal shapes, equal values or both NaN."""
+    a, b = np.asarray(a), np.asarray(b)
+    return a.shape == b.shape and bool(np.all((a == b) | (np.isnan(a) & np.isnan(b))))
+
+
 def same_angles(a, b) -> bool:
     """Equal to TOL (SINGULAR_TOL near the wrist singularity), angles modulo 2 pi (pi and -pi are one); NaN
     where the other is NaN (the family search can return a NaN row, main 57ee01d's too)."""
@@ -157,7 +163,7 @@ def test_feedback_for_one_pose_equals_the_arrays_bit_for_bit():
         got, want = errors(p0, v, 9.81, point, hand), errors_array(p0, v, 9.81, point, hand[None])
         assert got[0].shape == want[0].shape == (1, 1)
         for g, w in zip(got, want):
-            assert np.array_equal(g, w, equal_nan=True), (p0, v, point, hand)
+            assert equal_nan(g, w), (p0, v, point, hand)
 
 
 def flights(rng, n: int) -> tuple:
@@ -238,7 +244,7 @@ def test_cubic_roots_equal_main_s_in_both_branches():
     b[:20], c[:20] = a[:20] ** 2 / 3.0, a[:20] ** 3 / 27.0   # (t + a / 3)^3: triple roots
     got, want = cubic_real_roots(a, b, c), ref.cubic_real_roots(a, b, c)
     assert got.shape == want.shape == (3, 200, 50)
-    assert np.array_equal(got, want, equal_nan=True)
+    assert equal_nan(got, want)
     three = ~np.isnan(want[1])
     assert 0.2 < three.mean() < 0.8
 
@@ -284,7 +290,7 @@ def test_errors_near_are_the_arrays_where_near_and_inf_only_where_far(radius_m):
     (d, a), (dn, an) = errors_array(p0, v, 9.81, q, h), errors_near(p0, v, 9.81, q, h, radius_m)
     computed = np.isfinite(dn)
     assert np.array_equal(computed, may_pass_within(p0, v, 9.81, q, radius_m))
-    assert np.array_equal(dn[computed], d[computed]) and np.array_equal(an[computed], a[computed], equal_nan=True)
+    assert np.array_equal(dn[computed], d[computed]) and equal_nan(an[computed], a[computed])
     assert np.all(d[~computed] >= radius_m) and np.all(np.isinf(an[~computed]))
     near, far = d < radius_m, d >= radius_m
     assert near.sum() > 300 and np.mean(~computed[far]) > 0.5
@@ -298,7 +304,7 @@ def test_errors_pairs_equal_the_arrays_bit_for_bit():
     d, a = errors_array(p0, v, 9.81, q, h)
     i, j = rng.integers(0, 200, 5000), rng.integers(0, 60, 5000)
     dp, ap = errors_pairs(p0[i], v[i], 9.81, q[j], h[j])
-    assert np.array_equal(dp, d[i, j]) and np.array_equal(ap, a[i, j], equal_nan=True)
+    assert np.array_equal(dp, d[i, j]) and equal_nan(ap, a[i, j])
 
 
 def test_frame_with_z_equals_numpy_s_cross_products_bit_for_bit():

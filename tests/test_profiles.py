@@ -46,7 +46,8 @@ def coursework_throw(v0, theta_deg, phi_deg) -> Throw:
 
 
 def random_pose(rng) -> Pose:
-    return Pose(rng.uniform([-1.0, -0.5, -0.1], [1.0, 1.5, 2.2]), Rotation.random(random_state=rng).as_quat())
+    # Rotation.random(random_state=rng)'s own draw, written out: scipy < 1.4 takes no Generator there.
+    return Pose(rng.uniform([-1.0, -0.5, -0.1], [1.0, 1.5, 2.2]), Rotation.from_quat(rng.normal(size=4)).as_quat())
 
 
 def test_coursework_errors_match_the_staff_loop_sample_by_sample():

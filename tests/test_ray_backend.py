@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import importlib.util
 import socket
 import subprocess
 import sys
@@ -16,6 +17,9 @@ from ur10_catch.bench.options import BenchOptions
 from ur10_catch.bench.ray_backend import RayBackendError, RayConfig
 from ur10_catch.bench.suite import make_suite
 from ur10_catch.bench.worker import run_suite, run_tasks, tasks_for
+
+# ray, the bench's optional backend, is not among make test-compat's pins (Python 3.8).
+pytestmark = pytest.mark.skipif(importlib.util.find_spec("ray") is None, reason="ray is not installed")
 
 SHORT = BenchOptions(strategies=("greedy", "model"), throws=4, seed=5, workers=2, progress=False)
 WALL_TIMES = ("wall_time_s", "move_wall_time_s")   # measured on the clock: the only fields that may differ
