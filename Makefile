@@ -35,10 +35,10 @@ LOOPBACK_PRELOAD := $(if $(filter 127.%,$(ROS_IP)),$(WS)/devel/lib/libur10_catch
 ROSENV := source $(WS)/devel/setup.bash && export ROS_HOME=$(BUILD)/ros_home ROS_IP=$(ROS_IP) \
 	ROS_HOSTNAME=$(ROS_IP) ROS_MASTER_URI=$(ROS_MASTER_URI) UR10_CATCH_LOOPBACK_PRELOAD=$(LOOPBACK_PRELOAD) &&
 
-.PHONY: help setup apt venv workspace demo test lint unit rostest bench clean
+.PHONY: help setup apt venv workspace demo test lint unit rostest test-compat bench clean
 
 help:
-	@echo "make demo | make test | make bench | make setup | make clean"
+	@echo "make demo | make test | make bench | make setup | make test-compat | make clean"
 
 setup: $(BUILD)/.apt.stamp $(BUILD)/.venv.stamp $(BUILD)/.ws.stamp
 
@@ -88,6 +88,27 @@ unit: $(BUILD)/.venv.stamp
 # Without --text rostest's exit code says whether the tests passed; the logs go to build/.
 rostest: setup
 	$(ROSENV) tests/rostest_all.sh $(BUILD)
+
+# The core's pytest suite on the oldest versions supported, ROS Noetic's (Ubuntu 20.04's): Python 3.8 and
+# requirements-compat.txt's pins (numpy 1.17.4, scipy 1.3.3, pybullet 3.2.5, lark 1.1.0, ...) in
+# build/venv-compat, without ROS (the tests that need rospy, gymnasium or ray skip, saying why). Not part of
+# make test. The interpreter: PY38=..., else pyenv's 3.8 (pyenv prefix 3.8), else python3.8 on PATH.
+VENV_COMPAT := $(BUILD)/venv-compat
+test-compat: $(BUILD)/.venv-compat.stamp
+	$(VENV_COMPAT)/bin/python -m pytest -q -rs tests
+
+$(BUILD)/.venv-compat.stamp: requirements-compat.txt
+	@mkdir -p $(BUILD)
+	@[ -x $(VENV_COMPAT)/bin/python ] || { \
+	  for py in "$(PY38)" "$$(pyenv prefix 3.8 2>/dev/null | head -1)/bin/python" "$$(command -v python3.8)" \
+	    $${PYENV_ROOT:-$$HOME/.pyenv}/versions/3.8*/bin/python; do \
+	    [ -x "$$py" ] && "$$py" -c 'import sys; assert sys.version_info[:2] == (3, 8)' 2>/dev/null && break; py=; done; \
+	  [ -n "$$py" ] || { echo "make test-compat needs a Python 3.8: 'pyenv install 3.8' (https://github.com/pyenv/pyenv)," \
+	    "or Ubuntu 20.04's python3.8 and python3.8-venv, or PY38=/path/to/python3.8" >&2; exit 1; }; \
+	  echo "$$py -m venv $(VENV_COMPAT)"; "$$py" -m venv $(VENV_COMPAT); }
+	$(VENV_COMPAT)/bin/python -m pip install --disable-pip-version-check -q --only-binary=:all: -r requirements-compat.txt
+	$(VENV_COMPAT)/bin/python -c "import site, pathlib; pathlib.Path(site.getsitepackages()[0], 'ur10_catch_src.pth').write_text('$(CURDIR)/src\n')"
+	@touch $@
 
 # The default suite (200 throws, seed 2026) for every strategy in each cell of the sweep: both profiles
 # (exact, coursework) x three sensor noise levels (none, 0.005 m / 0.5 deg, 0.01 m / 1 deg); a second
