@@ -11,7 +11,10 @@ Regenerate (only when an outcome changes on purpose, and say so in the commit):
 Outcomes are bit-sensitive (greedy turns an ulp into another throw), and the C library's math and a
 pybullet built from source round differently from one Debian release to the next, so the exact comparison
 runs on the platform the fixture was recorded on (Debian 12: Python 3.11, glibc 2.36) and is skipped, with
-that reason, elsewhere.
+that reason, elsewhere. Measured: Debian 12's own numpy 1.24.2 / scipy 1.10.1, and Python 3.8 with numpy
+1.24.4 / scipy 1.10.1 / pybullet 3.2.5, reproduce it bit for bit; Noetic's numpy 1.17.4 (and Debian 11's
+1.19.5) do not: their wheels' OpenBLAS rounds 4 x 4 matrix products (1.17.4) and LAPACK's det / solve
+(both) differently in the last bit, and greedy turns that into other moves (make test-compat skips here).
 """
 
 from __future__ import annotations
