@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import ur10_catch  # noqa: F401  before numpy: it holds BLAS to one thread, as in every process it starts
+
+# isort: split
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
