@@ -1,4 +1,4 @@
-# ur10_catch: every target does its own set-up, idempotently, on a fresh Debian 12/13 machine.
+# ur10_catch: every target does its own set-up, idempotently, on a fresh Debian 11, 12 or 13 machine.
 #   make demo   set up, then run the simulation and the controller headless for a few throws
 #   make test   set up, then lint and run every test (pytest on the core, rostest on the nodes)
 #   make bench  set up, then benchmark the strategies and write docs/benchmarks.md
@@ -14,16 +14,21 @@ SEED ?= 7
 THROWS ?= 3
 STRATEGY ?= greedy
 
-# RViz loads its icons through Qt's SVG image plugin, which it does not pull in: Qt 5 on Debian 12, Qt 6 on 13.
+# RViz loads its icons through Qt's SVG image plugin, which it does not pull in: Qt 5 on Debian 11 and 12, Qt 6
+# on 13.
 DEBIAN_CODENAME := $(shell . /etc/os-release 2>/dev/null && echo $$VERSION_CODENAME)
-RVIZ_SVG := $(if $(filter bookworm,$(DEBIAN_CODENAME)),libqt5svg5,qt6-svg-plugins)
+RVIZ_SVG := $(if $(filter bullseye bookworm,$(DEBIAN_CODENAME)),libqt5svg5,qt6-svg-plugins)
+# The numerical stack is the distribution's own, as on the course's Noetic machines: course code run with python3
+# in a sourced shell gets Debian's numpy, which the venv below does not shadow (README: "Install").
+DIST_PYTHON := python3-numpy python3-scipy python3-matplotlib python3-pil
 APT_PACKAGES := ros-core ros-environment catkin cmake gcc g++ python3-dev python3-venv \
 	python3-rospy python3-roslaunch python3-rostest python3-rosservice python3-rostopic \
 	python3-rosnode python3-rosmsg python3-std-msgs python3-geometry-msgs python3-sensor-msgs \
 	python3-std-srvs python3-genmsg python3-genpy python3-catkin-pkg rospack-tools \
 	libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libstd-srvs-dev ros-std-msgs ros-geometry-msgs \
 	rosbash ros-robot-state-publisher tf-tools libtf-dev python3-tf python3-tf2-ros python3-tf2-msgs iproute2 \
-	python3-rosbag python3-visualization-msgs python3-yaml rviz $(RVIZ_SVG) xvfb x11-apps imagemagick
+	python3-rosbag python3-visualization-msgs python3-yaml rviz $(RVIZ_SVG) xvfb x11-apps imagemagick \
+	$(DIST_PYTHON)
 # The ROS environment for a command: the workspace overlay (whose env hook adds the venv), and the master,
 # roslaunch and every node on loopback only, whatever the shell's environment says (README: "Network").
 # Opened deliberately from the command line only: make demo ROS_IP=192.168.1.10 ROS_MASTER_URI=http://...
@@ -52,9 +57,14 @@ $(BUILD)/.apt.stamp: Makefile
 	@touch $@
 
 venv: $(BUILD)/.venv.stamp
+# Made anew whenever requirements.txt changes, so nothing an older list installed is left to shadow Debian's
+# packages. pip is held to the distribution's numpy, scipy, matplotlib and pillow (the constraints file): a pin
+# that needs a newer one fails here rather than installing a second numpy over Debian's.
 $(BUILD)/.venv.stamp: requirements.txt $(BUILD)/.apt.stamp
-	[ -x $(PY) ] || /usr/bin/python3 -m venv --system-site-packages $(VENV)
-	$(PY) -m pip install --disable-pip-version-check -q -r requirements.txt
+	rm -rf $(VENV) && /usr/bin/python3 -m venv --system-site-packages $(VENV)
+	$(PY) -c "from importlib.metadata import version as v; print(*(f'{p}=={v(p)}' for p in \
+	  ('numpy', 'scipy', 'matplotlib', 'Pillow')), sep='\n')" > $(BUILD)/dist-python.txt
+	$(PY) -m pip install --disable-pip-version-check -q -r requirements.txt -c $(BUILD)/dist-python.txt
 	$(PY) -c "import site, pathlib; pathlib.Path(site.getsitepackages()[0], 'ur10_catch_src.pth').write_text('$(CURDIR)/src\n')"
 	@touch $@
 
@@ -91,11 +101,12 @@ rostest: setup
 
 # The core's pytest suite on the oldest versions supported, ROS Noetic's (Ubuntu 20.04's): Python 3.8 and
 # requirements-compat.txt's pins (numpy 1.17.4, scipy 1.3.3, pybullet 3.2.5, lark 1.1.0, ...) in
-# build/venv-compat, without ROS (the tests that need rospy, gymnasium or ray skip, saying why). Not part of
-# make test. The interpreter: PY38=..., else pyenv's 3.8 (pyenv prefix 3.8), else python3.8 on PATH.
+# build/venv-compat, without ROS (the tests that need rospy, gymnasium or ray skip, saying why; those that build
+# an install space or a pip venv from the checkout are make test's). Not part of make test. The interpreter:
+# PY38=..., else pyenv's 3.8 (pyenv prefix 3.8), else python3.8 on PATH.
 VENV_COMPAT := $(BUILD)/venv-compat
 test-compat: $(BUILD)/.venv-compat.stamp
-	$(VENV_COMPAT)/bin/python -m pytest -q -rs tests
+	$(VENV_COMPAT)/bin/python -m pytest -q -rs -m "not install" tests
 
 $(BUILD)/.venv-compat.stamp: requirements-compat.txt
 	@mkdir -p $(BUILD)
