@@ -1,8 +1,10 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(robot_control_simulation)
 
-# Only the course's ball_traj service type; ur10_catch serves it (see its README, "Coming from the course").
+# The course's ball_traj service type (ur10_catch serves it) and its helper library control_lib (ours, on the
+# Python path of the devel and install spaces); see ur10_catch's README, "Coming from the course".
 find_package(catkin REQUIRED COMPONENTS genmsg geometry_msgs)
+catkin_python_setup()
 add_service_files(FILES ball_traj.srv)
 generate_messages(DEPENDENCIES geometry_msgs)
 catkin_package(CATKIN_DEPENDS message_runtime geometry_msgs)
