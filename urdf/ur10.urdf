@@ -157,4 +157,17 @@
   <link name="tool0">
     <inertial><mass value="0.001"/><inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-6" iyz="0" izz="1e-6"/></inertial>
   </link>
+
+  <!-- flange as ur_description has it: at tool0, x along tool0's z (ur_description: wrist_3_link -> flange
+       rpy (0, -pi/2, -pi/2), flange -> tool0 rpy (pi/2, 0, pi/2), which compose to tool0 = wrist_3_link's
+       orientation, as here). A sibling of tool0 rather than its parent, so that tool0 and the links before it
+       keep their PyBullet indices; every transform is the same. -->
+  <joint name="wrist_3-flange" type="fixed">
+    <parent link="wrist_3_link"/><child link="flange"/>
+    <origin xyz="0 0 0.0922" rpy="0 -1.5707963267948966 -1.5707963267948966"/>
+  </joint>
+
+  <link name="flange">
+    <inertial><mass value="0.001"/><inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-6" iyz="0" izz="1e-6"/></inertial>
+  </link>
 </robot>

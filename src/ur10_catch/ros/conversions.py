@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 from geometry_msgs.msg import Pose as PoseMsg
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, TransformStamped
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Header
+from tf2_msgs.msg import TFMessage
 
 from ur10_catch.msg import Feedback as FeedbackMsg
 
@@ -48,6 +49,18 @@ def joint_state(joints, stamp) -> JointState:
     """sensor_msgs/JointState with the URDF's joint names (rad)."""
     return JointState(header=Header(stamp=stamp, frame_id=FRAME), name=list(JOINT_NAMES),
                       position=[float(q) for q in joints], velocity=[], effort=[])
+
+
+TCP_FRAME = "tool0_controller"   # the UR driver's name for the controller's own TCP
+
+
+def tcp_tf(pose: Pose, stamp) -> TFMessage:
+    """The UR driver's /tf message: one transform, base -> tool0_controller (the TCP pose, m, in base)."""
+    t = TransformStamped(header=Header(stamp=stamp, frame_id=FRAME), child_frame_id=TCP_FRAME)
+    t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = pose.position.tolist()
+    r = t.transform.rotation
+    r.x, r.y, r.z, r.w = pose.orientation.tolist()
+    return TFMessage(transforms=[t])
 
 
 def fill_response(response, result: MoveResult):

@@ -15,6 +15,7 @@ from robot_control_simulation.srv import ball_traj, ball_trajResponse
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, String, UInt32
 from std_srvs.srv import Trigger, TriggerResponse
+from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
 from ur10_catch.msg import Feedback as FeedbackMsg
@@ -24,6 +25,7 @@ from ..bullet import BulletScene
 from ..exceptions import MoveRefused
 from ..feedback import Feedback, MoveResult
 from ..gui_drawing import GuiDrawing
+from ..kinematics import forward
 from ..readings import Reading, ThrowReadings
 from ..script_runner import ProgramRunner
 from ..throttle import ThrottledLog
@@ -81,7 +83,8 @@ class ThrowSimNode:
         per change, not republished; /catch_markers (visualization_msgs/MarkerArray, base): the readings of
         the current throw for RViz (ur10_catch.ros.markers), while someone subscribes;
         and /joint_states (sensor_msgs/JointState, rad, stamped) at ~joint_state_rate, from which
-        robot_state_publisher makes /tf.
+        robot_state_publisher makes /tf; beside each, as the UR driver does, base -> tool0_controller (the
+        controller's TCP: tool0 here) as its own one-transform tf2_msgs/TFMessage on /tf, same stamp.
     Subscribes: /ur_hardware_interface/script_command (std_msgs/String): URScript programs, run as the UR
         controller runs them (the subset in ur10_catch.urscript); a new program replaces the running one.
     Services:
@@ -138,7 +141,8 @@ class ThrowSimNode:
                 "caught": latched("caught", Bool), "throw_id": latched("throw_id", UInt32),
                 "joints": latched("joint_states", JointState), "pose": latched("ee_pose", PoseStamped),
                 "feedback": latched("feedback", FeedbackMsg, CHANGES_KEPT),   # every change: none dropped
-                "markers": latched("catch_markers", MarkerArray)}
+                "markers": latched("catch_markers", MarkerArray),
+                "tcp": rospy.Publisher("/tf", TFMessage, queue_size=100)}
         if self.options.reveal_throw:
             pubs["throw"] = latched("debug/throw", Float64MultiArray)
         return pubs
@@ -305,7 +309,11 @@ class ThrowSimNode:
     def _publish_joints(self, everything: bool) -> None:
         """/joint_states: at its rate (``everything``), and after a change only if the joints moved."""
         joints = tuple(float(q) for q in self.world.scene.shown_joints)
-        self._send_if("joints", joints, lambda: conversions.joint_state(joints, rospy.Time.now()), everything)
+        if everything or self._sent.get("joints") != joints:
+            stamp = rospy.Time.now()
+            self._send_if("joints", joints, lambda: conversions.joint_state(joints, stamp), True)
+            tcp = Pose.from_matrix(forward(np.array(joints), self.world.model))
+            self._pubs["tcp"].publish(conversions.tcp_tf(tcp, stamp))
 
     def _send_if(self, key: str, value, message, everything: bool) -> None:
         """Publish ``message()`` on topic ``key`` if ``everything``, or if ``value`` is not the one last sent."""
