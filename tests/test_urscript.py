@@ -299,6 +299,54 @@ def test_runtime_errors_stop_the_program_there(world, target, statement, expecte
     assert snapshot(world)[:2] == before[:2]           # the arm and the clock are untouched
 
 
+# ----------------------------------------------------------------------- the staff's stop and pose maths
+def test_stopj_and_stopl_leave_the_arm_at_rest_where_it_is(world, target):
+    """The staff's stop helper: stopj(a) / stopl(a) decelerate to rest; every move here has ended at its target
+    before the next statement, so the arm stays where it is and the program goes on."""
+    outcome = run(f"def stop():\n  movej({NEAR_Q})\n  stopj(2)\n  stopl(1.5)\n  stopl(1.5, 3.0)\n"
+                  f"  movej({COURSE_Q})\nend", target)
+    assert outcome.status == "finished" and outcome.moves == 2
+    np.testing.assert_allclose(world.joints, COURSE_Q, atol=1e-12)
+
+
+@pytest.mark.parametrize("statement", ["x = 0\nstopj(x)", "x = -1\nstopl(x)", "stopl(1, 0 - 2)"])
+def test_stop_needs_a_positive_deceleration(world, target, statement):
+    outcome = run(statement, target)
+    assert outcome.status == "stopped" and "needs a finite deceleration" in outcome.message
+
+
+def test_pose_inv_and_pose_add_are_urscripts(world, target, logged):
+    a, b = [0.1, 0.2, 0.3, 0.4, -0.2, 0.1], [-0.3, 0.05, 0.2, 0.0, 0.5, -0.3]
+    run(f"p = pose_trans(p{a}, pose_inv(p{a}))\ntextmsg(p)\nq = pose_add(p{a}, p{b})\ntextmsg(q)", target)
+    identity, added = (pose_from_urscript([float(v) for v in text[2:-1].split(",")]) for text in logged)
+    np.testing.assert_allclose(identity.position, 0.0, atol=1e-6)
+    ra, rb, rq = (Rotation.from_quat(rotvec_to_quat(v[3:])) for v in (a, b, pose_to_urscript(added)))
+    np.testing.assert_allclose(added.position, np.add(a[:3], b[:3]), atol=1e-6)
+    np.testing.assert_allclose(rq.as_matrix(), (ra * rb).as_matrix(), atol=1e-5)
+
+
+# ------------------------------------------------------------------------------- a finite simulated clock
+@pytest.mark.parametrize("statement, expected", [
+    ("sleep(1e308)", "sleep() refused: a sleep must be 0 to 3600 s (the simulated clock stays finite), got 1e+308 s"),
+    ("sleep(3600.5)", "a sleep must be 0 to 3600 s"),
+    (f"movej({NEAR_Q}, t=1e308)", "movej refused: the move would take 1e+308 s, over the limit of 3600 s a move"),
+    (f"movej({NEAR_Q}, v=1e-320)", "over the limit of 3600 s a move"),
+    (f"movej({NEAR_Q}, a=1e-320)", "over the limit of 3600 s a move"),
+    ("movel(p[-0.1, 0.6, 0.5, 3.14159, 0, 0], v=1e-320)", "over the limit of 3600 s a move"),
+    ("movel(p[-0.1, 0.6, 0.5, 3.14159, 0, 0], t=1e308)", "over the limit of 3600 s a move"),
+])
+def test_the_simulated_clock_stays_finite(world, target, statement, expected):
+    before = snapshot(world)
+    outcome = run(statement + "\nsleep(1)", target)
+    assert outcome.status == "stopped" and expected in outcome.message, outcome.message
+    assert snapshot(world)[:2] == before[:2] and np.isfinite(world.sim_time_s)
+
+
+def test_the_limits_themselves_are_allowed(world, target):
+    assert run(f"sleep(3600)\nmovej({NEAR_Q}, t=3600)", target).status == "finished"
+    assert world.sim_time_s == pytest.approx(7200.0)
+
+
 def test_a_set_cancel_event_runs_nothing(world, target):
     cancel = threading.Event()
     cancel.set()
@@ -383,7 +431,7 @@ def test_a_rejected_program_is_reported_and_the_running_one_goes_on(world, realt
     assert not realtime_runner.submit("set_digital_out(1, True)")
     assert ("error", "URScript program rejected: line 1, column 1: set_digital_out() is not supported here "
                      "(supported: get_actual_joint_positions, get_actual_tcp_pose, get_forward_kin, movej, "
-                     "movel, pose_trans, sleep, textmsg)") in reports.items
+                     "movel, pose_add, pose_inv, pose_trans, sleep, stopj, stopl, textmsg)") in reports.items
     assert realtime_runner.busy
     assert not any("cancelled" in t for _, t in reports.items)
 

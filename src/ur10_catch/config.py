@@ -89,6 +89,10 @@ class MotionConfig:
     max_line_joint_step_rad: float = 0.25    # a larger jump between move_l samples is a wrist flip
     speed_scale_range: tuple = (0.01, 10.0)  # accepted speed_scale values (0 also: the default); speeds
                                              # above the joint velocity limits are capped at them anyway
+    # The simulated clock stays finite: a move planned to take longer than this (s; a huge t, or a and v so
+    # small that it would never end) is refused, and so is a URScript sleep longer than max_sleep_s (s).
+    max_move_s: float = 3600.0
+    max_sleep_s: float = 3600.0
 
 
 @dataclass(frozen=True)

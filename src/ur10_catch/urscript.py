@@ -9,6 +9,11 @@ Functions: see ``BUILTINS``. ``movej``/``movel`` take ``a``, ``v``, ``t``, ``r``
 keyword, in URScript's units (movej rad/s^2, rad/s; movel m/s^2, m/s); ``t > 0`` sets the move's
 duration (never faster than the joint velocity limits); an omitted ``a``/``v`` keeps the simulation's
 default; ``r`` (blend radius) is accepted but the moves are not blended: each stops at its target.
+``stopj(a)`` and ``stopl(a[, aRot])`` (the staff's stop helper) bring the arm to rest: since every move has
+ended at its target before the next statement runs, the arm is at rest already and stays where it is (a
+deceleration that is not finite and positive stops the program). The simulated clock stays finite: a move
+planned to take longer than MotionConfig.max_move_s (a huge ``t``, or ``a``/``v`` too small to ever end) is
+refused, and a ``sleep`` over max_sleep_s stops the program (3600 s each), both saying the limit.
 
 A program is rejected whole, before anything moves, when it does not parse, calls an unsupported function,
 uses a name before it is assigned, passes the wrong arguments or types, or has a literal or constant
@@ -26,7 +31,7 @@ from typing import Protocol
 import lark
 import numpy as np
 
-from .exceptions import Ur10CatchError
+from .exceptions import MoveRefused, Ur10CatchError
 from .feedback import MoveResult
 from .motion import MoveTiming
 from .transforms import Pose, pose_from_urscript, pose_to_urscript
@@ -261,6 +266,10 @@ BUILTINS = {
     "movej": Builtin((Param("q", (JOINTS, POSE)), *_MOVE_ARGS), NOTHING),
     "movel": Builtin((Param("pose", (POSE,)), *_MOVE_ARGS), NOTHING),
     "sleep": Builtin((Param("t", (NUMBER,)),), NOTHING),
+    "stopj": Builtin((Param("a", (NUMBER,)),), NOTHING),
+    "stopl": Builtin((Param("a", (NUMBER,)), Param("aRot", (NUMBER,), True)), NOTHING),
+    "pose_inv": Builtin((Param("p_from", (POSE,)),), POSE),
+    "pose_add": Builtin((Param("p_1", (POSE,)), Param("p_2", (POSE,))), POSE),
     "pose_trans": Builtin((Param("p_from", (POSE,)), Param("p_from_to", (POSE,))), POSE),
     "get_forward_kin": Builtin((), POSE),
     "get_actual_tcp_pose": Builtin((), POSE),
@@ -505,7 +514,30 @@ class _Interpreter:
     def _sleep(self, node, t):
         if not (np.isfinite(t) and t >= 0.0):
             raise ScriptStopped(f"{node.where}: sleep() needs a finite time >= 0 s, got {t}")
-        self.target.sleep(t)
+        try:
+            self.target.sleep(t)
+        except MoveRefused as refusal:
+            raise ScriptStopped(f"{node.where}: sleep() refused: {refusal.reason}") from None
+
+    def _stopj(self, node, a):
+        """Decelerate the joints to rest at ``a`` (rad/s^2): each move here ends at its target before the next
+        statement runs, so the arm is at rest already and nothing moves."""
+        _deceleration(node, "a", a)
+
+    def _stopl(self, node, a, aRot=None):  # noqa: N803 (URScript's name)
+        """Decelerate the tool to rest at ``a`` (m/s^2; ``aRot`` rad/s^2): as stopj, the arm is at rest."""
+        _deceleration(node, "a", a)
+        if aRot is not None:
+            _deceleration(node, "aRot", aRot)
+
+    def _pose_inv(self, node, p_from):
+        return Pose.from_matrix(np.linalg.inv(p_from.matrix()))
+
+    def _pose_add(self, node, p_1, p_2):
+        """URScript's pose addition: the positions added, the rotations composed (R_1 R_2), both in base."""
+        m = p_1.matrix() @ p_2.matrix()
+        m[:3, 3] = p_1.position + p_2.position
+        return Pose.from_matrix(m)
 
     def _pose_trans(self, node, p_from, p_from_to):
         return Pose.from_matrix(p_from.matrix() @ p_from_to.matrix())
@@ -520,6 +552,11 @@ class _Interpreter:
 
     def _textmsg(self, node, s1, s2=""):
         self.target.log(format_value(s1) + format_value(s2))
+
+
+def _deceleration(node: Call, name: str, value: float) -> None:
+    if not (np.isfinite(value) and value > 0.0):
+        raise ScriptStopped(f"{node.where}: {node.name}() needs a finite deceleration {name} > 0, got {value}")
 
 
 def _timing(a, v, t) -> MoveTiming:

@@ -97,7 +97,11 @@ class World:
         return np.random.default_rng(np.random.SeedSequence(self._noise_entropy, spawn_key=(index,)))
 
     def advance(self, seconds: float) -> None:
-        """Let ``seconds`` (s) of simulated time pass with the arm still (a URScript sleep)."""
+        """Let ``seconds`` (s) of simulated time pass with the arm still (a URScript sleep); raises MoveRefused,
+        the clock as it was, for a time that is not finite, negative or over MotionConfig.max_sleep_s."""
+        limit = self.config.motion.max_sleep_s
+        if not 0.0 <= seconds <= limit:
+            raise MoveRefused(f"a sleep must be 0 to {limit:g} s (the simulated clock stays finite), got {seconds:g} s")
         self.sim_time_s += seconds
 
     def evaluate_pose(self, position, orientation) -> Feedback:
@@ -140,6 +144,7 @@ class World:
         self.moves += 1
         try:
             chosen = plan()
+            self._check_duration(chosen.duration_s)
             self._check_path(chosen.path)
         except MoveRefused as refusal:
             self.refused += 1
@@ -158,6 +163,12 @@ class World:
             self.catches += 1
             self._throw_caught = True
         return self._result(True, "caught" if self.feedback.caught else "moved", chosen.duration_s)
+
+    def _check_duration(self, duration_s: float) -> None:
+        limit = self.config.motion.max_move_s
+        if not duration_s <= limit:     # NaN and inf too
+            raise MoveRefused(f"the move would take {duration_s:g} s, over the limit of {limit:g} s a move "
+                              "(the simulated clock stays finite: a smaller t, or larger a and v)")
 
     def _check_path(self, path: np.ndarray) -> None:
         hit = self.scene.first_collision(path)
