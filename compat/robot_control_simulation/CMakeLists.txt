@@ -8,3 +8,8 @@ catkin_python_setup()
 add_service_files(FILES ball_traj.srv)
 generate_messages(DEPENDENCIES geometry_msgs)
 catkin_package(CATKIN_DEPENDS message_runtime geometry_msgs)
+
+# The course's procedure: `roslaunch robot_control_simulation ur_robot_drivers.launch`, then
+# `rosrun robot_control_simulation ball_traj` (both start ur10_catch's stand-in).
+catkin_install_python(PROGRAMS scripts/ball_traj DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

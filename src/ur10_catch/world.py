@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 
@@ -113,6 +114,11 @@ class World:
             self.catches += not self._throw_caught    # a throw the arm has caught already is not counted twice
             self.new_throw()
         return feedback
+
+    def judge_distance_only(self, distance_only: bool) -> None:
+        """The course's mode, chosen at run time as the staff's ball_traj node asked it: catch on the distance
+        alone (True) or on the distance and the angle (False). From the next reading on."""
+        self.config = replace(self.config, catch=replace(self.config.catch, distance_only=bool(distance_only)))
 
     def _acceptable(self, throw: Throw) -> bool:
         """A throw worth handing out: not already caught where the arm stands, and catchable."""

@@ -14,7 +14,7 @@ from geometry_msgs.msg import PoseStamped
 from robot_control_simulation.srv import ball_traj, ball_trajResponse
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, String, UInt32
-from std_srvs.srv import Trigger, TriggerResponse
+from std_srvs.srv import SetBool, SetBoolResponse, Trigger, TriggerResponse
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
@@ -89,7 +89,9 @@ class ThrowSimNode:
         controller runs them (the subset in ur10_catch.urscript); a new program replaces the running one.
     Services:
         /move_j_pose, /move_l (ur10_catch/MovePose), /move_joints (ur10_catch/MoveJoints),
-        /new_throw (std_srvs/Trigger), /ball_traj (robot_control_simulation/ball_traj: the course's).
+        /new_throw (std_srvs/Trigger), /ball_traj (robot_control_simulation/ball_traj: the course's),
+        ~set_distance_only (std_srvs/SetBool: the course's mode, distance alone (true) or distance and angle,
+        as `rosrun robot_control_simulation ball_traj` asks it; ~distance_only follows).
         A refused move answers success False and its reason; on rosout, refusals go at most once a second
         (REFUSAL_LOG_PERIOD_S), each with the count of those left out before it.
     Parameters: ~profile (coursework | exact), ~seed (int, -1 random), ~gui, ~real_time, ~publish_rate
@@ -126,6 +128,7 @@ class ThrowSimNode:
         rospy.Service("move_joints", MoveJoints, self._move_joints)
         rospy.Service("new_throw", Trigger, self._new_throw)
         rospy.Service("ball_traj", ball_traj, self._ball_traj)
+        rospy.Service("~set_distance_only", SetBool, self._set_distance_only)
         self._scripts = ProgramRunner.for_world(self.world, self._lock, self.options.real_time, report=_rosout,
                                                 serve=self._serve)
         rospy.Subscriber(SCRIPT_TOPIC, String, lambda msg: self._scripts.submit(msg.data), queue_size=10)
@@ -209,6 +212,14 @@ class ThrowSimNode:
                               self.world.throws - 1, self.world.catches, self.world.throws)
                 self._changed()
         return ball_trajResponse(f.distance_error_m, f.angular_error_deg, f.caught)
+
+    def _set_distance_only(self, request) -> SetBoolResponse:
+        with self._lock:
+            self.world.judge_distance_only(request.data)
+            rospy.set_param("~distance_only", bool(request.data))
+        mode = "the distance only" if request.data else "the distance and the angle"
+        rospy.loginfo("ball_traj judges %s", mode)
+        return SetBoolResponse(True, f"ball_traj judges {mode}")
 
     def _new_throw(self, _request) -> TriggerResponse:
         with self._lock:
