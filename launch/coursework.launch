@@ -24,5 +24,6 @@
     <arg name="distance_noise" value="$(arg distance_noise)"/>
     <arg name="angle_noise" value="$(arg angle_noise)"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="joint_order" value="driver"/>   <!-- /joint_states as the UR driver orders it -->
   </include>
 </launch>

@@ -8,6 +8,7 @@
   <arg name="seed" default="-1" doc="Seed of the throws; the same seed gives the same throws. -1: random."/>
   <arg name="publish_rate" default="10.0" doc="Rate (Hz) at which the latched state topics are republished."/>
   <arg name="joint_state_rate" default="125.0" doc="Rate (Hz) of /joint_states (and so of /tf): the UR driver's 125 Hz."/>
+  <arg name="joint_order" default="urdf" doc="Order of /joint_states' names: urdf (base to wrist 3) or driver (the UR driver's: alphabetical, elbow_joint first)."/>
   <arg name="catch_pause" default="1.0" doc="Pause (s) after a catch before the next throw is drawn."/>
   <arg name="reveal_throw" default="false" doc="Publish the hidden throw on /debug/throw (teaching and tests only)."/>
   <arg name="distance_threshold" default="0.05" doc="Caught when the distance error (m) is below this ..."/>
@@ -39,6 +40,7 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="publish_rate" value="$(arg publish_rate)"/>
     <param name="joint_state_rate" value="$(arg joint_state_rate)"/>
+    <param name="joint_order" value="$(arg joint_order)"/>
     <param name="catch_pause" value="$(arg catch_pause)"/>
     <param name="reveal_throw" value="$(arg reveal_throw)"/>
     <param name="distance_threshold" value="$(arg distance_threshold)"/>

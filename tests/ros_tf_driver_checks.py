@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest: /tf as the UR driver publishes it, on coursework.launch.
+"""rostest: /tf and /joint_states as the UR driver publishes them, on coursework.launch.
 
 The driver publishes base -> tool0_controller (the controller's TCP) as its own one-transform
 tf2_msgs/TFMessage at 125 Hz; course code reads /tf with ``rospy.wait_for_message`` and takes
@@ -15,6 +15,7 @@ import numpy as np
 import rospy
 import rostest
 import tf2_ros
+from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 
@@ -24,6 +25,10 @@ MIN_RAW_SHARE = 0.3     # of raw wait_for_message('/tf') reads whose transforms[
 RAW_READS = 60
 TOLERANCE_M = 1e-6
 NEAR_Q = [-1.5708, -1.3, 1.6, -1.9, -1.5708, 0.2]
+URDF_ORDER = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint",
+              "wrist_3_joint"]
+DRIVER_ORDER = ["elbow_joint", "shoulder_lift_joint", "shoulder_pan_joint", "wrist_1_joint", "wrist_2_joint",
+                "wrist_3_joint"]   # the UR driver's /joint_states (coursework.launch: joint_order driver)
 # ur_description: wrist_3_link -> flange rpy (0, -pi/2, -pi/2); tool0 has wrist_3_link's orientation
 FLANGE_IN_TOOL0 = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
 
@@ -80,6 +85,12 @@ class DriverTf(unittest.TestCase):
         tool0 = self.tool0()
         np.testing.assert_allclose(xyz(ours[-1].transforms[0].transform), xyz(tool0), atol=TOLERANCE_M)
         np.testing.assert_allclose(rotation(ours[-1].transforms[0].transform), rotation(tool0), atol=1e-6)
+
+    def test_joint_states_are_in_the_drivers_order(self):
+        msg = rospy.wait_for_message("joint_states", JointState, timeout=5.0)
+        self.assertEqual(list(msg.name), DRIVER_ORDER)
+        by_name = dict(zip(msg.name, msg.position))
+        np.testing.assert_allclose([by_name[n] for n in URDF_ORDER], NEAR_Q, atol=1e-12)
 
     def test_tf_has_tool0_controller_and_flange_as_ur_description(self):
         tool0 = self.tool0()

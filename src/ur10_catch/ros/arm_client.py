@@ -214,12 +214,12 @@ class RosArm(Arm):
         def current(s) -> bool:
             if self._last is None:
                 return True
-            q = s.values["joint_states"].position
+            q = conversions.joints_of(s.values["joint_states"])
             return np.linalg.norm(kinematics.forward(q)[:3, 3] - self._last.pose.position) < 1e-9
 
         self._latest.wait(current, self.timeout_s, "joint states after the last move")
         with self._latest.cond:
-            return np.array(self._latest.values["joint_states"].position, dtype=float)
+            return conversions.joints_of(self._latest.values["joint_states"])
 
     def _throw_id(self) -> int:
         with self._latest.cond:

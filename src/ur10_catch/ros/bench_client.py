@@ -20,7 +20,7 @@ from ..config import SimConfig
 from ..exceptions import SimulationUnavailable, ThrowInterrupted
 from ..runner import run_throw
 from ..strategies import make_strategy
-from . import params
+from . import conversions, params
 from .arm_client import RosArm
 
 UNAVAILABLE = 3
@@ -43,7 +43,7 @@ def back_to_start(arm: RosArm, start) -> bool:
 
 def _joints_now(arm: RosArm) -> tuple:
     """The arm's joints (rad) from the latched /joint_states."""
-    return rospy.wait_for_message("joint_states", JointState, timeout=arm.timeout_s).position
+    return tuple(conversions.joints_of(rospy.wait_for_message("joint_states", JointState, timeout=arm.timeout_s)))
 
 
 def run(strategy: str, throws: int, max_moves: int, timeout_s: float, options: dict | None = None) -> list:

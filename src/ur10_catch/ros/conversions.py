@@ -45,10 +45,21 @@ def pose_stamped(pose: Pose, stamp) -> PoseStamped:
     return PoseStamped(header=Header(stamp=stamp, frame_id=FRAME), pose=pose_to_msg(pose))
 
 
-def joint_state(joints, stamp) -> JointState:
-    """sensor_msgs/JointState with the URDF's joint names (rad)."""
-    return JointState(header=Header(stamp=stamp, frame_id=FRAME), name=list(JOINT_NAMES),
-                      position=[float(q) for q in joints], velocity=[], effort=[])
+# /joint_states' name orders: the URDF's (base to wrist 3), or the UR driver's (alphabetical, elbow first)
+JOINT_ORDERS = {"urdf": JOINT_NAMES, "driver": tuple(sorted(JOINT_NAMES))}
+
+
+def joint_state(joints, stamp, names=JOINT_NAMES) -> JointState:
+    """sensor_msgs/JointState (rad) of ``joints`` (URDF order), its names and positions in the order ``names``."""
+    position = [float(joints[JOINT_NAMES.index(n)]) for n in names]
+    return JointState(header=Header(stamp=stamp, frame_id=FRAME), name=list(names), position=position,
+                      velocity=[], effort=[])
+
+
+def joints_of(msg: JointState) -> np.ndarray:
+    """The positions (rad) of a sensor_msgs/JointState in the URDF's joint order, read by name."""
+    by_name = dict(zip(msg.name, msg.position))
+    return np.array([by_name[n] for n in JOINT_NAMES], dtype=float)
 
 
 TCP_FRAME = "tool0_controller"   # the UR driver's name for the controller's own TCP

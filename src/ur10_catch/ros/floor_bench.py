@@ -32,6 +32,7 @@ def serve(publish: str) -> None:
     from sensor_msgs.msg import JointState
     from std_msgs.msg import Bool, Float64, UInt32
 
+    from ur10_catch.kinematics import JOINT_NAMES
     from ur10_catch.srv import MovePose, MovePoseResponse
 
     rospy.init_node("floor_server", disable_signals=False)
@@ -40,7 +41,7 @@ def serve(publish: str) -> None:
     pubs = {name: rospy.Publisher(name, kind, queue_size=1, latch=True) for name, kind in topics.items()}
     state = {"distance_error": Float64(0.3), "angular_error": Float64(12.0), "caught": Bool(False),
              "throw_id": UInt32(1), "ee_pose": PoseStamped(),
-             "joint_states": JointState(name=[f"j{i}" for i in range(6)], position=[0.1] * 6)}
+             "joint_states": JointState(name=list(JOINT_NAMES), position=[0.1] * 6)}   # read by name
     reply = MovePoseResponse(success=True, message="moved", distance_error=0.3, angular_error=12.0,
                              caught=False, duration=0.2)
     reply.pose.orientation.w = 1.0

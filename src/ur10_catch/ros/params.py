@@ -18,6 +18,7 @@ from ..config import CatchConfig, NoiseConfig, SimConfig, ThrowConfig
 from ..exceptions import ConfigError
 from ..profiles import PROFILES, Profile, profile_named
 from ..strategies import STRATEGIES, StrategyError, options_by_strategy, parse_options, strategy_class
+from .conversions import JOINT_ORDERS
 
 SEED_RANDOM = -1    # ~seed: draw one (and log it)
 HOME_SELECTIONS = ("all", "fixed")   # GreedyConfig.home_selection
@@ -108,6 +109,7 @@ class SimNodeOptions:
     publish_rate_hz: float = 10.0
     reveal_throw: bool = False
     joint_state_rate_hz: float = 125.0     # the UR driver's rate on a CB3; tf follows /joint_states
+    joint_order: str = "urdf"              # /joint_states' name order: urdf, or driver (alphabetical)
 
     def __post_init__(self):
         for name, rate in (("publish_rate", self.publish_rate_hz), ("joint_state_rate", self.joint_state_rate_hz)):
@@ -181,11 +183,13 @@ def sim_config() -> SimConfig:
 
 
 def sim_options() -> SimNodeOptions:
-    """The node-level options from ~gui, ~real_time, ~publish_rate, ~reveal_throw and ~joint_state_rate."""
+    """The node-level options from ~gui, ~real_time, ~publish_rate, ~reveal_throw, ~joint_state_rate and
+    ~joint_order."""
     d = SimNodeOptions()
     return SimNodeOptions(_flag("gui", d.gui), _flag("real_time", d.real_time),
                           _number("publish_rate", d.publish_rate_hz), _flag("reveal_throw", d.reveal_throw),
-                          _number("joint_state_rate", d.joint_state_rate_hz))
+                          _number("joint_state_rate", d.joint_state_rate_hz),
+                          _choice("joint_order", d.joint_order, JOINT_ORDERS))
 
 
 @dataclass(frozen=True)

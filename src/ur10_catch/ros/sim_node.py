@@ -95,7 +95,8 @@ class ThrowSimNode:
         A refused move answers success False and its reason; on rosout, refusals go at most once a second
         (REFUSAL_LOG_PERIOD_S), each with the count of those left out before it.
     Parameters: ~profile (coursework | exact), ~seed (int, -1 random), ~gui, ~real_time, ~publish_rate
-        (Hz), ~joint_state_rate (Hz), ~catch_pause (s), ~reveal_throw, ~throw_x_range, ~throw_y_range,
+        (Hz), ~joint_state_rate (Hz), ~joint_order (urdf | driver: the UR driver's alphabetical order of
+        /joint_states' names), ~catch_pause (s), ~reveal_throw, ~throw_x_range, ~throw_y_range,
         ~throw_z_range (m), ~speed_range (m/s), ~down_angle_range, ~lateral_angle_range (deg), ~gravity
         (m/s^2), ~distance_threshold (m), ~angle_threshold (deg), ~distance_only, ~move_catches,
         ~distance_noise (m) and ~angle_noise (deg): standard deviations of the Gaussian sensor noise on every
@@ -322,7 +323,8 @@ class ThrowSimNode:
         joints = tuple(float(q) for q in self.world.scene.shown_joints)
         if everything or self._sent.get("joints") != joints:
             stamp = rospy.Time.now()
-            self._send_if("joints", joints, lambda: conversions.joint_state(joints, stamp), True)
+            names = conversions.JOINT_ORDERS[self.options.joint_order]
+            self._send_if("joints", joints, lambda: conversions.joint_state(joints, stamp, names), True)
             tcp = Pose.from_matrix(forward(np.array(joints), self.world.model))
             self._pubs["tcp"].publish(conversions.tcp_tf(tcp, stamp))
 
