@@ -24,6 +24,7 @@ APT_PACKAGES := ros-core ros-environment catkin cmake gcc g++ python3-dev python
 	libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libstd-srvs-dev ros-std-msgs ros-geometry-msgs \
 	rosbash ros-robot-state-publisher tf-tools libtf-dev python3-tf python3-tf2-ros python3-tf2-msgs iproute2 \
 	python3-rosbag python3-visualization-msgs python3-yaml rviz $(RVIZ_SVG) xvfb x11-apps imagemagick
+APT_PACKAGES += python3-tk python3-pil.imagetk
 # The ROS environment for a command: the workspace overlay (whose env hook adds the venv), and the master,
 # roslaunch and every node on loopback only, whatever the shell's environment says (README: "Network").
 # Opened deliberately from the command line only: make demo ROS_IP=192.168.1.10 ROS_MASTER_URI=http://...
