@@ -6,6 +6,7 @@ from importlib.metadata import version
 
 def test_a_course_programs_gui_imports():
     import tkinter  # noqa: F401
+
     from PIL import ImageTk  # noqa: F401
 
 
