@@ -8,6 +8,8 @@ answered (no service exception) within CALL_TIMEOUT_S; what the interface forbid
 leaves the arm where it was (the response's pose, and /joint_states after it); a success ends exactly inside
 the joint limits, at the joints or the pose asked for (1e-6 m, 1e-5 rad, the quaternion normalised here).
 Then ~concurrent_requests more from 3 client threads at once (answers and successes checked).
+Under profile exact (tests/fuzz.test): its strict motion rules refuse the floor and self-collisions, which
+coursework's URSim rules execute (tests/ursim_motion.test).
 Params: ~requests (int, 2000), ~concurrent_requests (int, 300), ~seed (int, 1).
 """
 

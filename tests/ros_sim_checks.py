@@ -92,9 +92,9 @@ class SimServices(unittest.TestCase):
         response = self.move_j_pose(target, 0.0)
         self.assertFalse(response.success)
         self.assertIn("NaN", response.message)
-        folded = self.move_joints([0.0, -1.57, 3.0, 0.0, 0.0, 0.0], 0.0)
-        self.assertFalse(folded.success)
-        self.assertIn("collision", folded.message)
+        past = self.move_joints([7.0, -1.57, 1.6, 0.0, 0.0, 0.0], 0.0)   # beyond +-2 pi: refused by URSim too
+        self.assertFalse(past.success)
+        self.assertIn("outside the joint limits", past.message)
         after = self.topics.next("joint_states").position
         np.testing.assert_allclose(after, before, atol=1e-12)
 

@@ -27,7 +27,8 @@ class Feedback:
 
 @dataclass(frozen=True)
 class MoveResult:
-    """The outcome of one move: success (False = refused, arm unmoved), why, feedback, pose, time (s)."""
+    """The outcome of one move: success (False = refused, arm unmoved), why, feedback, pose, time (s), and
+    for a move executed under URSim's motion rules what a real UR10 would have hit (``warning``, else "")."""
 
     success: bool
     message: str
@@ -35,6 +36,7 @@ class MoveResult:
     pose: Pose
     joints: np.ndarray
     duration_s: float
+    warning: str = ""
 
     @property
     def caught(self) -> bool:

@@ -3,8 +3,10 @@
 ``exact`` is this package's analytic model: a launch box, the exact closest point of the continuous flight,
 and tool0's +z as the hand vector. ``coursework`` is the course staff's ``ball_traj`` model, quirks
 included: a fixed launch point, the flight sampled every 10 ms, the distance to the nearest *sample*, the
-flight direction as the chord to the next sample, and the hand vector -R^T z. The world takes a profile;
-nothing else asks which one it is.
+flight direction as the chord to the next sample, and the hand vector -R^T z. A profile also carries its
+motion rules (``motion``, ur10_catch.motion_rules): ``exact`` this package's strict checks, ``coursework``
+URSim's (paths through the floor or the arm's own links and the elbow beyond +-pi executed, warned and
+counted). The world takes a profile; nothing else asks which one it is.
 """
 
 from __future__ import annotations
@@ -21,13 +23,15 @@ from .error_gradients import errors_with_gradients
 from .feedback import Feedback
 from .feedback import errors as exact_errors
 from .feedback import errors_near as exact_errors_near
+from .motion_rules import STRICT, URSIM, MotionRules
 from .throws import Throw, fall_time, launch_velocity
 from .transforms import Pose, axis_rotation, frame_with_z, quat_to_matrix
 
 
 @dataclass(frozen=True)
 class Profile(ABC):
-    """A throw model: how a throw is drawn from ``throw``'s ranges, and the errors a tool pose gets."""
+    """A throw model: how a throw is drawn from ``throw``'s ranges, and the errors a tool pose gets; and the
+    motion rules its arm moves under (``motion``)."""
 
     name: ClassVar[str] = "profile"
     hand_is_tool_z: ClassVar[bool] = True   # the hand is tool0's +z: wrist 3 turns the tool about it, freely
@@ -35,6 +39,7 @@ class Profile(ABC):
     # projects exact readings): a profile opts in; errors_with_gradients gives the derivatives, if it has them.
     errors_are_smooth: ClassVar[bool] = False
     throw: ThrowConfig = field(default_factory=ThrowConfig)
+    motion: MotionRules = STRICT
 
     @abstractmethod
     def launch_velocity(self, speed_mps, down_angle_deg, lateral_angle_deg) -> np.ndarray:
@@ -169,6 +174,7 @@ class CourseworkProfile(Profile):
     hand_is_tool_z: ClassVar[bool] = False   # -R^T z: turning wrist 3 turns the hand too
     errors_are_smooth: ClassVar[bool] = False  # the nearest of 10 ms samples: the errors jump between samples
     throw: ThrowConfig = field(default_factory=coursework_throw)
+    motion: MotionRules = URSIM                # URSim's motion, as the course ran it
     sample_dt_s: float = 0.01
 
     def launch_velocity(self, speed_mps, down_angle_deg, lateral_angle_deg) -> np.ndarray:

@@ -1,7 +1,10 @@
 """The catch game: the arm, the current hidden throw, the simulated clock and the counters.
 
 Every move is planned and checked along its whole path before the arm moves; a refused move returns a
-MoveResult with success False and leaves the world exactly as it was.
+MoveResult with success False and leaves the world exactly as it was. What is refused is the profile's
+motion rules' (``Profile.motion``): under URSim's (coursework) a path through the floor or the arm's own
+links, or with the elbow beyond +-pi, is executed, its MoveResult carrying a warning, and counted in
+``would_have_hit``.
 
 Sensor noise (SimConfig.noise) is drawn per throw from a stream seeded by (seed, throw index): throw k of a
 seeded simulation reads the same noise wherever it is replayed (the ROS node, the bench's workers).
@@ -22,6 +25,7 @@ from .exceptions import MoveRefused
 from .feedback import Feedback, MoveResult
 from .kinematics import JOINT_NAMES, Ur10Model
 from .motion import MoveTiming, Plan, plan_joint_move, plan_linear_move, plan_pose_move
+from .motion_rules import HAZARD_KINDS, Hazard
 from .reach import Reach
 from .throws import Throw, ThrowSampler
 from .transforms import Pose, checked_pose
@@ -40,6 +44,8 @@ class World:
         self.model = model
         self.scene = scene or BulletScene()
         self.profile = config.profile
+        self.motion = self.profile.motion
+        self._move_model = self.motion.joint_model(model)   # the joint limits moves are planned in
         self.reach = Reach(self.scene, model, config.reach, self.profile)
         self.sampler = ThrowSampler(self.profile, np.random.default_rng(config.seed), self._acceptable)
         self._noise_entropy = config.seed if config.seed is not None else np.random.SeedSequence().entropy
@@ -53,6 +59,9 @@ class World:
         self.sim_time_s = 0.0
         self.moves = 0
         self.refused = 0
+        # Moves executed that a real UR10 would have hit (the floor, its own links) or stopped at (the elbow
+        # beyond +-pi), by kind (motion_rules.HAZARD_KINDS): a move counts once per kind.
+        self.would_have_hit = dict.fromkeys(HAZARD_KINDS, 0)
         self.catches = 0
         self.throws = 0
         self._throw: Throw = None
@@ -133,25 +142,25 @@ class World:
                 raise MoveRefused(f"expected {len(JOINT_NAMES)} joint positions, got {q.size}")
             if not np.all(np.isfinite(q)):
                 raise MoveRefused("the joint positions contain NaN or infinite values")
-            return plan_joint_move(self.joints, q, self.config.motion, self.model, speed_scale, timing)
+            return plan_joint_move(self.joints, q, self.config.motion, self._move_model, speed_scale, timing)
         return self._execute(plan)
 
     def move_j_pose(self, target: Pose, speed_scale: float = 0.0, timing: MoveTiming | None = None) -> MoveResult:
         """IK to the tool0 pose, then a joint-space move; ``timing``: URScript's a, v, t."""
         return self._execute(lambda: plan_pose_move(
-            self.joints, _checked(target), self.config.motion, self.model, speed_scale, timing))
+            self.joints, _checked(target), self.config.motion, self._move_model, speed_scale, timing))
 
     def move_l(self, target: Pose, speed_scale: float = 0.0, timing: MoveTiming | None = None) -> MoveResult:
         """tool0 along a straight line to the pose; ``timing``: URScript's a, v, t."""
         return self._execute(lambda: plan_linear_move(
-            self.joints, self.pose, _checked(target), self.config.motion, self.model, speed_scale, timing))
+            self.joints, self.pose, _checked(target), self.config.motion, self._move_model, speed_scale, timing))
 
     def _execute(self, plan: Callable[[], Plan]) -> MoveResult:
         self.moves += 1
         try:
             chosen = plan()
             self._check_duration(chosen.duration_s)
-            self._check_path(chosen.path)
+            executed_with = self.motion.judge(self._check_path(chosen.path))
         except MoveRefused as refusal:
             self.refused += 1
             return self._result(False, f"refused: {refusal.reason}", 0.0)
@@ -168,7 +177,10 @@ class World:
         if self.feedback.caught and self.config.catch.on_move and not self._throw_caught:   # caught once
             self.catches += 1
             self._throw_caught = True
-        return self._result(True, "caught" if self.feedback.caught else "moved", chosen.duration_s)
+        for kind in {h.kind for h in executed_with}:
+            self.would_have_hit[kind] += 1
+        warning = "a real UR10 would have stopped: " + "; ".join(h.text for h in executed_with) if executed_with else ""
+        return self._result(True, "caught" if self.feedback.caught else "moved", chosen.duration_s, warning)
 
     def _check_duration(self, duration_s: float) -> None:
         limit = self.config.motion.max_move_s
@@ -176,12 +188,22 @@ class World:
             raise MoveRefused(f"the move would take {duration_s:g} s, over the limit of {limit:g} s a move "
                               "(the simulated clock stays finite: a smaller t, or larger a and v)")
 
-    def _check_path(self, path: np.ndarray) -> None:
+    def _check_path(self, path: np.ndarray) -> list:
+        """What a real UR10 would meet on ``path`` (n x 6, rad): the first collision (the floor or its own
+        links), then the elbow beyond ur_description's limits (Hazard, for the motion rules to judge)."""
+        hazards = []
         hit = self.scene.first_collision(path)
         if hit is not None:
             index, contact = hit
-            where = "at the goal" if index == len(path) - 1 else f"at {100 * index / (len(path) - 1):.0f}% of the path"
-            raise MoveRefused(f"collision {where}: {contact.link_a} with {contact.link_b}")
+            kind = "floor" if "floor" in (contact.link_a, contact.link_b) else "self"
+            hazards.append(Hazard(kind, f"collision {_where(index, path)}: {contact.link_a} with {contact.link_b}"))
+        elbow, lower, upper = path[:, 2], self.model.lower[2], self.model.upper[2]
+        beyond = (elbow < lower) | (elbow > upper)
+        if beyond.any():
+            index = int(np.argmax(beyond))
+            hazards.append(Hazard("elbow", f"the elbow at {elbow[index]:.3f} rad {_where(index, path)}, beyond "
+                                           f"ur_description's [{lower:.4f}, {upper:.4f}] rad"))
+        return hazards
 
     def _play(self, chosen: Plan) -> None:
         pause = chosen.duration_s / max(1, len(chosen.path) - 1)
@@ -189,8 +211,12 @@ class World:
             self.scene.set_joints(q)
             self._sleep(pause)
 
-    def _result(self, success: bool, message: str, duration_s: float) -> MoveResult:
-        return MoveResult(success, message, self.feedback, self.pose, self.joints.copy(), duration_s)
+    def _result(self, success: bool, message: str, duration_s: float, warning: str = "") -> MoveResult:
+        return MoveResult(success, message, self.feedback, self.pose, self.joints.copy(), duration_s, warning)
+
+
+def _where(index: int, path: np.ndarray) -> str:
+    return "at the goal" if index == len(path) - 1 else f"at {100 * index / (len(path) - 1):.0f}% of the path"
 
 
 def _checked(target: Pose) -> Pose:

@@ -74,10 +74,14 @@ def tcp_tf(pose: Pose, stamp) -> TFMessage:
     return TFMessage(transforms=[t])
 
 
+# An executed move's warning (URSim's motion rules) follows its message in a response: "moved; a real UR10 ..."
+WARNING_SEPARATOR = "; "
+
+
 def fill_response(response, result: MoveResult):
     """Fill a MovePose or MoveJoints response from a core MoveResult."""
     response.success = result.success
-    response.message = result.message
+    response.message = f"{result.message}{WARNING_SEPARATOR}{result.warning}" if result.warning else result.message
     response.distance_error = result.feedback.distance_error_m
     response.angular_error = result.feedback.angular_error_deg
     response.caught = result.feedback.caught
@@ -89,8 +93,11 @@ def fill_response(response, result: MoveResult):
 def result_from_response(response) -> MoveResult:
     """A core MoveResult from a MovePose or MoveJoints response (joints are not in the response)."""
     feedback = Feedback(response.distance_error, response.angular_error, response.caught)
-    return MoveResult(response.success, response.message, feedback, pose_from_msg(response.pose),
-                      np.full(len(JOINT_NAMES), np.nan), response.duration)
+    message, warning = response.message, ""
+    if response.success:
+        message, _, warning = message.partition(WARNING_SEPARATOR)
+    return MoveResult(response.success, message, feedback, pose_from_msg(response.pose),
+                      np.full(len(JOINT_NAMES), np.nan), response.duration, warning)
 
 
 def throw_msg(throw: Throw) -> Float64MultiArray:

@@ -89,6 +89,10 @@ class ThrowSimNode:
         controller runs them (the subset in ur10_catch.urscript); a new program replaces the running one.
     Services:
         /move_j_pose, /move_l (ur10_catch/MovePose), /move_joints (ur10_catch/MoveJoints),
+        A move executed under URSim's motion rules (profile coursework) that a real UR10 would have
+        stopped (the floor, its own links, the elbow beyond +-pi) answers success True, its message followed
+        by "; a real UR10 would have stopped: ..."; on rosout a warning, throttled as the refusals are, with
+        the counts so far; ~would_have_hit (std_msgs/UInt32, latched) counts such moves.
         /new_throw (std_srvs/Trigger), /ball_traj (robot_control_simulation/ball_traj: the course's),
         ~set_distance_only (std_srvs/SetBool: the course's mode, distance alone (true) or distance and angle,
         as `rosrun robot_control_simulation ball_traj` asks it; ~distance_only follows).
@@ -122,6 +126,8 @@ class ThrowSimNode:
         self._first_change_s = None                   # monotonic s of the first change not yet sent
         self._sent = {}                               # topic key -> the value last published on it
         self._refusals = ThrottledLog(rospy.loginfo, REFUSAL_LOG_PERIOD_S)   # refused moves, on rosout
+        self._hazards = ThrottledLog(rospy.logwarn, REFUSAL_LOG_PERIOD_S)    # moves a real UR10 would stop
+        self._hazard_moves = 0
         with self._lock:
             self._changed()           # the state exists before any request can come in
         rospy.Service("move_j_pose", MovePose, lambda req: self._move_pose(req, self.world.move_j_pose))
@@ -134,8 +140,9 @@ class ThrowSimNode:
                                                 serve=self._serve)
         rospy.Subscriber(SCRIPT_TOPIC, String, lambda msg: self._scripts.submit(msg.data), queue_size=10)
         threading.Thread(target=self._publish_loop, name="state_publisher", daemon=True).start()
-        rospy.loginfo("throw_sim ready: profile %s, throw %d, distance error %.3f m, angular error %.1f deg",
-                      self.world.profile.name, self.world.throws, self.world.feedback.distance_error_m,
+        rospy.loginfo("throw_sim ready: profile %s (motion rules %s), throw %d, distance error %.3f m, angular "
+                      "error %.1f deg", self.world.profile.name, self.world.motion.name, self.world.throws,
+                      self.world.feedback.distance_error_m,
                       self.world.feedback.angular_error_deg)
 
     def _advertise(self) -> dict:
@@ -146,7 +153,9 @@ class ThrowSimNode:
                 "joints": latched("joint_states", JointState), "pose": latched("ee_pose", PoseStamped),
                 "feedback": latched("feedback", FeedbackMsg, CHANGES_KEPT),   # every change: none dropped
                 "markers": latched("catch_markers", MarkerArray),
-                "tcp": rospy.Publisher("/tf", TFMessage, queue_size=100)}
+                "tcp": rospy.Publisher("/tf", TFMessage, queue_size=100),
+                "hazards": latched("~would_have_hit", UInt32)}
+        pubs["hazards"].publish(UInt32(0))
         if self.options.reveal_throw:
             pubs["throw"] = latched("debug/throw", Float64MultiArray)
         return pubs
@@ -166,9 +175,18 @@ class ThrowSimNode:
             self._changed()
             if not result.success:
                 self._refusals(f"move {self.world.moves} {result.message}")
+            elif result.warning:
+                self._executed_hazard(result)
             elif self.world.catches > catches:   # this move made the catch (not a touch of a caught throw)
                 self._on_catch()
         return result
+
+    def _executed_hazard(self, result: MoveResult) -> None:
+        """Warn (throttled) and count a move executed that a real UR10 would have stopped (lock held)."""
+        self._hazard_moves += 1
+        counts = ", ".join(f"{kind} {n}" for kind, n in self.world.would_have_hit.items())
+        self._hazards(f"move {self.world.moves} executed as URSim does; {result.warning} (moves so far: {counts})")
+        self._pubs["hazards"].publish(UInt32(self._hazard_moves))
 
     def _on_catch(self) -> None:
         """Note the catch for the housekeeping thread, which logs it and draws the next throw on time:
