@@ -1,12 +1,13 @@
 <launch>
   <!-- The simulation plus the controller: catches throw after throw. The simulation's args are those of
        sim.launch (same names, same defaults), passed on with pass_all_args; the controller's follow. -->
-  <arg name="profile" default="coursework" doc="Throw and error model: coursework (the course staff's ball_traj model, quirks included) or exact (a launch box, the exact closest point, tool0 +z as the hand)."/>
+  <arg name="profile" default="coursework" doc="Throw and error model, and motion rules: coursework (the course staff's ball_traj model, quirks included; URSim's motion: paths through the floor or the arm's own links and the elbow beyond +-pi executed, warned and counted) or exact (a launch box, the exact closest point, tool0 +z as the hand; such paths refused)."/>
   <arg name="gui" default="false" doc="Open PyBullet's GUI (needs a DISPLAY; headless otherwise)."/>
   <arg name="real_time" default="false" doc="Play each move (and URScript sleeps) at wall speed, shown in the GUI if it is open."/>
   <arg name="seed" default="-1" doc="Seed of the throws; the same seed gives the same throws. -1: random."/>
   <arg name="publish_rate" default="10.0" doc="Rate (Hz) at which the latched state topics are republished."/>
   <arg name="joint_state_rate" default="125.0" doc="Rate (Hz) of /joint_states (and so of /tf): the UR driver's 125 Hz."/>
+  <arg name="joint_order" default="urdf" doc="Order of /joint_states' names: urdf (base to wrist 3) or driver (the UR driver's: alphabetical, elbow_joint first)."/>
   <arg name="catch_pause" default="1.0" doc="Pause (s) after a catch before the next throw is drawn."/>
   <arg name="reveal_throw" default="false" doc="Publish the hidden throw on /debug/throw (teaching and tests only)."/>
   <arg name="distance_threshold" default="0.05" doc="Caught when the distance error (m) is below this ..."/>

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 from geometry_msgs.msg import Pose as PoseMsg
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, TransformStamped
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Header
+from tf2_msgs.msg import TFMessage
 
 from ur10_catch.msg import Feedback as FeedbackMsg
 
@@ -44,16 +45,43 @@ def pose_stamped(pose: Pose, stamp) -> PoseStamped:
     return PoseStamped(header=Header(stamp=stamp, frame_id=FRAME), pose=pose_to_msg(pose))
 
 
-def joint_state(joints, stamp) -> JointState:
-    """sensor_msgs/JointState with the URDF's joint names (rad)."""
-    return JointState(header=Header(stamp=stamp, frame_id=FRAME), name=list(JOINT_NAMES),
-                      position=[float(q) for q in joints], velocity=[], effort=[])
+# /joint_states' name orders: the URDF's (base to wrist 3), or the UR driver's (alphabetical, elbow first)
+JOINT_ORDERS = {"urdf": JOINT_NAMES, "driver": tuple(sorted(JOINT_NAMES))}
+
+
+def joint_state(joints, stamp, names=JOINT_NAMES) -> JointState:
+    """sensor_msgs/JointState (rad) of ``joints`` (URDF order), its names and positions in the order ``names``."""
+    position = [float(joints[JOINT_NAMES.index(n)]) for n in names]
+    return JointState(header=Header(stamp=stamp, frame_id=FRAME), name=list(names), position=position,
+                      velocity=[], effort=[])
+
+
+def joints_of(msg: JointState) -> np.ndarray:
+    """The positions (rad) of a sensor_msgs/JointState in the URDF's joint order, read by name."""
+    by_name = dict(zip(msg.name, msg.position))
+    return np.array([by_name[n] for n in JOINT_NAMES], dtype=float)
+
+
+TCP_FRAME = "tool0_controller"   # the UR driver's name for the controller's own TCP
+
+
+def tcp_tf(pose: Pose, stamp) -> TFMessage:
+    """The UR driver's /tf message: one transform, base -> tool0_controller (the TCP pose, m, in base)."""
+    t = TransformStamped(header=Header(stamp=stamp, frame_id=FRAME), child_frame_id=TCP_FRAME)
+    t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = pose.position.tolist()
+    r = t.transform.rotation
+    r.x, r.y, r.z, r.w = pose.orientation.tolist()
+    return TFMessage(transforms=[t])
+
+
+# An executed move's warning (URSim's motion rules) follows its message in a response: "moved; a real UR10 ..."
+WARNING_SEPARATOR = "; "
 
 
 def fill_response(response, result: MoveResult):
     """Fill a MovePose or MoveJoints response from a core MoveResult."""
     response.success = result.success
-    response.message = result.message
+    response.message = f"{result.message}{WARNING_SEPARATOR}{result.warning}" if result.warning else result.message
     response.distance_error = result.feedback.distance_error_m
     response.angular_error = result.feedback.angular_error_deg
     response.caught = result.feedback.caught
@@ -65,8 +93,11 @@ def fill_response(response, result: MoveResult):
 def result_from_response(response) -> MoveResult:
     """A core MoveResult from a MovePose or MoveJoints response (joints are not in the response)."""
     feedback = Feedback(response.distance_error, response.angular_error, response.caught)
-    return MoveResult(response.success, response.message, feedback, pose_from_msg(response.pose),
-                      np.full(len(JOINT_NAMES), np.nan), response.duration)
+    message, warning = response.message, ""
+    if response.success:
+        message, _, warning = message.partition(WARNING_SEPARATOR)
+    return MoveResult(response.success, message, feedback, pose_from_msg(response.pose),
+                      np.full(len(JOINT_NAMES), np.nan), response.duration, warning)
 
 
 def throw_msg(throw: Throw) -> Float64MultiArray:

@@ -14,7 +14,8 @@ from geometry_msgs.msg import PoseStamped
 from robot_control_simulation.srv import ball_traj, ball_trajResponse
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, String, UInt32
-from std_srvs.srv import Trigger, TriggerResponse
+from std_srvs.srv import SetBool, SetBoolResponse, Trigger, TriggerResponse
+from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
 from ur10_catch.msg import Feedback as FeedbackMsg
@@ -24,6 +25,7 @@ from ..bullet import BulletScene
 from ..exceptions import MoveRefused
 from ..feedback import Feedback, MoveResult
 from ..gui_drawing import GuiDrawing
+from ..kinematics import forward
 from ..readings import Reading, ThrowReadings
 from ..script_runner import ProgramRunner
 from ..throttle import ThrottledLog
@@ -81,16 +83,24 @@ class ThrowSimNode:
         per change, not republished; /catch_markers (visualization_msgs/MarkerArray, base): the readings of
         the current throw for RViz (ur10_catch.ros.markers), while someone subscribes;
         and /joint_states (sensor_msgs/JointState, rad, stamped) at ~joint_state_rate, from which
-        robot_state_publisher makes /tf.
+        robot_state_publisher makes /tf; beside each, as the UR driver does, base -> tool0_controller (the
+        controller's TCP: tool0 here) as its own one-transform tf2_msgs/TFMessage on /tf, same stamp.
     Subscribes: /ur_hardware_interface/script_command (std_msgs/String): URScript programs, run as the UR
         controller runs them (the subset in ur10_catch.urscript); a new program replaces the running one.
     Services:
         /move_j_pose, /move_l (ur10_catch/MovePose), /move_joints (ur10_catch/MoveJoints),
-        /new_throw (std_srvs/Trigger), /ball_traj (robot_control_simulation/ball_traj: the course's).
+        A move executed under URSim's motion rules (profile coursework) that a real UR10 would have
+        stopped (the floor, its own links, the elbow beyond +-pi) answers success True, its message followed
+        by "; a real UR10 would have stopped: ..."; on rosout a warning, throttled as the refusals are, with
+        the counts so far; ~would_have_hit (std_msgs/UInt32, latched) counts such moves.
+        /new_throw (std_srvs/Trigger), /ball_traj (robot_control_simulation/ball_traj: the course's),
+        ~set_distance_only (std_srvs/SetBool: the course's mode, distance alone (true) or distance and angle,
+        as `rosrun robot_control_simulation ball_traj` asks it; ~distance_only follows).
         A refused move answers success False and its reason; on rosout, refusals go at most once a second
         (REFUSAL_LOG_PERIOD_S), each with the count of those left out before it.
     Parameters: ~profile (coursework | exact), ~seed (int, -1 random), ~gui, ~real_time, ~publish_rate
-        (Hz), ~joint_state_rate (Hz), ~catch_pause (s), ~reveal_throw, ~throw_x_range, ~throw_y_range,
+        (Hz), ~joint_state_rate (Hz), ~joint_order (urdf | driver: the UR driver's alphabetical order of
+        /joint_states' names), ~catch_pause (s), ~reveal_throw, ~throw_x_range, ~throw_y_range,
         ~throw_z_range (m), ~speed_range (m/s), ~down_angle_range, ~lateral_angle_range (deg), ~gravity
         (m/s^2), ~distance_threshold (m), ~angle_threshold (deg), ~distance_only, ~move_catches,
         ~distance_noise (m) and ~angle_noise (deg): standard deviations of the Gaussian sensor noise on every
@@ -116,6 +126,8 @@ class ThrowSimNode:
         self._first_change_s = None                   # monotonic s of the first change not yet sent
         self._sent = {}                               # topic key -> the value last published on it
         self._refusals = ThrottledLog(rospy.loginfo, REFUSAL_LOG_PERIOD_S)   # refused moves, on rosout
+        self._hazards = ThrottledLog(rospy.logwarn, REFUSAL_LOG_PERIOD_S)    # moves a real UR10 would stop
+        self._hazard_moves = 0
         with self._lock:
             self._changed()           # the state exists before any request can come in
         rospy.Service("move_j_pose", MovePose, lambda req: self._move_pose(req, self.world.move_j_pose))
@@ -123,12 +135,14 @@ class ThrowSimNode:
         rospy.Service("move_joints", MoveJoints, self._move_joints)
         rospy.Service("new_throw", Trigger, self._new_throw)
         rospy.Service("ball_traj", ball_traj, self._ball_traj)
+        rospy.Service("~set_distance_only", SetBool, self._set_distance_only)
         self._scripts = ProgramRunner.for_world(self.world, self._lock, self.options.real_time, report=_rosout,
                                                 serve=self._serve)
         rospy.Subscriber(SCRIPT_TOPIC, String, lambda msg: self._scripts.submit(msg.data), queue_size=10)
         threading.Thread(target=self._publish_loop, name="state_publisher", daemon=True).start()
-        rospy.loginfo("throw_sim ready: profile %s, throw %d, distance error %.3f m, angular error %.1f deg",
-                      self.world.profile.name, self.world.throws, self.world.feedback.distance_error_m,
+        rospy.loginfo("throw_sim ready: profile %s (motion rules %s), throw %d, distance error %.3f m, angular "
+                      "error %.1f deg", self.world.profile.name, self.world.motion.name, self.world.throws,
+                      self.world.feedback.distance_error_m,
                       self.world.feedback.angular_error_deg)
 
     def _advertise(self) -> dict:
@@ -138,7 +152,10 @@ class ThrowSimNode:
                 "caught": latched("caught", Bool), "throw_id": latched("throw_id", UInt32),
                 "joints": latched("joint_states", JointState), "pose": latched("ee_pose", PoseStamped),
                 "feedback": latched("feedback", FeedbackMsg, CHANGES_KEPT),   # every change: none dropped
-                "markers": latched("catch_markers", MarkerArray)}
+                "markers": latched("catch_markers", MarkerArray),
+                "tcp": rospy.Publisher("/tf", TFMessage, queue_size=100),
+                "hazards": latched("~would_have_hit", UInt32)}
+        pubs["hazards"].publish(UInt32(0))
         if self.options.reveal_throw:
             pubs["throw"] = latched("debug/throw", Float64MultiArray)
         return pubs
@@ -158,9 +175,18 @@ class ThrowSimNode:
             self._changed()
             if not result.success:
                 self._refusals(f"move {self.world.moves} {result.message}")
+            elif result.warning:
+                self._executed_hazard(result)
             elif self.world.catches > catches:   # this move made the catch (not a touch of a caught throw)
                 self._on_catch()
         return result
+
+    def _executed_hazard(self, result: MoveResult) -> None:
+        """Warn (throttled) and count a move executed that a real UR10 would have stopped (lock held)."""
+        self._hazard_moves += 1
+        counts = ", ".join(f"{kind} {n}" for kind, n in self.world.would_have_hit.items())
+        self._hazards(f"move {self.world.moves} executed as URSim does; {result.warning} (moves so far: {counts})")
+        self._pubs["hazards"].publish(UInt32(self._hazard_moves))
 
     def _on_catch(self) -> None:
         """Note the catch for the housekeeping thread, which logs it and draws the next throw on time:
@@ -205,6 +231,14 @@ class ThrowSimNode:
                               self.world.throws - 1, self.world.catches, self.world.throws)
                 self._changed()
         return ball_trajResponse(f.distance_error_m, f.angular_error_deg, f.caught)
+
+    def _set_distance_only(self, request) -> SetBoolResponse:
+        with self._lock:
+            self.world.judge_distance_only(request.data)
+            rospy.set_param("~distance_only", bool(request.data))
+        mode = "the distance only" if request.data else "the distance and the angle"
+        rospy.loginfo("ball_traj judges %s", mode)
+        return SetBoolResponse(True, f"ball_traj judges {mode}")
 
     def _new_throw(self, _request) -> TriggerResponse:
         with self._lock:
@@ -305,7 +339,12 @@ class ThrowSimNode:
     def _publish_joints(self, everything: bool) -> None:
         """/joint_states: at its rate (``everything``), and after a change only if the joints moved."""
         joints = tuple(float(q) for q in self.world.scene.shown_joints)
-        self._send_if("joints", joints, lambda: conversions.joint_state(joints, rospy.Time.now()), everything)
+        if everything or self._sent.get("joints") != joints:
+            stamp = rospy.Time.now()
+            names = conversions.JOINT_ORDERS[self.options.joint_order]
+            self._send_if("joints", joints, lambda: conversions.joint_state(joints, stamp, names), True)
+            tcp = Pose.from_matrix(forward(np.array(joints), self.world.model))
+            self._pubs["tcp"].publish(conversions.tcp_tf(tcp, stamp))
 
     def _send_if(self, key: str, value, message, everything: bool) -> None:
         """Publish ``message()`` on topic ``key`` if ``everything``, or if ``value`` is not the one last sent."""
