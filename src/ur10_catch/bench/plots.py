@@ -2,24 +2,11 @@
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
-import mpl_toolkits
 
-
-def _own_toolkits_first() -> None:
-    """Our matplotlib's mpl_toolkits ahead of Debian's: with python3-matplotlib installed, its
-    matplotlib-*-nspkg.pth (run at start-up from the system site-packages the venv sees) makes mpl_toolkits
-    Debian's alone, whose mplot3d does not import under our matplotlib, and projection '3d' is missing."""
-    own = os.path.join(os.path.dirname(os.path.dirname(matplotlib.__file__)), "mpl_toolkits")
-    if os.path.isdir(own) and own not in list(mpl_toolkits.__path__):
-        mpl_toolkits.__path__ = [own, *mpl_toolkits.__path__]
-
-
-_own_toolkits_first()
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen before pyplot is imported)
 import numpy as np  # noqa: E402
