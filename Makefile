@@ -71,7 +71,7 @@ $(BUILD)/.venv.stamp: requirements.txt $(BUILD)/.apt.stamp
 
 workspace: $(BUILD)/.ws.stamp
 $(BUILD)/.ws.stamp: $(BUILD)/.venv.stamp CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.srv env-hooks/* native/*) \
-		$(wildcard compat/*/package.xml compat/*/CMakeLists.txt compat/*/srv/*.srv)
+		$(wildcard compat/*/package.xml compat/*/CMakeLists.txt compat/*/setup.py compat/*/srv/*.srv)
 	@# The package in the workspace links to each top-level entry of the repository but build/ itself
 	@# (a link to the whole root would make roslaunch's file search walk build/ws/... forever); each
 	@# package under compat/ (the course's robot_control_simulation) is linked beside it.

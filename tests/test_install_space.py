@@ -61,8 +61,8 @@ def run(command: list, env: dict, timeout_s: float = RUN_TIMEOUT_S) -> subproces
 
 
 def test_every_resource_comes_from_the_install_space(install_space, env):
-    where = run(["python3", "-c", "import ur10_catch.bullet as b, ur10_catch.urscript as u; "
-                                  "print(b.URDF_PATH, u.GRAMMAR_PATH, sep='\\n')"], env)
+    where = run(["python3", "-c", "import ur10_catch.bullet as b, ur10_catch.urscript as u, control_lib as c; "
+                                  "print(b.URDF_PATH, u.GRAMMAR_PATH, c.__file__, sep='\\n')"], env)
     assert where.returncode == 0, where.stderr[-2000:]
     for path in where.stdout.split():
         assert Path(path).is_file() and install_space in Path(path).parents, path
@@ -71,8 +71,9 @@ def test_every_resource_comes_from_the_install_space(install_space, env):
     for resource in ("urdf/ur10.urdf", "rviz/catch.rviz", "launch/catch.launch", "launch/coursework.launch"):
         assert (share / resource).is_file() and not (share / resource).is_symlink(), resource
     assert Path(env["UR10_CATCH_LOOPBACK_PRELOAD"]).is_file()
-    for script in ("throw_sim.py", "catch_controller.py"):
-        assert (install_space / "lib" / "ur10_catch" / script).is_file(), script
+    for script in ("ur10_catch/throw_sim.py", "ur10_catch/catch_controller.py", "robot_control_simulation/ball_traj"):
+        assert (install_space / "lib" / script).is_file(), script
+    assert (install_space / "share" / "robot_control_simulation" / "launch" / "ur_robot_drivers.launch").is_file()
 
 
 def test_catch_launch_catches_from_the_install_space(env):

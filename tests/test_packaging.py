@@ -26,6 +26,7 @@ ROSDEP_KEYS = {
     "rospy": "rospy", "roslaunch": "roslaunch", "rosgraph": "rospy", "rosmaster": "rospy", "rosbag": "rosbag",
     "std_msgs": "std_msgs", "std_srvs": "std_srvs", "geometry_msgs": "geometry_msgs",
     "sensor_msgs": "sensor_msgs", "visualization_msgs": "visualization_msgs", "tf2_ros": "tf2_ros",
+    "tf2_msgs": "tf2_msgs",
     "robot_control_simulation": "robot_control_simulation",
 }
 PIP_ONLY = {"gymnasium", "ray"}
