@@ -15,6 +15,8 @@ that reason, elsewhere. Measured: Debian 12's own numpy 1.24.2 / scipy 1.10.1, a
 1.24.4 / scipy 1.10.1 / pybullet 3.2.5, reproduce it bit for bit; Noetic's numpy 1.17.4 (and Debian 11's
 1.19.5) do not: their wheels' OpenBLAS rounds 4 x 4 matrix products (1.17.4) and LAPACK's det / solve
 (both) differently in the last bit, and greedy turns that into other moves (make test-compat skips here).
+The CPU matters too: on one with AVX-512, numpy's AVX-512 loops gave sin, cos, arctan2 ... of arrays other last
+bits and this comparison failed, until ur10_catch/__init__.py came to turn those loops off (AVX2's are used).
 """
 
 from __future__ import annotations
