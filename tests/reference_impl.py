@@ -209,3 +209,21 @@ def scoring_rows(theta: np.ndarray, w: np.ndarray) -> tuple:
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))
     return np.bincount(rank[inverse.reshape(-1)], weights=w, minlength=len(order)), rows[order]
+
+
+def coursework_errors(profile, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
+    """CourseworkProfile.errors as main 2b0667b had it: every sample's squared distance to every point, the
+    first nearest's distance and its chord's angle to the hand."""
+    s, counts = profile.samples(launch_points, velocities, gravity_mps2)
+    chords = profile.chords(s, counts)
+    q = np.atleast_2d(np.asarray(points, dtype=float))                             # N x 3
+    h = np.atleast_2d(np.asarray(hands, dtype=float))
+    d2 = np.sum((s[:, None, :, :] - q[None, :, None, :]) ** 2, axis=-1)            # M x N x K
+    nearest = np.argmin(d2, axis=2)                                                # first nearest sample
+    distance = np.sqrt(np.take_along_axis(d2, nearest[..., None], axis=2)[..., 0])
+    chord = np.take_along_axis(chords[:, None, :, :], nearest[..., None, None], axis=2)[:, :, 0]
+    dot = np.sum(chord * h[None, :, :], axis=-1)
+    norms = np.linalg.norm(chord, axis=-1) * np.linalg.norm(h, axis=-1)[None, :]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
+    return distance, angle

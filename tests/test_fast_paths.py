@@ -336,3 +336,70 @@ def test_scoring_rows_group_as_numpy_s_unique():
         weights, rows = ref.scoring_rows(theta, w)
         assert np.array_equal(theta[first], rows)
         assert np.array_equal(np.bincount(inverse, weights=w, minlength=len(first)), weights)
+
+
+def coursework_flights(rng, n: int) -> tuple:
+    """n throws for the coursework profile: its own draws and wider ones (other launch points and heights,
+    faster, up as well as down, level, straight down, at the floor)."""
+    from ur10_catch.profiles import COURSEWORK
+    from ur10_catch.strategies.forward import ThrowSpace
+    space = ThrowSpace(COURSEWORK)
+    p0, v = space.launch_state(space.params(space.sample(rng, n)))
+    p0, v = np.array(p0, dtype=float), np.array(v, dtype=float)
+    kind = rng.integers(0, 6, n)
+    wide = kind == 1
+    p0[wide] = rng.uniform([-1.0, -1.0, 0.2], [1.0, 1.0, 3.0], (np.sum(wide), 3))
+    v[wide] = rng.normal(0.0, 3.0, (np.sum(wide), 3))
+    v[kind == 2, 2] = 0.0                                    # level
+    v[kind == 3, :2] = 0.0                                   # straight up or down
+    p0[kind == 4, 2] = rng.choice([0.0, 1e-9, 0.05], np.sum(kind == 4))   # at (or just above) the floor
+    return p0, v
+
+
+def coursework_points(rng, profile, p0, v, n: int) -> np.ndarray:
+    """n points (m) that put the nearest sample everywhere and make ties: far and near, on a sample, halfway
+    between two samples (equidistant: the first is kept), at the launch, at and below the last sample."""
+    s, counts = profile.samples(p0, v, 9.81)
+    i = rng.integers(0, len(p0), n)
+    k = (rng.random(n) * counts[i]).astype(int)
+    k[: n // 8] = counts[i[: n // 8]] - 1                                         # the last sample
+    k[n // 8: n // 4] = 0                                                       # the launch
+    nxt = np.minimum(k + 1, counts[i] - 1)
+    kind = rng.integers(0, 5, n)
+    far = rng.uniform([-1.5, -1.5, -0.5], [1.5, 1.5, 2.5], (n, 3))
+    on = s[i, k]
+    half = 0.5 * (s[i, k] + s[i, nxt])
+    jitter = on + rng.normal(0.0, 1.0, (n, 3)) * rng.choice([1e-9, 1e-4, 3e-3, 0.03], (n, 1))
+    below = on - np.array([0.0, 0.0, 0.2])
+    return np.select([(kind == j)[:, None] for j in range(4)], [far, on, half, jitter], below)
+
+
+@pytest.mark.parametrize("throws, poses, seed", [(300, 40, 1), (250, 160, 2), (3000, 1, 3), (600, 3, 4), (1, 500, 5)])
+def test_coursework_errors_equal_main_s_bit_for_bit(throws, poses, seed):
+    """The nearest sample found among a few candidates gives the search over every sample's distances and
+    angles (2b0667b's CourseworkProfile.errors), ties kept on the first sample, at the last sample too."""
+    from ur10_catch.profiles import COURSEWORK
+    rng = np.random.default_rng(seed)
+    p0, v = coursework_flights(rng, throws)
+    q, h = coursework_points(rng, COURSEWORK, p0, v, poses), unit_hands(rng, poses)
+    got, want = COURSEWORK.errors(p0, v, 9.81, q, h), ref.coursework_errors(COURSEWORK, p0, v, 9.81, q, h)
+    for g, w in zip(got, want):
+        assert g.shape == w.shape == (throws, poses)
+        bad = ~((g == w) | (np.isnan(g) & np.isnan(w)))
+        assert not bad.any(), (np.argwhere(bad)[:3], g[bad][:3], w[bad][:3])
+
+
+@pytest.mark.parametrize("radius", [0.0, 1e-6, 0.02, 0.05, 0.3])
+def test_coursework_errors_near_are_errors_or_certainly_far(radius):
+    """errors_near: errors' figures, bit for bit, wherever it gives them, and inf only where the nearest
+    sample is at least the radius away."""
+    from ur10_catch.profiles import COURSEWORK
+    rng = np.random.default_rng(int(radius * 1e6) + 7)
+    p0, v = coursework_flights(rng, 300)
+    q, h = coursework_points(rng, COURSEWORK, p0, v, 60), unit_hands(rng, 60)
+    d, a = COURSEWORK.errors_near(p0, v, 9.81, q, h, radius)
+    want_d, want_a = ref.coursework_errors(COURSEWORK, p0, v, 9.81, q, h)
+    kept = np.isfinite(d)
+    assert np.array_equal(d[kept], want_d[kept]) and np.array_equal(a[kept], want_a[kept], equal_nan=True)
+    assert np.all(want_d[~kept] >= radius) and np.all(np.isinf(a[~kept]))
+    assert np.all(kept[want_d < radius]) and (radius == 0.0 or kept.sum() > 100)

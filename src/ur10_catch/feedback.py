@@ -152,10 +152,15 @@ def _closest(rx, ry, rz, vx, vy, vz, T, g: float) -> tuple:
     return best_t, np.sqrt(best_d2)
 
 
-def may_pass_within(launch_points, velocities, gravity_mps2: float, points, radius_m: float) -> np.ndarray:
+def may_pass_within(launch_points, velocities, gravity_mps2: float, points, radius_m: float,
+                    flight_times_s=None) -> np.ndarray:
     """Whether each of M flights may come within ``radius_m`` of each of N points (M x N): False only where
-    it certainly does not, so that exact errors need be taken only where True (see _may_pass)."""
-    return _may_pass(*_offsets(launch_points, velocities, gravity_mps2, points), gravity_mps2, radius_m)
+    it certainly does not, so that exact errors need be taken only where True (see _may_pass). The flights
+    end at the floor, or at ``flight_times_s`` (M, s) when given."""
+    offsets = _offsets(launch_points, velocities, gravity_mps2, points)
+    if flight_times_s is not None:
+        offsets = offsets[:6] + (np.reshape(np.asarray(flight_times_s, dtype=float), (-1, 1)),)
+    return _may_pass(*offsets, gravity_mps2, radius_m)
 
 
 def _may_pass(rx, ry, rz, vx, vy, vz, T, g: float, radius_m: float) -> np.ndarray:

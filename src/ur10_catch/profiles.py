@@ -18,7 +18,7 @@ import numpy as np
 
 from .config import CatchConfig, ThrowConfig
 from .error_gradients import errors_with_gradients
-from .feedback import Feedback
+from .feedback import Feedback, cubic_real_roots, may_pass_within
 from .feedback import errors as exact_errors
 from .feedback import errors_near as exact_errors_near
 from .throws import Throw, fall_time, launch_velocity
@@ -205,18 +205,70 @@ class CourseworkProfile(Profile):
         return np.take_along_axis(step, np.minimum(index, step.shape[1] - 1)[..., None], axis=1)
 
     def errors(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
-        s, counts, chords = self._flight(launch_points, velocities, gravity_mps2)
+        """The nearest sample's distance (M x N, m) and its chord's angle to the hand (M x N, deg): each pair's
+        few candidate samples (see _pair_errors) give the figures a search over every sample would, bit for bit."""
         q = np.atleast_2d(np.asarray(points, dtype=float))                             # N x 3
         h = np.atleast_2d(np.asarray(hands, dtype=float))
-        d2 = np.sum((s[:, None, :, :] - q[None, :, None, :]) ** 2, axis=-1)            # M x N x K
-        nearest = np.argmin(d2, axis=2)                                                # first nearest sample
-        distance = np.sqrt(np.take_along_axis(d2, nearest[..., None], axis=2)[..., 0])
-        chord = np.take_along_axis(chords[:, None, :, :], nearest[..., None, None], axis=2)[:, :, 0]
-        dot = np.sum(chord * h[None, :, :], axis=-1)
-        norms = np.linalg.norm(chord, axis=-1) * np.linalg.norm(h, axis=-1)[None, :]
+        s = self._flight(launch_points, velocities, gravity_mps2)[0]
+        m, n = len(s), len(q)
+        pair = np.arange(m * n)
+        d, a = self._pair_errors(launch_points, velocities, gravity_mps2, q, h, pair // n, pair % n)
+        return d.reshape(m, n), a.reshape(m, n)
+
+    def errors_near(self, launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
+        """errors() where a flight's samples may come within ``radius_m`` (m) of a point, inf elsewhere: the
+        samples lie on the continuous flight up to the last one, so where that flight certainly stays farther
+        (feedback.may_pass_within up to the last sample's time) the nearest sample does too."""
+        q = np.atleast_2d(np.asarray(points, dtype=float))
+        h = np.atleast_2d(np.asarray(hands, dtype=float))
+        s, counts, _ = self._flight(launch_points, velocities, gravity_mps2)
+        p0, v = _broadcast_launch(launch_points, velocities, len(s))
+        until = (counts - 1) * self.sample_dt_s                                         # the last sample's time, s
+        at = np.flatnonzero(may_pass_within(p0, v, gravity_mps2, q, radius_m, flight_times_s=until))
+        d, a = np.full(len(s) * len(q), np.inf), np.full(len(s) * len(q), np.inf)
+        d[at], a[at] = self._pair_errors(launch_points, velocities, gravity_mps2, q, h, at // len(q), at % len(q))
+        return d.reshape(len(s), len(q)), a.reshape(len(s), len(q))
+
+    def _pair_errors(self, launch_points, velocities, gravity_mps2: float, q, h, throw, pose) -> tuple:
+        """errors() of P (throw, pose) pairs, by index into the throws and into q, h (N x 3): distances (P, m)
+        and angles (P, deg).
+
+        The nearest sample is the first of least squared distance among a few candidates: the first and
+        the last sample, and the four samples around each local minimum of the continuous flight's squared
+        distance (the closest-approach cubic's least and greatest real roots; the middle one is a maximum).
+        Any sample no farther than both its neighbours has such a minimum strictly between them, so the
+        search over every sample cannot find another; a margin of one sample on each side absorbs the roots'
+        rounding. The candidates' distances are taken with the same operations as over every sample.
+        """
+        s, counts, chords = self._flight(launch_points, velocities, gravity_mps2)
+        p0, v = _broadcast_launch(launch_points, velocities, len(s))
+        candidates = self._candidate_samples(p0[throw], v[throw], gravity_mps2, q[pose], counts[throw] - 1)
+        near = s[throw[:, None], candidates]                                           # P x C x 3
+        d2 = np.sum((near - q[pose][:, None, :]) ** 2, axis=-1)                        # P x C
+        best = np.min(d2, axis=1)
+        first = np.min(np.where(d2 == best[:, None], candidates, s.shape[1]), axis=1)   # the first least, as argmin
+        chord = chords[throw, first]                                                    # P x 3
+        hand = h[pose]
+        dot = np.sum(chord * hand, axis=-1)
+        norms = np.linalg.norm(chord, axis=-1) * np.linalg.norm(h, axis=-1)[pose]
         with np.errstate(invalid="ignore", divide="ignore"):
             angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
-        return distance, angle
+        return np.sqrt(best), angle
+
+    def _candidate_samples(self, p0, v, gravity_mps2: float, q, last) -> np.ndarray:
+        """Sample indices (P x 10) that hold each pair's nearest sample: 0, ``last`` (P,) and four around each
+        of the continuous squared distance's local minima in time (launch points, velocities, points P x 3)."""
+        g, dt = gravity_mps2, self.sample_dt_s
+        r, vx, vy, vz = p0 - q, v[:, 0], v[:, 1], v[:, 2]
+        b = 2.0 * (vx * vx + vy * vy + vz * vz - g * r[:, 2]) / (g * g)
+        c = 2.0 * (r[:, 0] * vx + r[:, 1] * vy + r[:, 2] * vz) / (g * g)
+        roots = cubic_real_roots(-3.0 * vz / g, b, c)                                 # 3 x P, NaN where absent
+        columns = [np.zeros_like(last), last]
+        for root in roots[[0, 2]]:                                                    # the minima
+            k = np.clip(np.where(np.isnan(root), 0.0, root / dt), -4.0, last + 4.0)
+            base = np.floor(k).astype(int)
+            columns.extend(np.clip(base + j, 0, last) for j in (-1, 0, 1, 2))
+        return np.stack(columns, axis=1)
 
     def _flight(self, launch_points, velocities, gravity_mps2: float) -> tuple:
         """samples, counts and chords of these throws, kept for the last few asked about: a search measures
@@ -234,6 +286,13 @@ class CourseworkProfile(Profile):
     def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
         """R with -R^T z = direction: the transpose of a frame whose +z is -direction."""
         return (frame_with_z(-np.asarray(direction, dtype=float)) @ axis_rotation(2, roll_rad)).T
+
+
+def _broadcast_launch(launch_points, velocities, count: int) -> tuple:
+    """Launch points and velocities (count x 3 each; m, m/s) of ``count`` throws, one row each."""
+    p0 = np.atleast_2d(np.asarray(launch_points, dtype=float))
+    v = np.atleast_2d(np.asarray(velocities, dtype=float))
+    return np.broadcast_to(p0, (count, 3)), np.broadcast_to(v, (count, 3))
 
 
 @lru_cache(maxsize=8)
