@@ -227,3 +227,48 @@ def coursework_errors(profile, launch_points, velocities, gravity_mps2: float, p
     with np.errstate(invalid="ignore", divide="ignore"):
         angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
     return distance, angle
+
+
+def aim_solutions(aim, position, hand, q_now) -> list:
+    """Aim.solutions as main 2b0667b had it: each roll's catch_rotation, each IK row unwrapped alone."""
+    q_now = np.asarray(q_now, dtype=float)
+    T = np.eye(4)
+    T[:3, 3] = position
+    found = []
+    for roll in aim._rolls:
+        T[:3, :3] = aim.profile.catch_rotation(hand, roll)
+        for q in kinematics.inverse_all(T, aim.model, q_now):
+            if aim.profile.hand_is_tool_z:
+                q[5] = q_now[5]
+            q = kinematics.unwrap_near(q, q_now, aim._lower, aim._upper)
+            if q is not None:
+                found.append(q)
+    return sorted(found, key=lambda q: float(np.max(np.abs(q - q_now))))
+
+
+def aim_first_catch(aim, positions, hands, times, q_now):
+    """Aim.first_catch as main 2b0667b had it: each bar from scratch, every manipulability taken anew."""
+    from itertools import islice
+
+    from ur10_catch.reach import manipulability
+    from ur10_catch.strategies.aim import Target
+
+    def at_bar(bar):
+        q = np.asarray(q_now, dtype=float)
+        checked = 0
+        for position, hand, t in list(zip(positions, hands, times))[:aim.config.max_tried]:
+            candidates = [Target(position, hand, x, float(t)) for x in aim_solutions(aim, position, hand, q)]
+            good = list(islice((c for c in candidates if manipulability(c.joints, aim.model) >= bar), 2))
+            for target in good:
+                if aim.path_free(q, target.joints):
+                    return target
+            checked += bool(good)
+            if checked >= aim.config.max_checked:
+                break
+        return None
+
+    c = aim.config
+    target = at_bar(c.min_manipulability)
+    if target is None and c.fallback_manipulability < c.min_manipulability:
+        target = at_bar(c.fallback_manipulability)
+    return target

@@ -403,3 +403,62 @@ def test_coursework_errors_near_are_errors_or_certainly_far(radius):
     assert np.array_equal(d[kept], want_d[kept]) and np.array_equal(a[kept], want_a[kept], equal_nan=True)
     assert np.all(want_d[~kept] >= radius) and np.all(np.isinf(a[~kept]))
     assert np.all(kept[want_d < radius]) and (radius == 0.0 or kept.sum() > 100)
+
+
+@pytest.fixture(scope="module")
+def aims():
+    """An Aim for each profile (one roll where the hand is tool0's +z, eight for coursework's -R^T z)."""
+    from ur10_catch.bullet import BulletScene
+    from ur10_catch.profiles import COURSEWORK, EXACT
+    from ur10_catch.strategies.aim import Aim
+    scene = BulletScene()
+    yield [Aim(scene, profile=p) for p in (EXACT, COURSEWORK)]
+    scene.close()
+
+
+def catch_poses(rng, n: int) -> tuple:
+    """n catch poses (points m, unit hands, times s) in and beyond reach, hands every way and straight down."""
+    points = rng.uniform([-1.3, -1.3, -0.2], [1.3, 1.3, 1.5], (n, 3)) * rng.choice([1.0, 0.3, 0.05], (n, 1))
+    hands = unit_hands(rng, n)
+    hands[rng.random(n) < 0.1] = [0.0, 0.0, -1.0]
+    return points, hands, rng.uniform(0.0, 0.7, n)
+
+
+def test_aim_solutions_equal_main_s(aims):
+    """One unwrap of every roll's IK rows, the frame taken once per hand: the same joints, in the same order."""
+    rng = np.random.default_rng(21)
+    points, hands, _ = catch_poses(rng, 1500)
+    q_now = special_joints(rng, 1500)
+    count = 0
+    for aim in aims:
+        for p, h, q in zip(points, hands, q_now):
+            got, want = aim.solutions(p, h, q), ref.aim_solutions(aim, p, h, q)
+            assert len(got) == len(want) and all(np.array_equal(g, w) for g, w in zip(got, want)), (p, h, q)
+            count += len(got)
+    assert count > 5000
+
+
+def test_coursework_catch_rotations_equal_catch_rotation():
+    from ur10_catch.profiles import COURSEWORK, EXACT
+    rng = np.random.default_rng(22)
+    rolls = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
+    for h in np.vstack([unit_hands(rng, 500), [[0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]]]):
+        for profile in (EXACT, COURSEWORK):
+            got = profile.catch_rotations(h, rolls)
+            assert all(np.array_equal(g, profile.catch_rotation(h, r)) for g, r in zip(got, rolls))
+
+
+def test_aim_first_catch_equals_main_s(aims):
+    """Both bars sharing each pose's solutions and manipulabilities: the same target (or none)."""
+    rng = np.random.default_rng(23)
+    found = 0
+    for trial in range(60):
+        aim = aims[trial % 2]
+        points, hands, times = catch_poses(rng, 50)
+        q_now = rng.uniform(LOWER, UPPER) * 0.3
+        got, want = aim.first_catch(points, hands, times, q_now), ref.aim_first_catch(aim, points, hands, times, q_now)
+        assert (got is None) == (want is None)
+        if got is not None:
+            found += 1
+            assert np.array_equal(got.joints, want.joints) and np.array_equal(got.position, want.position)
+    assert found > 20

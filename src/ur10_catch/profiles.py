@@ -81,6 +81,10 @@ class Profile(ABC):
     def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
         """A tool rotation (3 x 3) whose hand vector is ``direction``; ``roll_rad`` turns it about the hand."""
 
+    def catch_rotations(self, direction, rolls) -> list:
+        """catch_rotation(direction, roll) for each of ``rolls`` (rad): 3 x 3 each."""
+        return [self.catch_rotation(direction, roll) for roll in rolls]
+
     def hand(self, pose: Pose) -> np.ndarray:
         """The hand vector (unit, base) of one tool pose."""
         return self.hands(quat_to_matrix(pose.orientation)[None])[0]
@@ -286,6 +290,11 @@ class CourseworkProfile(Profile):
     def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
         """R with -R^T z = direction: the transpose of a frame whose +z is -direction."""
         return (frame_with_z(-np.asarray(direction, dtype=float)) @ axis_rotation(2, roll_rad)).T
+
+    def catch_rotations(self, direction, rolls) -> list:
+        """As the base's, the frame whose +z is -direction taken once for every roll: the same matrices."""
+        frame = frame_with_z(-np.asarray(direction, dtype=float))
+        return [(frame @ axis_rotation(2, roll)).T for roll in rolls]
 
 
 def _broadcast_launch(launch_points, velocities, count: int) -> tuple:

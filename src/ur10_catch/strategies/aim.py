@@ -74,16 +74,15 @@ class Aim:
         q_now = np.asarray(q_now, dtype=float)
         T = np.eye(4)
         T[:3, 3] = position
-        found = []
-        for roll in self._rolls:
-            T[:3, :3] = self.profile.catch_rotation(hand, roll)
-            for q in kinematics.inverse_all(T, self.model, q_now):
-                if self.profile.hand_is_tool_z:
-                    q[5] = q_now[5]
-                q = kinematics.unwrap_near(q, q_now, self._lower, self._upper)
-                if q is not None:
-                    found.append(q)
-        return sorted(found, key=lambda q: _travel(q, q_now))
+        rows = []
+        for R in self.profile.catch_rotations(hand, self._rolls):
+            T[:3, :3] = R
+            rows.append(kinematics.inverse_all(T, self.model, q_now))
+        Q = np.concatenate(rows) if rows else np.empty((0, 6))
+        if self.profile.hand_is_tool_z:
+            Q[:, 5] = q_now[5]
+        Q, fits = kinematics.unwrap_rows(Q, q_now, self._lower, self._upper)   # row by row: unwrap_near's
+        return sorted(Q[fits], key=lambda q: _travel(q, q_now))
 
     def path_free(self, q_now, q_goal) -> bool:
         """Whether the straight joint path q_now -> q_goal (rad) is free of self- and floor collision."""
@@ -111,19 +110,21 @@ class Aim:
         conditioned and collision-free; each pose's cheapest IK solution first. Checks a few; with none
         well conditioned, the first one reached at the fallback conditioning."""
         c = self.config
-        target = self._first_catch(positions, hands, times, q_now, c.min_manipulability)
+        seen: dict = {}       # pose index: its candidates and the manipulabilities taken so far (both bars ask)
+        target = self._first_catch(positions, hands, times, q_now, c.min_manipulability, seen)
         if target is None and c.fallback_manipulability < c.min_manipulability:
-            target = self._first_catch(positions, hands, times, q_now, c.fallback_manipulability)
+            target = self._first_catch(positions, hands, times, q_now, c.fallback_manipulability, seen)
         return target
 
-    def _first_catch(self, positions, hands, times, q_now, min_manipulability: float) -> Target | None:
-        """first_catch at one conditioning bar (m^3)."""
+    def _first_catch(self, positions, hands, times, q_now, min_manipulability: float, seen: dict) -> Target | None:
+        """first_catch at one conditioning bar (m^3); ``seen`` keeps each pose's IK solutions and their
+        manipulabilities for the next bar (the same q_now)."""
         q_now = np.asarray(q_now, dtype=float)
         checked = 0
-        for position, hand, t in list(zip(positions, hands, times))[:self.config.max_tried]:
-            candidates = [Target(position, hand, q, float(t)) for q in self.solutions(position, hand, q_now)]
-            good = list(islice((c for c in candidates
-                                if manipulability(c.joints, self.model) >= min_manipulability), 2))  # lazily: costly
+        for i, (position, hand, t) in enumerate(list(zip(positions, hands, times))[:self.config.max_tried]):
+            if i not in seen:
+                seen[i] = ([Target(position, hand, q, float(t)) for q in self.solutions(position, hand, q_now)], [])
+            good = list(islice((c for c, m in self._rated(*seen[i]) if m >= min_manipulability), 2))  # lazily: costly
             for target in good:
                 if self.path_free(q_now, target.joints):
                     return target
@@ -131,6 +132,13 @@ class Aim:
             if checked >= self.config.max_checked:
                 break
         return None
+
+    def _rated(self, candidates: list, taken: list):
+        """(candidate, manipulability m^3) in order, each manipulability taken once: ``taken`` keeps them."""
+        for j, candidate in enumerate(candidates):
+            if j == len(taken):
+                taken.append(manipulability(candidate.joints, self.model))
+            yield candidate, taken[j]
 
     def _first_good(self, candidates: list, q_now: np.ndarray, conditioned: bool) -> Target | None:
         """The cheapest candidate that is well conditioned (if asked) and collision-free, checking a few."""
