@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field, replace
-from functools import lru_cache
 from typing import ClassVar
 
 import numpy as np
@@ -213,8 +212,7 @@ class CourseworkProfile(Profile):
         few candidate samples (see _pair_errors) give the figures a search over every sample would, bit for bit."""
         q = np.atleast_2d(np.asarray(points, dtype=float))                             # N x 3
         h = np.atleast_2d(np.asarray(hands, dtype=float))
-        s = self._flight(launch_points, velocities, gravity_mps2)[0]
-        m, n = len(s), len(q)
+        m, n = _throw_count(launch_points, velocities), len(q)
         pair = np.arange(m * n)
         d, a = self._pair_errors(launch_points, velocities, gravity_mps2, q, h, pair // n, pair % n)
         return d.reshape(m, n), a.reshape(m, n)
@@ -225,13 +223,13 @@ class CourseworkProfile(Profile):
         (feedback.may_pass_within up to the last sample's time) the nearest sample does too."""
         q = np.atleast_2d(np.asarray(points, dtype=float))
         h = np.atleast_2d(np.asarray(hands, dtype=float))
-        s, counts, _ = self._flight(launch_points, velocities, gravity_mps2)
-        p0, v = _broadcast_launch(launch_points, velocities, len(s))
-        until = (counts - 1) * self.sample_dt_s                                         # the last sample's time, s
+        m = _throw_count(launch_points, velocities)
+        p0, v = _broadcast_launch(launch_points, velocities, m)
+        until = (self._sample_grid(p0, v, gravity_mps2)[1] - 1) * self.sample_dt_s     # the last sample's time, s
         at = np.flatnonzero(may_pass_within(p0, v, gravity_mps2, q, radius_m, flight_times_s=until))
-        d, a = np.full(len(s) * len(q), np.inf), np.full(len(s) * len(q), np.inf)
+        d, a = np.full(m * len(q), np.inf), np.full(m * len(q), np.inf)
         d[at], a[at] = self._pair_errors(launch_points, velocities, gravity_mps2, q, h, at // len(q), at % len(q))
-        return d.reshape(len(s), len(q)), a.reshape(len(s), len(q))
+        return d.reshape(m, len(q)), a.reshape(m, len(q))
 
     def _pair_errors(self, launch_points, velocities, gravity_mps2: float, q, h, throw, pose) -> tuple:
         """errors() of P (throw, pose) pairs, by index into the throws and into q, h (N x 3): distances (P, m)
@@ -242,22 +240,42 @@ class CourseworkProfile(Profile):
         distance (the closest-approach cubic's least and greatest real roots; the middle one is a maximum).
         Any sample no farther than both its neighbours has such a minimum strictly between them, so the
         search over every sample cannot find another; a margin of one sample on each side absorbs the roots'
-        rounding. The candidates' distances are taken with the same operations as over every sample.
+        rounding. The samples, distances and chords are taken with samples()' and chords()' own operations
+        (np.sum over x, y, z adds them in that order), so their bits are the same.
         """
-        s, counts, chords = self._flight(launch_points, velocities, gravity_mps2)
-        p0, v = _broadcast_launch(launch_points, velocities, len(s))
-        candidates = self._candidate_samples(p0[throw], v[throw], gravity_mps2, q[pose], counts[throw] - 1)
-        near = s[throw[:, None], candidates]                                           # P x C x 3
-        d2 = np.sum((near - q[pose][:, None, :]) ** 2, axis=-1)                        # P x C
+        p0, v = _broadcast_launch(launch_points, velocities, _throw_count(launch_points, velocities))
+        grid, counts = self._sample_grid(p0, v, gravity_mps2)                        # 3 x M x K, M
+        flat = [g.ravel() for g in grid]
+        last, at, q_at = (counts - 1)[throw], throw * grid.shape[2], q[pose]
+        candidates = self._candidate_samples(p0[throw], v[throw], gravity_mps2, q_at, last)   # P x C
+        index = at[:, None] + candidates
+        d2 = None
+        for f, qi in zip(flat, q_at.T):
+            e = f.take(index)
+            e -= qi[:, None]
+            e *= e
+            d2 = e if d2 is None else np.add(d2, e, out=d2)
         best = np.min(d2, axis=1)
-        first = np.min(np.where(d2 == best[:, None], candidates, s.shape[1]), axis=1)   # the first least, as argmin
-        chord = chords[throw, first]                                                    # P x 3
-        hand = h[pose]
-        dot = np.sum(chord * hand, axis=-1)
-        norms = np.linalg.norm(chord, axis=-1) * np.linalg.norm(h, axis=-1)[pose]
+        first = np.min(np.where(d2 == best[:, None], candidates, np.iinfo(candidates.dtype).max), axis=1)
+        j = np.minimum(first, np.maximum(last - 1, 0))        # the chord from sample j: at the end, the last segment
+        cx, cy, cz = (f.take(at + np.minimum(j + 1, last)) - f.take(at + j) for f in flat)   # P each
+        hx, hy, hz = h[pose].T
+        dot = cx * hx + cy * hy + cz * hz
+        norms = np.sqrt(cx * cx + cy * cy + cz * cz) * np.linalg.norm(h, axis=-1)[pose]
         with np.errstate(invalid="ignore", divide="ignore"):
             angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
         return np.sqrt(best), angle
+
+    def _sample_grid(self, p0, v, gravity_mps2: float) -> tuple:
+        """Every sample's x, y, z (3 x M x K, m; unpadded past each throw's last) and the counts (M,) of M
+        throws (launch points, velocities M x 3), with samples()' operations: the same bits."""
+        flight = fall_time(p0[:, 2], v[:, 2], gravity_mps2)
+        k_max = int(np.ceil(np.max(flight) / self.sample_dt_s)) + 2
+        t = np.arange(k_max) * self.sample_dt_s                                       # K
+        grid = p0.T[:, :, None] + v.T[:, :, None] * t                                 # 3 x M x K
+        grid[2] -= 0.5 * gravity_mps2 * t * t
+        below = grid[2] <= 0.0
+        return grid, np.where(below.any(axis=1), np.argmax(below, axis=1) + 1, k_max)
 
     def _candidate_samples(self, p0, v, gravity_mps2: float, q, last) -> np.ndarray:
         """Sample indices (P x 10) that hold each pair's nearest sample: 0, ``last`` (P,) and four around each
@@ -267,19 +285,13 @@ class CourseworkProfile(Profile):
         b = 2.0 * (vx * vx + vy * vy + vz * vz - g * r[:, 2]) / (g * g)
         c = 2.0 * (r[:, 0] * vx + r[:, 1] * vy + r[:, 2] * vz) / (g * g)
         roots = cubic_real_roots(-3.0 * vz / g, b, c)                                 # 3 x P, NaN where absent
-        columns = [np.zeros_like(last), last]
-        for root in roots[[0, 2]]:                                                    # the minima
-            k = np.clip(np.where(np.isnan(root), 0.0, root / dt), -4.0, last + 4.0)
-            base = np.floor(k).astype(int)
-            columns.extend(np.clip(base + j, 0, last) for j in (-1, 0, 1, 2))
-        return np.stack(columns, axis=1)
-
-    def _flight(self, launch_points, velocities, gravity_mps2: float) -> tuple:
-        """samples, counts and chords of these throws, kept for the last few asked about: a search measures
-        one throw at pose after pose, and sampling its flight anew each time was most of a move's time."""
-        p0 = np.atleast_2d(np.asarray(launch_points, dtype=float))
-        v = np.atleast_2d(np.asarray(velocities, dtype=float))
-        return _sampled_flight(self, p0.tobytes(), v.tobytes(), p0.shape, float(gravity_mps2))
+        k = roots[[0, 2]].T / dt                                                      # the minima, P x 2 (samples)
+        k[np.isnan(k)] = 0.0
+        np.clip(k, -4.0, (last + 4)[:, None], out=k)
+        out = np.empty((len(last), 10), dtype=int)
+        out[:, 0], out[:, 1] = 0, last
+        out[:, 2:] = (np.floor(k).astype(int)[:, :, None] + np.arange(-1, 3)).reshape(-1, 8)
+        return np.clip(out, 0, last[:, None], out=out)
 
     def flight_targets(self, throw: Throw, count: int, min_height_m: float = 0.0) -> tuple:
         s, counts = self.samples(throw.launch_point, throw.launch_velocity, throw.gravity_mps2)
@@ -297,21 +309,16 @@ class CourseworkProfile(Profile):
         return [(frame @ axis_rotation(2, roll)).T for roll in rolls]
 
 
+def _throw_count(launch_points, velocities) -> int:
+    """How many throws these launch points and velocities (3 or M x 3 each) are."""
+    return np.broadcast(np.atleast_2d(launch_points), np.atleast_2d(velocities)).shape[0]
+
+
 def _broadcast_launch(launch_points, velocities, count: int) -> tuple:
     """Launch points and velocities (count x 3 each; m, m/s) of ``count`` throws, one row each."""
     p0 = np.atleast_2d(np.asarray(launch_points, dtype=float))
     v = np.atleast_2d(np.asarray(velocities, dtype=float))
     return np.broadcast_to(p0, (count, 3)), np.broadcast_to(v, (count, 3))
-
-
-@lru_cache(maxsize=8)
-def _sampled_flight(profile: CourseworkProfile, p0: bytes, v: bytes, shape: tuple, gravity_mps2: float) -> tuple:
-    """``CourseworkProfile._flight``'s cache (read-only arrays): launch points and velocities as bytes."""
-    s, counts = profile.samples(np.frombuffer(p0).reshape(shape), np.frombuffer(v).reshape(shape), gravity_mps2)
-    chords = profile.chords(s, counts)
-    for array in (s, counts, chords):
-        array.flags.writeable = False
-    return s, counts, chords
 
 
 EXACT = ExactProfile()
