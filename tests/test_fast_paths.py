@@ -462,3 +462,19 @@ def test_aim_first_catch_equals_main_s(aims):
             found += 1
             assert np.array_equal(got.joints, want.joints) and np.array_equal(got.position, want.position)
     assert found > 20
+
+
+def test_batched_manipulabilities_within_their_rounding_bound():
+    """The batch's manipulabilities against the scalar one's over random, singular and limit joints: far
+    inside MANIPULABILITY_ROUNDING, so at_least decides as the scalar does; at the bar, it asks the scalar."""
+    from ur10_catch.reach import MANIPULABILITY_ROUNDING, at_least, manipulabilities, manipulability
+    rng = np.random.default_rng(24)
+    q = np.vstack([rng.uniform(LOWER, UPPER, (3000, 6)), special_joints(rng, 3000)])
+    batched = manipulabilities(q, kinematics.UR10)
+    scalar = np.array([manipulability(x, kinematics.UR10) for x in q])
+    assert batched.shape == (6000,) and np.max(np.abs(batched - scalar)) < 1e-13 < MANIPULABILITY_ROUNDING
+    assert np.sum(scalar < 0.005) > 100                     # badly conditioned ones among them
+    for x, m in zip(q[:500], scalar[:500]):
+        for bar in (0.1, 0.005, m, np.nextafter(m, 1.0), np.nextafter(m, -1.0)):
+            assert at_least(x, m + 1e-10, bar, kinematics.UR10) == (m >= bar)
+    assert manipulabilities(np.zeros((0, 6)), kinematics.UR10).shape == (0,)

@@ -96,6 +96,24 @@ def position_jacobian(q, model: Ur10Model = UR10) -> np.ndarray:
     return (z[:, [1, 2, 0]] * arm[:, [2, 0, 1]] - z[:, [2, 0, 1]] * arm[:, [1, 2, 0]]).T   # z x arm
 
 
+def position_jacobians(Q, model: Ur10Model = UR10) -> np.ndarray:
+    """position_jacobian of n joint vectors Q (n x 6, rad) at once: n x 3 x 6 (m/rad). The same formula in
+    batched numpy, so equal to the scalar one to rounding (about 1e-15 m/rad), not bit for bit."""
+    Q = np.asarray(Q, dtype=float).reshape(-1, 6)
+    d, a, ca, sa = _dh_columns(model)
+    c, s = np.cos(Q), np.sin(Q)                                                      # n x 6
+    A = np.zeros(Q.shape + (4, 4))
+    A[..., 0, 0], A[..., 0, 1], A[..., 0, 2], A[..., 0, 3] = c, -s * ca, s * sa, a * c
+    A[..., 1, 0], A[..., 1, 1], A[..., 1, 2], A[..., 1, 3] = s, c * ca, -c * sa, a * s
+    A[..., 2, 1], A[..., 2, 2], A[..., 2, 3], A[..., 3, 3] = sa, ca, d, 1.0
+    frames = [np.broadcast_to(np.eye(4), (len(Q), 4, 4))]
+    for i in range(6):
+        frames.append(frames[-1] @ A[:, i])
+    F = np.stack(frames[:6], axis=1)                                                 # n x 6 x 4 x 4
+    z, arm = F[..., :3, 2], frames[6][:, None, :3, 3] - F[..., :3, 3]                # n x 6 x 3 each
+    return np.cross(z, arm).transpose(0, 2, 1)                                       # z x arm
+
+
 def _dh_matrices(q, model: Ur10Model) -> np.ndarray:
     """_dh_matrix of every joint (6 x 4 x 4) for joint angles q (rad): the cosines and sines from numpy on the
     six angles at once, the products in scalar math (the same IEEE operations), one array built from them."""

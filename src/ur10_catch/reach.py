@@ -34,6 +34,30 @@ def manipulability(q, model: Ur10Model) -> float:
     return float(np.sqrt(max(np.linalg.det(J @ J.T), 0.0)))
 
 
+def manipulabilities(Q, model: Ur10Model) -> np.ndarray:
+    """manipulability (m^3) of n joint vectors Q (n x 6, rad) in one batch: equal to it to rounding (see
+    kinematics.position_jacobians), so a decision against a bar should take ``manipulability`` itself
+    within MANIPULABILITY_ROUNDING of it (``at_least``)."""
+    J = kinematics.position_jacobians(Q, model)
+    if len(J) == 0:
+        return np.zeros(0)
+    return np.sqrt(np.maximum(np.linalg.det(J @ J.transpose(0, 2, 1)), 0.0))
+
+
+# Bounds |manipulabilities - manipulability| (m^3) with a wide margin: measured below 1e-13 over the
+# joint space, singular and limit configurations included (tests/test_fast_paths.py).
+MANIPULABILITY_ROUNDING = 1e-9
+
+
+def at_least(q, batched: float, bar: float, model: Ur10Model) -> bool:
+    """manipulability(q) >= bar (m^3), decided on its batched value where that is farther from the bar than
+    its rounding can reach, else on manipulability itself: the same decision, for one scalar Jacobian in
+    a thousand or fewer."""
+    if abs(batched - bar) > MANIPULABILITY_ROUNDING:
+        return batched >= bar
+    return manipulability(q, model) >= bar
+
+
 class Reach:
     """Finds collision-free, in-limit joint solutions for catch poses along a throw, as ``profile`` measures
     the errors (its flight directions and hand vector)."""

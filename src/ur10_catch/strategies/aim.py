@@ -18,7 +18,7 @@ from ..config import MotionConfig
 from ..kinematics import Ur10Model
 from ..motion import sampled_segment
 from ..profiles import EXACT, Profile
-from ..reach import manipulability
+from ..reach import at_least, manipulabilities, manipulability
 from ..throws import Throw
 
 
@@ -110,7 +110,7 @@ class Aim:
         conditioned and collision-free; each pose's cheapest IK solution first. Checks a few; with none
         well conditioned, the first one reached at the fallback conditioning."""
         c = self.config
-        seen: dict = {}       # pose index: its candidates and the manipulabilities taken so far (both bars ask)
+        seen: dict = {}       # pose index: its candidates and their manipulabilities (both bars ask)
         target = self._first_catch(positions, hands, times, q_now, c.min_manipulability, seen)
         if target is None and c.fallback_manipulability < c.min_manipulability:
             target = self._first_catch(positions, hands, times, q_now, c.fallback_manipulability, seen)
@@ -118,13 +118,17 @@ class Aim:
 
     def _first_catch(self, positions, hands, times, q_now, min_manipulability: float, seen: dict) -> Target | None:
         """first_catch at one conditioning bar (m^3); ``seen`` keeps each pose's IK solutions and their
-        manipulabilities for the next bar (the same q_now)."""
+        manipulabilities (in one batch, decided as the scalar's: reach.at_least) for the next bar."""
         q_now = np.asarray(q_now, dtype=float)
         checked = 0
         for i, (position, hand, t) in enumerate(list(zip(positions, hands, times))[:self.config.max_tried]):
             if i not in seen:
-                seen[i] = ([Target(position, hand, q, float(t)) for q in self.solutions(position, hand, q_now)], [])
-            good = list(islice((c for c, m in self._rated(*seen[i]) if m >= min_manipulability), 2))  # lazily: costly
+                solutions = self.solutions(position, hand, q_now)
+                seen[i] = ([Target(position, hand, q, float(t)) for q in solutions],
+                           manipulabilities(np.reshape(solutions, (-1, 6)), self.model))
+            candidates, rated = seen[i]
+            good = list(islice((c for c, m in zip(candidates, rated)
+                                if at_least(c.joints, m, min_manipulability, self.model)), 2))
             for target in good:
                 if self.path_free(q_now, target.joints):
                     return target
@@ -132,13 +136,6 @@ class Aim:
             if checked >= self.config.max_checked:
                 break
         return None
-
-    def _rated(self, candidates: list, taken: list):
-        """(candidate, manipulability m^3) in order, each manipulability taken once: ``taken`` keeps them."""
-        for j, candidate in enumerate(candidates):
-            if j == len(taken):
-                taken.append(manipulability(candidate.joints, self.model))
-            yield candidate, taken[j]
 
     def _first_good(self, candidates: list, q_now: np.ndarray, conditioned: bool) -> Target | None:
         """The cheapest candidate that is well conditioned (if asked) and collision-free, checking a few."""
