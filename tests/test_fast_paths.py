@@ -478,3 +478,19 @@ def test_batched_manipulabilities_within_their_rounding_bound():
         for bar in (0.1, 0.005, m, np.nextafter(m, 1.0), np.nextafter(m, -1.0)):
             assert at_least(x, m + 1e-10, bar, kinematics.UR10) == (m >= bar)
     assert manipulabilities(np.zeros((0, 6)), kinematics.UR10).shape == (0,)
+
+
+def test_coursework_errors_of_a_few_pairs_equal_main_s():
+    """A move's feedback (one throw at one pose, up to SEARCH_ALL_PAIRS pairs) searches every sample, as main."""
+    from ur10_catch.profiles import COURSEWORK, SEARCH_ALL_PAIRS
+    rng = np.random.default_rng(25)
+    p0, v = coursework_flights(rng, 600)
+    q, h = coursework_points(rng, COURSEWORK, p0, v, 600), unit_hands(rng, 600)
+    for i in range(600):
+        m, n = (1, 1) if i % 3 else (1, SEARCH_ALL_PAIRS)
+        args = (p0[i:i + m], v[i:i + m], 9.81, q[i:i + n], h[i:i + n])
+        got, want = COURSEWORK.errors(*args), ref.coursework_errors(COURSEWORK, *args)
+        assert all(np.array_equal(g, w, equal_nan=True) for g, w in zip(got, want))
+    got = COURSEWORK.errors(p0[0], v[0], 9.81, q[0], h[0])                          # 3-vectors, as measure gives them
+    want = ref.coursework_errors(COURSEWORK, p0[:1], v[:1], 9.81, q[:1], h[:1])
+    assert all(np.array_equal(g, w) for g, w in zip(got, want)) and got[0].shape == (1, 1)

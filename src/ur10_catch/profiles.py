@@ -213,9 +213,25 @@ class CourseworkProfile(Profile):
         q = np.atleast_2d(np.asarray(points, dtype=float))                             # N x 3
         h = np.atleast_2d(np.asarray(hands, dtype=float))
         m, n = _throw_count(launch_points, velocities), len(q)
+        if m * n <= SEARCH_ALL_PAIRS:
+            return self._errors_over_all_samples(launch_points, velocities, gravity_mps2, q, h)
         pair = np.arange(m * n)
         d, a = self._pair_errors(launch_points, velocities, gravity_mps2, q, h, pair // n, pair % n)
         return d.reshape(m, n), a.reshape(m, n)
+
+    def _errors_over_all_samples(self, launch_points, velocities, gravity_mps2: float, q, h) -> tuple:
+        """errors() by the search over every sample (q, h N x 3): fewer numpy calls, for a few pairs."""
+        s, counts = self.samples(launch_points, velocities, gravity_mps2)
+        chords = self.chords(s, counts)
+        d2 = np.sum((s[:, None, :, :] - q[None, :, None, :]) ** 2, axis=-1)            # M x N x K
+        nearest = np.argmin(d2, axis=2)                                                # first nearest sample
+        distance = np.sqrt(np.take_along_axis(d2, nearest[..., None], axis=2)[..., 0])
+        chord = np.take_along_axis(chords[:, None, :, :], nearest[..., None, None], axis=2)[:, :, 0]
+        dot = np.sum(chord * h[None, :, :], axis=-1)
+        norms = np.linalg.norm(chord, axis=-1) * np.linalg.norm(h, axis=-1)[None, :]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
+        return distance, angle
 
     def errors_near(self, launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
         """errors() where a flight's samples may come within ``radius_m`` (m) of a point, inf elsewhere: the
@@ -307,6 +323,12 @@ class CourseworkProfile(Profile):
         """As the base's, the frame whose +z is -direction taken once for every roll: the same matrices."""
         frame = frame_with_z(-np.asarray(direction, dtype=float))
         return [(frame @ axis_rotation(2, roll)).T for roll in rolls]
+
+
+# Up to this many (throw, pose) pairs, CourseworkProfile.errors searches every sample (a move's feedback:
+# 0.14 ms for one pair where the candidates' arithmetic takes 0.32); beyond, the candidates (250 x 1: 1.2 ms
+# where the search took 2.8).
+SEARCH_ALL_PAIRS = 4
 
 
 def _throw_count(launch_points, velocities) -> int:
