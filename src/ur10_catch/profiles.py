@@ -263,16 +263,16 @@ class CourseworkProfile(Profile):
         grid, counts = self._sample_grid(p0, v, gravity_mps2)                        # 3 x M x K, M
         flat = [g.ravel() for g in grid]
         last, at, q_at = (counts - 1)[throw], throw * grid.shape[2], q[pose]
-        candidates = self._candidate_samples(p0[throw], v[throw], gravity_mps2, q_at, last)   # P x C
-        index = at[:, None] + candidates
+        candidates = self._candidate_samples(p0[throw], v[throw], gravity_mps2, q_at, last)   # C x P
+        index = candidates + at
         d2 = None
         for f, qi in zip(flat, q_at.T):
             e = f.take(index)
-            e -= qi[:, None]
+            e -= qi
             e *= e
             d2 = e if d2 is None else np.add(d2, e, out=d2)
-        best = np.min(d2, axis=1)
-        first = np.min(np.where(d2 == best[:, None], candidates, np.iinfo(candidates.dtype).max), axis=1)
+        best = np.min(d2, axis=0)
+        first = np.min(np.where(d2 == best, candidates, np.iinfo(candidates.dtype).max), axis=0)
         j = np.minimum(first, np.maximum(last - 1, 0))        # the chord from sample j: at the end, the last segment
         cx, cy, cz = (f.take(at + np.minimum(j + 1, last)) - f.take(at + j) for f in flat)   # P each
         hx, hy, hz = h[pose].T
@@ -294,20 +294,20 @@ class CourseworkProfile(Profile):
         return grid, np.where(below.any(axis=1), np.argmax(below, axis=1) + 1, k_max)
 
     def _candidate_samples(self, p0, v, gravity_mps2: float, q, last) -> np.ndarray:
-        """Sample indices (P x 10) that hold each pair's nearest sample: 0, ``last`` (P,) and four around each
+        """Sample indices (10 x P) that hold each pair's nearest sample: 0, ``last`` (P,) and four around each
         of the continuous squared distance's local minima in time (launch points, velocities, points P x 3)."""
         g, dt = gravity_mps2, self.sample_dt_s
         r, vx, vy, vz = p0 - q, v[:, 0], v[:, 1], v[:, 2]
         b = 2.0 * (vx * vx + vy * vy + vz * vz - g * r[:, 2]) / (g * g)
         c = 2.0 * (r[:, 0] * vx + r[:, 1] * vy + r[:, 2] * vz) / (g * g)
         roots = cubic_real_roots(-3.0 * vz / g, b, c)                                 # 3 x P, NaN where absent
-        k = roots[[0, 2]].T / dt                                                      # the minima, P x 2 (samples)
+        k = roots[[0, 2]] / dt                                                        # the minima, 2 x P (samples)
         k[np.isnan(k)] = 0.0
-        np.clip(k, -4.0, (last + 4)[:, None], out=k)
-        out = np.empty((len(last), 10), dtype=int)
-        out[:, 0], out[:, 1] = 0, last
-        out[:, 2:] = (np.floor(k).astype(int)[:, :, None] + np.arange(-1, 3)).reshape(-1, 8)
-        return np.clip(out, 0, last[:, None], out=out)
+        np.clip(k, -4.0, last + 4, out=k)
+        out = np.empty((10, len(last)), dtype=int)
+        out[0], out[1] = 0, last
+        out[2:] = (np.floor(k).astype(int)[:, None, :] + np.arange(-1, 3)[:, None]).reshape(8, -1)
+        return np.clip(out, 0, last, out=out)
 
     def flight_targets(self, throw: Throw, count: int, min_height_m: float = 0.0) -> tuple:
         s, counts = self.samples(throw.launch_point, throw.launch_velocity, throw.gravity_mps2)
