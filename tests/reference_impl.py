@@ -272,3 +272,11 @@ def aim_first_catch(aim, positions, hands, times, q_now):
     if target is None and c.fallback_manipulability < c.min_manipulability:
         target = at_bar(c.fallback_manipulability)
     return target
+
+
+def coursework_flight_targets(profile, throw, count: int, min_height_m: float = 0.0) -> tuple:
+    """CourseworkProfile.flight_targets as main 2b0667b had it (its flights_targets: this, flight by flight)."""
+    s, counts = profile.samples(throw.launch_point, throw.launch_velocity, throw.gravity_mps2)
+    last = counts[0] - 1 if min_height_m <= 0.0 else max(int(np.sum(s[0, :counts[0], 2] >= min_height_m)) - 1, 0)
+    pick = np.unique(np.linspace(0, last, count).round().astype(int))
+    return pick * profile.sample_dt_s, s[0, pick], profile.chords(s, counts)[0, pick]

@@ -494,3 +494,17 @@ def test_coursework_errors_of_a_few_pairs_equal_main_s():
     got = COURSEWORK.errors(p0[0], v[0], 9.81, q[0], h[0])                          # 3-vectors, as measure gives them
     want = ref.coursework_errors(COURSEWORK, p0[:1], v[:1], 9.81, q[:1], h[:1])
     assert all(np.array_equal(g, w) for g, w in zip(got, want)) and got[0].shape == (1, 1)
+
+
+@pytest.mark.parametrize("count, min_height", [(10, 0.2), (16, 0.0), (3, 1.9), (200, 0.2)])
+def test_coursework_flights_targets_in_one_batch_equal_main_s_one_by_one(count, min_height):
+    from ur10_catch.profiles import COURSEWORK
+    from ur10_catch.throws import Throw
+    rng = np.random.default_rng(count)
+    p0, v = coursework_flights(rng, 300)
+    got = COURSEWORK.flights_targets(p0, v, 9.81, count, min_height)
+    parts = [ref.coursework_flight_targets(COURSEWORK, Throw(a, b, 9.81), count, min_height) for a, b in zip(p0, v)]
+    want = [np.concatenate([part[j] for part in parts]) for j in range(3)]
+    assert all(np.array_equal(g, w) for g, w in zip(got, want)) and len(got[0]) > 300
+    one = COURSEWORK.flight_targets(Throw(p0[0], v[0], 9.81), count, min_height)
+    assert all(np.array_equal(g, w) for g, w in zip(one, parts[0]))

@@ -310,10 +310,20 @@ class CourseworkProfile(Profile):
         return np.clip(out, 0, last, out=out)
 
     def flight_targets(self, throw: Throw, count: int, min_height_m: float = 0.0) -> tuple:
-        s, counts = self.samples(throw.launch_point, throw.launch_velocity, throw.gravity_mps2)
-        last = counts[0] - 1 if min_height_m <= 0.0 else max(int(np.sum(s[0, :counts[0], 2] >= min_height_m)) - 1, 0)
-        pick = np.unique(np.linspace(0, last, count).round().astype(int))
-        return pick * self.sample_dt_s, s[0, pick], self.chords(s, counts)[0, pick]
+        return self.flights_targets(throw.launch_point, throw.launch_velocity, throw.gravity_mps2, count, min_height_m)
+
+    def flights_targets(self, launch_points, velocities, gravity_mps2: float, count: int,
+                        min_height_m: float = 0.0) -> tuple:
+        """As the base's, the M flights sampled in one batch (padding past a flight's last sample is never
+        picked, and a chord depends on its own flight's count alone: the same values as one by one)."""
+        s, counts = self.samples(launch_points, velocities, gravity_mps2)
+        chords = self.chords(s, counts)
+        parts = []
+        for i, n in enumerate(counts.tolist()):
+            last = n - 1 if min_height_m <= 0.0 else max(int(np.sum(s[i, :n, 2] >= min_height_m)) - 1, 0)
+            pick = np.unique(np.linspace(0, last, count).round().astype(int))
+            parts.append((pick * self.sample_dt_s, s[i, pick], chords[i, pick]))
+        return tuple(np.concatenate([part[j] for part in parts]) for j in range(3))
 
     def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
         """R with -R^T z = direction: the transpose of a frame whose +z is -direction."""
