@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 from typing import ClassVar
 
 import numpy as np
@@ -332,7 +333,15 @@ class CourseworkProfile(Profile):
     def catch_rotations(self, direction, rolls) -> list:
         """As the base's, the frame whose +z is -direction taken once for every roll: the same matrices."""
         frame = frame_with_z(-np.asarray(direction, dtype=float))
-        return [(frame @ axis_rotation(2, roll)).T for roll in rolls]
+        return [(frame @ _about_z(float(roll))).T for roll in rolls]
+
+
+@lru_cache(maxsize=64)
+def _about_z(roll_rad: float) -> np.ndarray:
+    """axis_rotation(2, roll_rad), kept (read-only): catch poses turn through the same few rolls."""
+    R = axis_rotation(2, roll_rad)
+    R.flags.writeable = False
+    return R
 
 
 # Up to this many (throw, pose) pairs, CourseworkProfile.errors searches every sample (a move's feedback:

@@ -82,7 +82,8 @@ class Aim:
         if self.profile.hand_is_tool_z:
             Q[:, 5] = q_now[5]
         Q, fits = kinematics.unwrap_rows(Q, q_now, self._lower, self._upper)   # row by row: unwrap_near's
-        return sorted(Q[fits], key=lambda q: _travel(q, q_now))
+        Q = Q[fits]
+        return list(Q[np.argsort(np.max(np.abs(Q - q_now), axis=1), kind="stable")])   # by _travel, stably
 
     def path_free(self, q_now, q_goal) -> bool:
         """Whether the straight joint path q_now -> q_goal (rad) is free of self- and floor collision."""
