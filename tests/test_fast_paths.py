@@ -508,3 +508,18 @@ def test_coursework_flights_targets_in_one_batch_equal_main_s_one_by_one(count, 
     assert all(np.array_equal(g, w) for g, w in zip(got, want)) and len(got[0]) > 300
     one = COURSEWORK.flight_targets(Throw(p0[0], v[0], 9.81), count, min_height)
     assert all(np.array_equal(g, w) for g, w in zip(one, parts[0]))
+
+
+def test_coursework_sample_counts_from_the_fall_time_equal_samples_own():
+    """The first sample at or below the floor found around the fall time: samples()' counts, for launches
+    above, at, just above and below the floor, up, down and level, and batches of one and of many."""
+    from ur10_catch.profiles import COURSEWORK
+    rng = np.random.default_rng(26)
+    p0, v = coursework_flights(rng, 5000)
+    p0[::7, 2] = rng.choice([-0.3, -1e-12, 0.0, 1e-12, 1e-6, 1e-3], len(p0[::7]))
+    v[::11, 2] = rng.choice([0.0, 1e-9, -1e-9, 4.9, -4.9], len(v[::11]))
+    got, want = COURSEWORK._sample_counts(p0, v, 9.81), COURSEWORK.samples(p0, v, 9.81)[1]
+    assert np.array_equal(got, want)
+    for i in range(0, 5000, 37):
+        one = COURSEWORK._sample_counts(p0[i:i + 1], v[i:i + 1], 9.81)[0]
+        assert one == COURSEWORK.samples(p0[i], v[i], 9.81)[1][0]

@@ -242,7 +242,7 @@ class CourseworkProfile(Profile):
         h = np.atleast_2d(np.asarray(hands, dtype=float))
         m = _throw_count(launch_points, velocities)
         p0, v = _broadcast_launch(launch_points, velocities, m)
-        until = (self._sample_grid(p0, v, gravity_mps2)[1] - 1) * self.sample_dt_s     # the last sample's time, s
+        until = (self._sample_counts(p0, v, gravity_mps2) - 1) * self.sample_dt_s      # the last sample's time, s
         at = np.flatnonzero(may_pass_within(p0, v, gravity_mps2, q, radius_m, flight_times_s=until))
         d, a = np.full(m * len(q), np.inf), np.full(m * len(q), np.inf)
         d[at], a[at] = self._pair_errors(launch_points, velocities, gravity_mps2, q, h, at // len(q), at % len(q))
@@ -261,21 +261,19 @@ class CourseworkProfile(Profile):
         (np.sum over x, y, z adds them in that order), so their bits are the same.
         """
         p0, v = _broadcast_launch(launch_points, velocities, _throw_count(launch_points, velocities))
-        grid, counts = self._sample_grid(p0, v, gravity_mps2)                        # 3 x M x K, M
-        flat = [g.ravel() for g in grid]
-        last, at, q_at = (counts - 1)[throw], throw * grid.shape[2], q[pose]
-        candidates = self._candidate_samples(p0[throw], v[throw], gravity_mps2, q_at, last)   # C x P
-        index = candidates + at
+        last = (self._sample_counts(p0, v, gravity_mps2) - 1)[throw]                  # P
+        p0, v, q_at = p0[throw], v[throw], q[pose]
+        candidates = self._candidate_samples(p0, v, gravity_mps2, q_at, last)        # C x P
         d2 = None
-        for f, qi in zip(flat, q_at.T):
-            e = f.take(index)
+        for e, qi in zip(self._sample_points(p0, v, gravity_mps2, candidates), q_at.T):
             e -= qi
             e *= e
             d2 = e if d2 is None else np.add(d2, e, out=d2)
         best = np.min(d2, axis=0)
         first = np.min(np.where(d2 == best, candidates, np.iinfo(candidates.dtype).max), axis=0)
         j = np.minimum(first, np.maximum(last - 1, 0))        # the chord from sample j: at the end, the last segment
-        cx, cy, cz = (f.take(at + np.minimum(j + 1, last)) - f.take(at + j) for f in flat)   # P each
+        ends = self._sample_points(p0, v, gravity_mps2, np.stack([j, np.minimum(j + 1, last)]))
+        cx, cy, cz = (e[1] - e[0] for e in ends)                                      # P each
         hx, hy, hz = h[pose].T
         dot = cx * hx + cy * hy + cz * hz
         norms = np.sqrt(cx * cx + cy * cy + cz * cz) * np.linalg.norm(h, axis=-1)[pose]
@@ -283,16 +281,38 @@ class CourseworkProfile(Profile):
             angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
         return np.sqrt(best), angle
 
-    def _sample_grid(self, p0, v, gravity_mps2: float) -> tuple:
-        """Every sample's x, y, z (3 x M x K, m; unpadded past each throw's last) and the counts (M,) of M
-        throws (launch points, velocities M x 3), with samples()' operations: the same bits."""
+    def _sample_points(self, p0, v, gravity_mps2: float, k) -> tuple:
+        """x, y, z (C x P each, m) of samples k (C x P) of P throws (launch points, velocities P x 3), with
+        samples()' operations: the same bits."""
+        t = k * self.sample_dt_s
+        z = v[:, 2] * t
+        z += p0[:, 2]
+        z -= 0.5 * gravity_mps2 * t * t
+        x, y = v[:, 0] * t, v[:, 1] * t
+        x += p0[:, 0]
+        y += p0[:, 1]
+        return x, y, z
+
+    def _sample_counts(self, p0, v, gravity_mps2: float) -> np.ndarray:
+        """samples()' counts (M,) of M throws (launch points, velocities M x 3): the first sample at or
+        below the floor is among the four around the fall time where the launch is above it and the one
+        before those is too (the height is a downward parabola); the other throws search every sample."""
+        dt = self.sample_dt_s
         flight = fall_time(p0[:, 2], v[:, 2], gravity_mps2)
-        k_max = int(np.ceil(np.max(flight) / self.sample_dt_s)) + 2
-        t = np.arange(k_max) * self.sample_dt_s                                       # K
-        grid = p0.T[:, :, None] + v.T[:, :, None] * t                                 # 3 x M x K
-        grid[2] -= 0.5 * gravity_mps2 * t * t
-        below = grid[2] <= 0.0
-        return grid, np.where(below.any(axis=1), np.argmax(below, axis=1) + 1, k_max)
+        k_max = int(np.ceil(np.max(flight) / dt)) + 2
+        ks = np.clip(np.ceil(flight / dt).astype(int) - 1, 1, k_max - 1) + np.arange(-1, 3)[:, None]   # 4 x M
+        np.clip(ks, 0, k_max - 1, out=ks)
+        below = self._sample_points(p0, v, gravity_mps2, ks)[2] <= 0.0
+        counts = ks[1:][np.argmax(below[1:], axis=0), np.arange(len(p0))] + 1
+        counts[p0[:, 2] <= 0.0] = 1                               # the first sample is the launch point
+        doubt = np.flatnonzero((p0[:, 2] > 0.0) & (below[0] | ~below[1:].any(axis=0)))
+        if doubt.size:
+            t = np.arange(k_max) * dt
+            z = p0[doubt, 2:3] + v[doubt, 2:3] * t
+            z -= 0.5 * gravity_mps2 * t * t
+            under = z <= 0.0
+            counts[doubt] = np.where(under.any(axis=1), np.argmax(under, axis=1) + 1, k_max)
+        return counts
 
     def _candidate_samples(self, p0, v, gravity_mps2: float, q, last) -> np.ndarray:
         """Sample indices (10 x P) that hold each pair's nearest sample: 0, ``last`` (P,) and four around each
