@@ -523,3 +523,19 @@ def test_coursework_sample_counts_from_the_fall_time_equal_samples_own():
     for i in range(0, 5000, 37):
         one = COURSEWORK._sample_counts(p0[i:i + 1], v[i:i + 1], 9.81)[0]
         assert one == COURSEWORK.samples(p0[i], v[i], 9.81)[1][0]
+
+
+def test_may_solve_is_false_only_where_inverse_all_finds_nothing():
+    """The batched reach tests prune: wherever may_solve is False inverse_all returns no row, over random
+    transforms in and out of reach, near the shoulder's cylinder and the arm's full stretch, and the wrist
+    singularity; and they prune most of the unreachable ones."""
+    rng = np.random.default_rng(27)
+    targets = poses(rng, 3000)
+    for T in targets[:1000]:                         # poses at the edges: the shoulder's cylinder, full stretch
+        p5 = T[:3, 3] - kinematics.UR10.d6 * T[:3, 2]
+        scale = rng.choice([kinematics.UR10.d4 / max(np.hypot(p5[0], p5[1]), 1e-9), 1.0 + 1e-9, 1.0 - 1e-9])
+        T[:2, 3] = p5[:2] * scale + kinematics.UR10.d6 * T[:2, 2]
+    may = kinematics.may_solve(np.array(targets))
+    found = np.array([len(kinematics.inverse_all(T, q_ref=np.zeros(6))) for T in targets])
+    assert not np.any(~may & (found > 0)), np.flatnonzero(~may & (found > 0))[:5]
+    assert np.sum(~may) > 0.8 * np.sum(found == 0) and np.sum(found == 0) > 300

@@ -211,6 +211,50 @@ def _solutions(T: np.ndarray, model: Ur10Model, q_ref, wrist: WristSingularity) 
     return solutions
 
 
+# may_solve's margin (m, and in cos(elbow)): far beyond the rounding between its batched formulas and
+# _solutions' scalar ones (about 1e-15), so that it never calls a reachable pose unreachable.
+MAY_SOLVE_MARGIN = 1e-7
+
+
+def may_solve(T, model: Ur10Model = UR10, wrist: WristSingularity = WRIST_SINGULARITY) -> np.ndarray:
+    """Whether inverse_all may find solutions for each of n tool0 transforms T (n x 4 x 4): False only where it
+    certainly finds none, as may_pass_within is for the errors. _solutions' own tests, batched: no shoulder
+    pan (the wrist centre inside the shoulder's cylinder), or on each pan neither wrist pair's planar arm
+    reaching (|cos(elbow)| past 1); each with MAY_SOLVE_MARGIN to spare, and near the wrist singularity (the
+    family search) always True."""
+    T = np.asarray(T, dtype=float).reshape(-1, 4, 4)
+    a2, a3, d4, d5, d6, m = model.a2, model.a3, model.d4, model.d5, model.d6, MAY_SOLVE_MARGIN
+    if a2 * a3 <= 0.0:
+        return np.ones(len(T), dtype=bool)
+    p5x, p5y = (T[:, i, 3] - d6 * T[:, i, 2] for i in (0, 1))
+    r = np.hypot(p5x, p5y)
+    edge = abs(d4) - REACH_ROUNDING_M
+    may = np.abs(r - edge) <= m                                  # in doubt whether a shoulder pan exists
+    pans = r > edge + m
+    phi = np.arctan2(p5y, p5x)
+    psi = np.arccos(np.clip(d4 / np.where(pans, r, 1.0), -1.0, 1.0))
+    rows = [T[:, i, :] for i in range(3)]                                            # n x 4 each
+    for t1 in (phi + psi + np.pi / 2, phi - psi + np.pi / 2):
+        ct, st = np.cos(t1)[:, None], np.sin(t1)[:, None]
+        ca, sa = _COS_ALPHA1, _SIN_ALPHA1
+        t = [np.zeros(1), -sa * model.d1, -ca * model.d1]                             # _frame1_inverse's
+        rt = [(ct, st, 0.0), (-st * ca, ct * ca, sa), (st * sa, -ct * sa, ca)]
+        T1 = [r0 * rows[0] + r1 * rows[1] + r2 * rows[2] for r0, r1, r2 in rt]      # frame 1's rows 0-2
+        T1[0][:, 3] += t[0]
+        T1[1][:, 3] += t[1]
+        xn, yn = T1[2][:, 0], T1[2][:, 1]
+        s5 = np.hypot(xn, yn)
+        reach = s5 < wrist.near_sin * (1.0 + 1e-6) + m                              # the family search's
+        for t6 in (np.arctan2(-yn, xn), np.arctan2(yn, -xn)):          # each wrist pair's wrist 3 (its reach)
+            c6, s6 = np.cos(t6), np.sin(t6)
+            px = (T1[0][:, 0] * s6 + T1[0][:, 1] * c6) * d5 + (T1[0][:, 3] - d6 * T1[0][:, 2])
+            pz = (T1[1][:, 0] * s6 + T1[1][:, 1] * c6) * d5 + (T1[1][:, 3] - d6 * T1[1][:, 2])
+            c3 = (px * px + pz * pz - a2 * a2 - a3 * a3) / (2 * a2 * a3)
+            reach |= np.abs(c3) <= 1.0 + np.hypot(px, pz) * REACH_ROUNDING_M / (a2 * a3) + m
+        may |= pans & reach
+    return may
+
+
 def _hypot(x: float, y: float) -> float:
     """numpy's hypot (the C library's) of two floats: math.hypot can differ from it by an ulp."""
     return float(np.hypot(x, y))

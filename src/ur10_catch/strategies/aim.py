@@ -71,13 +71,21 @@ class Aim:
 
     def solutions(self, position, hand, q_now) -> list:
         """In-limit IK solutions for tool0 at ``position`` with the hand along ``hand``, cheapest move first."""
+        Ts = self._transforms([position], [hand])[0]
+        return self._solved(Ts, kinematics.may_solve(Ts, self.model), q_now)
+
+    def _transforms(self, positions, hands) -> np.ndarray:
+        """Tool0 transforms (n x rolls x 4 x 4) at n positions (m) with the hands along n ``hands``, a roll each."""
+        Ts = np.repeat(np.eye(4)[None, None], len(positions), axis=0).repeat(len(self._rolls), axis=1)
+        Ts[:, :, :3, 3] = np.reshape(positions, (-1, 1, 3))
+        for i, hand in enumerate(hands):
+            Ts[i, :, :3, :3] = self.profile.catch_rotations(hand, self._rolls)
+        return Ts
+
+    def _solved(self, Ts, may, q_now) -> list:
+        """solutions() of one pose's roll transforms Ts (rolls x 4 x 4): IK where kinematics.may_solve ``may``."""
         q_now = np.asarray(q_now, dtype=float)
-        T = np.eye(4)
-        T[:3, 3] = position
-        rows = []
-        for R in self.profile.catch_rotations(hand, self._rolls):
-            T[:3, :3] = R
-            rows.append(kinematics.inverse_all(T, self.model, q_now))
+        rows = [kinematics.inverse_all(T, self.model, q_now) for T in Ts[may]]
         Q = np.concatenate(rows) if rows else np.empty((0, 6))
         if self.profile.hand_is_tool_z:
             Q[:, 5] = q_now[5]
@@ -111,7 +119,8 @@ class Aim:
         conditioned and collision-free; each pose's cheapest IK solution first. Checks a few; with none
         well conditioned, the first one reached at the fallback conditioning."""
         c = self.config
-        seen: dict = {}       # pose index: its candidates and their manipulabilities (both bars ask)
+        seen: dict = {}       # pose index: its candidates and their manipulabilities (both bars ask); -1: the
+        #                       poses' roll transforms and where each may be solved
         target = self._first_catch(positions, hands, times, q_now, c.min_manipulability, seen)
         if target is None and c.fallback_manipulability < c.min_manipulability:
             target = self._first_catch(positions, hands, times, q_now, c.fallback_manipulability, seen)
@@ -122,9 +131,15 @@ class Aim:
         manipulabilities (in one batch, decided as the scalar's: reach.at_least) for the next bar."""
         q_now = np.asarray(q_now, dtype=float)
         checked = 0
-        for i, (position, hand, t) in enumerate(list(zip(positions, hands, times))[:self.config.max_tried]):
+        tried = list(zip(positions, hands, times))[:self.config.max_tried]
+        for i, (position, hand, t) in enumerate(tried):
             if i not in seen:
-                solutions = self.solutions(position, hand, q_now)
+                if not seen:              # every pose's rolls' reach tests in one batch (pose by pose cost more)
+                    Ts = self._transforms([p for p, _, _ in tried], [h for _, h, _ in tried])
+                    may = kinematics.may_solve(Ts.reshape(-1, 4, 4), self.model).reshape(Ts.shape[:2])
+                    seen[-1] = (Ts, may)
+                Ts, may = seen[-1]
+                solutions = self._solved(Ts[i], may[i], q_now)
                 seen[i] = ([Target(position, hand, q, float(t)) for q in solutions],
                            manipulabilities(np.reshape(solutions, (-1, 6)), self.model))
             candidates, rated = seen[i]
