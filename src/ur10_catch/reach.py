@@ -38,9 +38,9 @@ def manipulabilities(Q, model: Ur10Model) -> np.ndarray:
     """manipulability (m^3) of n joint vectors Q (n x 6, rad) in one batch: equal to it to rounding (see
     kinematics.position_jacobians), so a decision against a bar should take ``manipulability`` itself
     within MANIPULABILITY_ROUNDING of it (``at_least``)."""
-    J = kinematics.position_jacobians(Q, model)
-    if len(J) == 0:
+    if len(Q) == 0:
         return np.zeros(0)
+    J = kinematics.position_jacobians(Q, model)
     return np.sqrt(np.maximum(np.linalg.det(J @ J.transpose(0, 2, 1)), 0.0))
 
 

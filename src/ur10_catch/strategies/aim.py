@@ -84,6 +84,8 @@ class Aim:
 
     def _solved(self, Ts, may, q_now) -> list:
         """solutions() of one pose's roll transforms Ts (rolls x 4 x 4): IK where kinematics.may_solve ``may``."""
+        if not np.any(may):
+            return []
         q_now = np.asarray(q_now, dtype=float)
         rows = [kinematics.inverse_all(T, self.model, q_now) for T in Ts[may]]
         Q = np.concatenate(rows) if rows else np.empty((0, 6))
