@@ -449,12 +449,14 @@ def test_coursework_catch_rotations_equal_catch_rotation():
 
 
 def test_aim_first_catch_equals_main_s(aims):
-    """Both bars sharing each pose's solutions and manipulabilities: the same target (or none)."""
+    """Both bars sharing each pose's solutions and manipulabilities, the reach tests batched by 16 poses: the
+    same target (or none)."""
     rng = np.random.default_rng(23)
     found = 0
     for trial in range(60):
         aim = aims[trial % 2]
         points, hands, times = catch_poses(rng, 50)
+        points[:rng.choice([0, 20, 35])] *= 3.0             # out of reach: the later batches of reach tests
         q_now = rng.uniform(LOWER, UPPER) * 0.3
         got, want = aim.first_catch(points, hands, times, q_now), ref.aim_first_catch(aim, points, hands, times, q_now)
         assert (got is None) == (want is None)

@@ -42,6 +42,11 @@ class AimConfig:
     max_tried: int = 40              # catch poses (in a given order) tried for IK before giving up
 
 
+# Catch poses whose rolls' reach tests (kinematics.may_solve) are batched: first_catch tries 17 on average
+# (coursework, 40 at most).
+REACH_BATCH = 16
+
+
 @dataclass(frozen=True)
 class Target:
     """Joints (rad) putting tool0 at ``position`` (m) with the hand along ``hand``; ``t_s``: flight time aimed at."""
@@ -121,8 +126,8 @@ class Aim:
         conditioned and collision-free; each pose's cheapest IK solution first. Checks a few; with none
         well conditioned, the first one reached at the fallback conditioning."""
         c = self.config
-        seen: dict = {}       # pose index: its candidates and their manipulabilities (both bars ask); -1: the
-        #                       poses' roll transforms and where each may be solved
+        seen: dict = {}       # pose index: its candidates and their manipulabilities (both bars ask); -1 - k:
+        #                       the k-th REACH_BATCH poses' roll transforms and where each may be solved
         target = self._first_catch(positions, hands, times, q_now, c.min_manipulability, seen)
         if target is None and c.fallback_manipulability < c.min_manipulability:
             target = self._first_catch(positions, hands, times, q_now, c.fallback_manipulability, seen)
@@ -136,12 +141,14 @@ class Aim:
         tried = list(zip(positions, hands, times))[:self.config.max_tried]
         for i, (position, hand, t) in enumerate(tried):
             if i not in seen:
-                if not seen:              # every pose's rolls' reach tests in one batch (pose by pose cost more)
-                    Ts = self._transforms([p for p, _, _ in tried], [h for _, h, _ in tried])
+                chunk = -1 - i // REACH_BATCH
+                if chunk not in seen:     # the next poses' rolls' reach tests in one batch (pose by pose cost more)
+                    batch = tried[i:i + REACH_BATCH]
+                    Ts = self._transforms([p for p, _, _ in batch], [h for _, h, _ in batch])
                     may = kinematics.may_solve(Ts.reshape(-1, 4, 4), self.model).reshape(Ts.shape[:2])
-                    seen[-1] = (Ts, may)
-                Ts, may = seen[-1]
-                solutions = self._solved(Ts[i], may[i], q_now)
+                    seen[chunk] = (Ts, may)
+                Ts, may = seen[chunk]
+                solutions = self._solved(Ts[i % REACH_BATCH], may[i % REACH_BATCH], q_now)
                 seen[i] = ([Target(position, hand, q, float(t)) for q in solutions],
                            manipulabilities(np.reshape(solutions, (-1, 6)), self.model))
             candidates, rated = seen[i]
