@@ -209,3 +209,74 @@ def scoring_rows(theta: np.ndarray, w: np.ndarray) -> tuple:
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))
     return np.bincount(rank[inverse.reshape(-1)], weights=w, minlength=len(order)), rows[order]
+
+
+def coursework_errors(profile, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
+    """CourseworkProfile.errors as main 2b0667b had it: every sample's squared distance to every point, the
+    first nearest's distance and its chord's angle to the hand."""
+    s, counts = profile.samples(launch_points, velocities, gravity_mps2)
+    chords = profile.chords(s, counts)
+    q = np.atleast_2d(np.asarray(points, dtype=float))                             # N x 3
+    h = np.atleast_2d(np.asarray(hands, dtype=float))
+    d2 = np.sum((s[:, None, :, :] - q[None, :, None, :]) ** 2, axis=-1)            # M x N x K
+    nearest = np.argmin(d2, axis=2)                                                # first nearest sample
+    distance = np.sqrt(np.take_along_axis(d2, nearest[..., None], axis=2)[..., 0])
+    chord = np.take_along_axis(chords[:, None, :, :], nearest[..., None, None], axis=2)[:, :, 0]
+    dot = np.sum(chord * h[None, :, :], axis=-1)
+    norms = np.linalg.norm(chord, axis=-1) * np.linalg.norm(h, axis=-1)[None, :]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
+    return distance, angle
+
+
+def aim_solutions(aim, position, hand, q_now) -> list:
+    """Aim.solutions as main 2b0667b had it: each roll's catch_rotation, each IK row unwrapped alone."""
+    q_now = np.asarray(q_now, dtype=float)
+    T = np.eye(4)
+    T[:3, 3] = position
+    found = []
+    for roll in aim._rolls:
+        T[:3, :3] = aim.profile.catch_rotation(hand, roll)
+        for q in kinematics.inverse_all(T, aim.model, q_now):
+            if aim.profile.hand_is_tool_z:
+                q[5] = q_now[5]
+            q = kinematics.unwrap_near(q, q_now, aim._lower, aim._upper)
+            if q is not None:
+                found.append(q)
+    return sorted(found, key=lambda q: float(np.max(np.abs(q - q_now))))
+
+
+def aim_first_catch(aim, positions, hands, times, q_now):
+    """Aim.first_catch as main 2b0667b had it: each bar from scratch, every manipulability taken anew."""
+    from itertools import islice
+
+    from ur10_catch.reach import manipulability
+    from ur10_catch.strategies.aim import Target
+
+    def at_bar(bar):
+        q = np.asarray(q_now, dtype=float)
+        checked = 0
+        for position, hand, t in list(zip(positions, hands, times))[:aim.config.max_tried]:
+            candidates = [Target(position, hand, x, float(t)) for x in aim_solutions(aim, position, hand, q)]
+            good = list(islice((c for c in candidates if manipulability(c.joints, aim.model) >= bar), 2))
+            for target in good:
+                if aim.path_free(q, target.joints):
+                    return target
+            checked += bool(good)
+            if checked >= aim.config.max_checked:
+                break
+        return None
+
+    c = aim.config
+    target = at_bar(c.min_manipulability)
+    if target is None and c.fallback_manipulability < c.min_manipulability:
+        target = at_bar(c.fallback_manipulability)
+    return target
+
+
+def coursework_flight_targets(profile, throw, count: int, min_height_m: float = 0.0) -> tuple:
+    """CourseworkProfile.flight_targets as main 2b0667b had it (its flights_targets: this, flight by flight)."""
+    s, counts = profile.samples(throw.launch_point, throw.launch_velocity, throw.gravity_mps2)
+    last = counts[0] - 1 if min_height_m <= 0.0 else max(int(np.sum(s[0, :counts[0], 2] >= min_height_m)) - 1, 0)
+    pick = np.unique(np.linspace(0, last, count).round().astype(int))
+    return pick * profile.sample_dt_s, s[0, pick], profile.chords(s, counts)[0, pick]

@@ -342,3 +342,208 @@ def test_scoring_rows_group_as_numpy_s_unique():
         weights, rows = ref.scoring_rows(theta, w)
         assert np.array_equal(theta[first], rows)
         assert np.array_equal(np.bincount(inverse, weights=w, minlength=len(first)), weights)
+
+
+def coursework_flights(rng, n: int) -> tuple:
+    """n throws for the coursework profile: its own draws and wider ones (other launch points and heights,
+    faster, up as well as down, level, straight down, at the floor)."""
+    from ur10_catch.profiles import COURSEWORK
+    from ur10_catch.strategies.forward import ThrowSpace
+    space = ThrowSpace(COURSEWORK)
+    p0, v = space.launch_state(space.params(space.sample(rng, n)))
+    p0, v = np.array(p0, dtype=float), np.array(v, dtype=float)
+    kind = rng.integers(0, 6, n)
+    wide = kind == 1
+    p0[wide] = rng.uniform([-1.0, -1.0, 0.2], [1.0, 1.0, 3.0], (np.sum(wide), 3))
+    v[wide] = rng.normal(0.0, 3.0, (np.sum(wide), 3))
+    v[kind == 2, 2] = 0.0                                    # level
+    v[kind == 3, :2] = 0.0                                   # straight up or down
+    p0[kind == 4, 2] = rng.choice([0.0, 1e-9, 0.05], np.sum(kind == 4))   # at (or just above) the floor
+    return p0, v
+
+
+def coursework_points(rng, profile, p0, v, n: int) -> np.ndarray:
+    """n points (m) that put the nearest sample everywhere and make ties: far and near, on a sample, halfway
+    between two samples (equidistant: the first is kept), at the launch, at and below the last sample."""
+    s, counts = profile.samples(p0, v, 9.81)
+    i = rng.integers(0, len(p0), n)
+    k = (rng.random(n) * counts[i]).astype(int)
+    k[: n // 8] = counts[i[: n // 8]] - 1                                         # the last sample
+    k[n // 8: n // 4] = 0                                                       # the launch
+    nxt = np.minimum(k + 1, counts[i] - 1)
+    kind = rng.integers(0, 5, n)
+    far = rng.uniform([-1.5, -1.5, -0.5], [1.5, 1.5, 2.5], (n, 3))
+    on = s[i, k]
+    half = 0.5 * (s[i, k] + s[i, nxt])
+    jitter = on + rng.normal(0.0, 1.0, (n, 3)) * rng.choice([1e-9, 1e-4, 3e-3, 0.03], (n, 1))
+    below = on - np.array([0.0, 0.0, 0.2])
+    return np.select([(kind == j)[:, None] for j in range(4)], [far, on, half, jitter], below)
+
+
+@pytest.mark.parametrize("throws, poses, seed", [(300, 40, 1), (250, 160, 2), (3000, 1, 3), (600, 3, 4), (1, 500, 5)])
+def test_coursework_errors_equal_main_s_bit_for_bit(throws, poses, seed):
+    """The nearest sample found among a few candidates gives the search over every sample's distances and
+    angles (2b0667b's CourseworkProfile.errors), ties kept on the first sample, at the last sample too."""
+    from ur10_catch.profiles import COURSEWORK
+    rng = np.random.default_rng(seed)
+    p0, v = coursework_flights(rng, throws)
+    q, h = coursework_points(rng, COURSEWORK, p0, v, poses), unit_hands(rng, poses)
+    got, want = COURSEWORK.errors(p0, v, 9.81, q, h), ref.coursework_errors(COURSEWORK, p0, v, 9.81, q, h)
+    for g, w in zip(got, want):
+        assert g.shape == w.shape == (throws, poses)
+        bad = ~((g == w) | (np.isnan(g) & np.isnan(w)))
+        assert not bad.any(), (np.argwhere(bad)[:3], g[bad][:3], w[bad][:3])
+
+
+@pytest.mark.parametrize("radius", [0.0, 1e-6, 0.02, 0.05, 0.3])
+def test_coursework_errors_near_are_errors_or_certainly_far(radius):
+    """errors_near: errors' figures, bit for bit, wherever it gives them, and inf only where the nearest
+    sample is at least the radius away."""
+    from ur10_catch.profiles import COURSEWORK
+    rng = np.random.default_rng(int(radius * 1e6) + 7)
+    p0, v = coursework_flights(rng, 300)
+    q, h = coursework_points(rng, COURSEWORK, p0, v, 60), unit_hands(rng, 60)
+    d, a = COURSEWORK.errors_near(p0, v, 9.81, q, h, radius)
+    want_d, want_a = ref.coursework_errors(COURSEWORK, p0, v, 9.81, q, h)
+    kept = np.isfinite(d)
+    assert np.array_equal(d[kept], want_d[kept]) and np.array_equal(a[kept], want_a[kept], equal_nan=True)
+    assert np.all(want_d[~kept] >= radius) and np.all(np.isinf(a[~kept]))
+    assert np.all(kept[want_d < radius]) and (radius == 0.0 or kept.sum() > 100)
+
+
+@pytest.fixture(scope="module")
+def aims():
+    """An Aim for each profile (one roll where the hand is tool0's +z, eight for coursework's -R^T z)."""
+    from ur10_catch.bullet import BulletScene
+    from ur10_catch.profiles import COURSEWORK, EXACT
+    from ur10_catch.strategies.aim import Aim
+    scene = BulletScene()
+    yield [Aim(scene, profile=p) for p in (EXACT, COURSEWORK)]
+    scene.close()
+
+
+def catch_poses(rng, n: int) -> tuple:
+    """n catch poses (points m, unit hands, times s) in and beyond reach, hands every way and straight down."""
+    points = rng.uniform([-1.3, -1.3, -0.2], [1.3, 1.3, 1.5], (n, 3)) * rng.choice([1.0, 0.3, 0.05], (n, 1))
+    hands = unit_hands(rng, n)
+    hands[rng.random(n) < 0.1] = [0.0, 0.0, -1.0]
+    return points, hands, rng.uniform(0.0, 0.7, n)
+
+
+def test_aim_solutions_equal_main_s(aims):
+    """One unwrap of every roll's IK rows, the frame taken once per hand: the same joints, in the same order."""
+    rng = np.random.default_rng(21)
+    points, hands, _ = catch_poses(rng, 1500)
+    q_now = special_joints(rng, 1500)
+    count = 0
+    for aim in aims:
+        for p, h, q in zip(points, hands, q_now):
+            got, want = aim.solutions(p, h, q), ref.aim_solutions(aim, p, h, q)
+            assert len(got) == len(want) and all(np.array_equal(g, w) for g, w in zip(got, want)), (p, h, q)
+            count += len(got)
+    assert count > 5000
+
+
+def test_coursework_catch_rotations_equal_catch_rotation():
+    from ur10_catch.profiles import COURSEWORK, EXACT
+    rng = np.random.default_rng(22)
+    rolls = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
+    for h in np.vstack([unit_hands(rng, 500), [[0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]]]):
+        for profile in (EXACT, COURSEWORK):
+            got = profile.catch_rotations(h, rolls)
+            assert all(np.array_equal(g, profile.catch_rotation(h, r)) for g, r in zip(got, rolls))
+
+
+def test_aim_first_catch_equals_main_s(aims):
+    """Both bars sharing each pose's solutions and manipulabilities, the reach tests batched by 16 poses: the
+    same target (or none)."""
+    rng = np.random.default_rng(23)
+    found = 0
+    for trial in range(60):
+        aim = aims[trial % 2]
+        points, hands, times = catch_poses(rng, 50)
+        points[:rng.choice([0, 20, 35])] *= 3.0             # out of reach: the later batches of reach tests
+        q_now = rng.uniform(LOWER, UPPER) * 0.3
+        got, want = aim.first_catch(points, hands, times, q_now), ref.aim_first_catch(aim, points, hands, times, q_now)
+        assert (got is None) == (want is None)
+        if got is not None:
+            found += 1
+            assert np.array_equal(got.joints, want.joints) and np.array_equal(got.position, want.position)
+    assert found > 20
+
+
+def test_batched_manipulabilities_within_their_rounding_bound():
+    """The batch's manipulabilities against the scalar one's over random, singular and limit joints: far
+    inside MANIPULABILITY_ROUNDING, so at_least decides as the scalar does; at the bar, it asks the scalar."""
+    from ur10_catch.reach import MANIPULABILITY_ROUNDING, at_least, manipulabilities, manipulability
+    rng = np.random.default_rng(24)
+    q = np.vstack([rng.uniform(LOWER, UPPER, (3000, 6)), special_joints(rng, 3000)])
+    batched = manipulabilities(q, kinematics.UR10)
+    scalar = np.array([manipulability(x, kinematics.UR10) for x in q])
+    assert batched.shape == (6000,) and np.max(np.abs(batched - scalar)) < 1e-13 < MANIPULABILITY_ROUNDING
+    assert np.sum(scalar < 0.005) > 100                     # badly conditioned ones among them
+    for x, m in zip(q[:500], scalar[:500]):
+        for bar in (0.1, 0.005, m, np.nextafter(m, 1.0), np.nextafter(m, -1.0)):
+            assert at_least(x, m + 1e-10, bar, kinematics.UR10) == (m >= bar)
+    assert manipulabilities(np.zeros((0, 6)), kinematics.UR10).shape == (0,)
+
+
+def test_coursework_errors_of_a_few_pairs_equal_main_s():
+    """A move's feedback (one throw at one pose, up to SEARCH_ALL_PAIRS pairs) searches every sample, as main."""
+    from ur10_catch.profiles import COURSEWORK, SEARCH_ALL_PAIRS
+    rng = np.random.default_rng(25)
+    p0, v = coursework_flights(rng, 600)
+    q, h = coursework_points(rng, COURSEWORK, p0, v, 600), unit_hands(rng, 600)
+    for i in range(600):
+        m, n = (1, 1) if i % 3 else (1, SEARCH_ALL_PAIRS)
+        args = (p0[i:i + m], v[i:i + m], 9.81, q[i:i + n], h[i:i + n])
+        got, want = COURSEWORK.errors(*args), ref.coursework_errors(COURSEWORK, *args)
+        assert all(np.array_equal(g, w, equal_nan=True) for g, w in zip(got, want))
+    got = COURSEWORK.errors(p0[0], v[0], 9.81, q[0], h[0])                          # 3-vectors, as measure gives them
+    want = ref.coursework_errors(COURSEWORK, p0[:1], v[:1], 9.81, q[:1], h[:1])
+    assert all(np.array_equal(g, w) for g, w in zip(got, want)) and got[0].shape == (1, 1)
+
+
+@pytest.mark.parametrize("count, min_height", [(10, 0.2), (16, 0.0), (3, 1.9), (200, 0.2)])
+def test_coursework_flights_targets_in_one_batch_equal_main_s_one_by_one(count, min_height):
+    from ur10_catch.profiles import COURSEWORK
+    from ur10_catch.throws import Throw
+    rng = np.random.default_rng(count)
+    p0, v = coursework_flights(rng, 300)
+    got = COURSEWORK.flights_targets(p0, v, 9.81, count, min_height)
+    parts = [ref.coursework_flight_targets(COURSEWORK, Throw(a, b, 9.81), count, min_height) for a, b in zip(p0, v)]
+    want = [np.concatenate([part[j] for part in parts]) for j in range(3)]
+    assert all(np.array_equal(g, w) for g, w in zip(got, want)) and len(got[0]) > 300
+    one = COURSEWORK.flight_targets(Throw(p0[0], v[0], 9.81), count, min_height)
+    assert all(np.array_equal(g, w) for g, w in zip(one, parts[0]))
+
+
+def test_coursework_sample_counts_from_the_fall_time_equal_samples_own():
+    """The first sample at or below the floor found around the fall time: samples()' counts, for launches
+    above, at, just above and below the floor, up, down and level, and batches of one and of many."""
+    from ur10_catch.profiles import COURSEWORK
+    rng = np.random.default_rng(26)
+    p0, v = coursework_flights(rng, 5000)
+    p0[::7, 2] = rng.choice([-0.3, -1e-12, 0.0, 1e-12, 1e-6, 1e-3], len(p0[::7]))
+    v[::11, 2] = rng.choice([0.0, 1e-9, -1e-9, 4.9, -4.9], len(v[::11]))
+    got, want = COURSEWORK._sample_counts(p0, v, 9.81), COURSEWORK.samples(p0, v, 9.81)[1]
+    assert np.array_equal(got, want)
+    for i in range(0, 5000, 37):
+        one = COURSEWORK._sample_counts(p0[i:i + 1], v[i:i + 1], 9.81)[0]
+        assert one == COURSEWORK.samples(p0[i], v[i], 9.81)[1][0]
+
+
+def test_may_solve_is_false_only_where_inverse_all_finds_nothing():
+    """The batched reach tests prune: wherever may_solve is False inverse_all returns no row, over random
+    transforms in and out of reach, near the shoulder's cylinder and the arm's full stretch, and the wrist
+    singularity; and they prune most of the unreachable ones."""
+    rng = np.random.default_rng(27)
+    targets = poses(rng, 3000)
+    for T in targets[:1000]:                         # poses at the edges: the shoulder's cylinder, full stretch
+        p5 = T[:3, 3] - kinematics.UR10.d6 * T[:3, 2]
+        scale = rng.choice([kinematics.UR10.d4 / max(np.hypot(p5[0], p5[1]), 1e-9), 1.0 + 1e-9, 1.0 - 1e-9])
+        T[:2, 3] = p5[:2] * scale + kinematics.UR10.d6 * T[:2, 2]
+    may = kinematics.may_solve(np.array(targets))
+    found = np.array([len(kinematics.inverse_all(T, q_ref=np.zeros(6))) for T in targets])
+    assert not np.any(~may & (found > 0)), np.flatnonzero(~may & (found > 0))[:5]
+    assert np.sum(~may) > 0.8 * np.sum(found == 0) and np.sum(found == 0) > 300

@@ -20,7 +20,7 @@ import numpy as np
 
 from .config import CatchConfig, ThrowConfig
 from .error_gradients import errors_with_gradients
-from .feedback import Feedback
+from .feedback import Feedback, cubic_real_roots, may_pass_within
 from .feedback import errors as exact_errors
 from .feedback import errors_near as exact_errors_near
 from .motion_rules import STRICT, URSIM, MotionRules
@@ -85,6 +85,10 @@ class Profile(ABC):
     @abstractmethod
     def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
         """A tool rotation (3 x 3) whose hand vector is ``direction``; ``roll_rad`` turns it about the hand."""
+
+    def catch_rotations(self, direction, rolls) -> list:
+        """catch_rotation(direction, roll) for each of ``rolls`` (rad): 3 x 3 each."""
+        return [self.catch_rotation(direction, roll) for roll in rolls]
 
     def hand(self, pose: Pose) -> np.ndarray:
         """The hand vector (unit, base) of one tool pose."""
@@ -211,9 +215,21 @@ class CourseworkProfile(Profile):
         return np.take_along_axis(step, np.minimum(index, step.shape[1] - 1)[..., None], axis=1)
 
     def errors(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
-        s, counts, chords = self._flight(launch_points, velocities, gravity_mps2)
+        """The nearest sample's distance (M x N, m) and its chord's angle to the hand (M x N, deg): each pair's
+        few candidate samples (see _pair_errors) give the figures a search over every sample would, bit for bit."""
         q = np.atleast_2d(np.asarray(points, dtype=float))                             # N x 3
         h = np.atleast_2d(np.asarray(hands, dtype=float))
+        m, n = _throw_count(launch_points, velocities), len(q)
+        if m * n <= SEARCH_ALL_PAIRS:
+            return self._errors_over_all_samples(launch_points, velocities, gravity_mps2, q, h)
+        pair = np.arange(m * n)
+        d, a = self._pair_errors(launch_points, velocities, gravity_mps2, q, h, pair // n, pair % n)
+        return d.reshape(m, n), a.reshape(m, n)
+
+    def _errors_over_all_samples(self, launch_points, velocities, gravity_mps2: float, q, h) -> tuple:
+        """errors() by the search over every sample (q, h N x 3): fewer numpy calls, for a few pairs."""
+        s, counts = self.samples(launch_points, velocities, gravity_mps2)
+        chords = self.chords(s, counts)
         d2 = np.sum((s[:, None, :, :] - q[None, :, None, :]) ** 2, axis=-1)            # M x N x K
         nearest = np.argmin(d2, axis=2)                                                # first nearest sample
         distance = np.sqrt(np.take_along_axis(d2, nearest[..., None], axis=2)[..., 0])
@@ -224,32 +240,152 @@ class CourseworkProfile(Profile):
             angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
         return distance, angle
 
-    def _flight(self, launch_points, velocities, gravity_mps2: float) -> tuple:
-        """samples, counts and chords of these throws, kept for the last few asked about: a search measures
-        one throw at pose after pose, and sampling its flight anew each time was most of a move's time."""
-        p0 = np.atleast_2d(np.asarray(launch_points, dtype=float))
-        v = np.atleast_2d(np.asarray(velocities, dtype=float))
-        return _sampled_flight(self, p0.tobytes(), v.tobytes(), p0.shape, float(gravity_mps2))
+    def errors_near(self, launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
+        """errors() where a flight's samples may come within ``radius_m`` (m) of a point, inf elsewhere: the
+        samples lie on the continuous flight up to the last one, so where that flight certainly stays farther
+        (feedback.may_pass_within up to the last sample's time) the nearest sample does too."""
+        q = np.atleast_2d(np.asarray(points, dtype=float))
+        h = np.atleast_2d(np.asarray(hands, dtype=float))
+        m = _throw_count(launch_points, velocities)
+        p0, v = _broadcast_launch(launch_points, velocities, m)
+        until = (self._sample_counts(p0, v, gravity_mps2) - 1) * self.sample_dt_s      # the last sample's time, s
+        at = np.flatnonzero(may_pass_within(p0, v, gravity_mps2, q, radius_m, flight_times_s=until))
+        d, a = np.full(m * len(q), np.inf), np.full(m * len(q), np.inf)
+        d[at], a[at] = self._pair_errors(launch_points, velocities, gravity_mps2, q, h, at // len(q), at % len(q))
+        return d.reshape(m, len(q)), a.reshape(m, len(q))
+
+    def _pair_errors(self, launch_points, velocities, gravity_mps2: float, q, h, throw, pose) -> tuple:
+        """errors() of P (throw, pose) pairs, by index into the throws and into q, h (N x 3): distances (P, m)
+        and angles (P, deg).
+
+        The nearest sample is the first of least squared distance among a few candidates: the first and
+        the last sample, and the four samples around each local minimum of the continuous flight's squared
+        distance (the closest-approach cubic's least and greatest real roots; the middle one is a maximum).
+        Any sample no farther than both its neighbours has such a minimum strictly between them, so the
+        search over every sample cannot find another; a margin of one sample on each side absorbs the roots'
+        rounding. The samples, distances and chords are taken with samples()' and chords()' own operations
+        (np.sum over x, y, z adds them in that order), so their bits are the same.
+        """
+        p0, v = _broadcast_launch(launch_points, velocities, _throw_count(launch_points, velocities))
+        last = (self._sample_counts(p0, v, gravity_mps2) - 1)[throw]                  # P
+        p0, v, q_at = p0[throw], v[throw], q[pose]
+        candidates = self._candidate_samples(p0, v, gravity_mps2, q_at, last)        # C x P
+        d2 = None
+        for e, qi in zip(self._sample_points(p0, v, gravity_mps2, candidates), q_at.T):
+            e -= qi
+            e *= e
+            d2 = e if d2 is None else np.add(d2, e, out=d2)
+        best = np.min(d2, axis=0)
+        first = np.min(np.where(d2 == best, candidates, np.iinfo(candidates.dtype).max), axis=0)
+        j = np.minimum(first, np.maximum(last - 1, 0))        # the chord from sample j: at the end, the last segment
+        ends = self._sample_points(p0, v, gravity_mps2, np.stack([j, np.minimum(j + 1, last)]))
+        cx, cy, cz = (e[1] - e[0] for e in ends)                                      # P each
+        hx, hy, hz = h[pose].T
+        dot = cx * hx + cy * hy + cz * hz
+        norms = np.sqrt(cx * cx + cy * cy + cz * cz) * np.linalg.norm(h, axis=-1)[pose]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
+        return np.sqrt(best), angle
+
+    def _sample_points(self, p0, v, gravity_mps2: float, k) -> tuple:
+        """x, y, z (C x P each, m) of samples k (C x P) of P throws (launch points, velocities P x 3), with
+        samples()' operations: the same bits."""
+        t = k * self.sample_dt_s
+        z = v[:, 2] * t
+        z += p0[:, 2]
+        z -= 0.5 * gravity_mps2 * t * t
+        x, y = v[:, 0] * t, v[:, 1] * t
+        x += p0[:, 0]
+        y += p0[:, 1]
+        return x, y, z
+
+    def _sample_counts(self, p0, v, gravity_mps2: float) -> np.ndarray:
+        """samples()' counts (M,) of M throws (launch points, velocities M x 3): the first sample at or
+        below the floor is among the four around the fall time where the launch is above it and the one
+        before those is too (the height is a downward parabola); the other throws search every sample."""
+        dt = self.sample_dt_s
+        flight = fall_time(p0[:, 2], v[:, 2], gravity_mps2)
+        k_max = int(np.ceil(np.max(flight) / dt)) + 2
+        ks = np.clip(np.ceil(flight / dt).astype(int) - 1, 1, k_max - 1) + np.arange(-1, 3)[:, None]   # 4 x M
+        np.clip(ks, 0, k_max - 1, out=ks)
+        below = self._sample_points(p0, v, gravity_mps2, ks)[2] <= 0.0
+        counts = ks[1:][np.argmax(below[1:], axis=0), np.arange(len(p0))] + 1
+        counts[p0[:, 2] <= 0.0] = 1                               # the first sample is the launch point
+        doubt = np.flatnonzero((p0[:, 2] > 0.0) & (below[0] | ~below[1:].any(axis=0)))
+        if doubt.size:
+            t = np.arange(k_max) * dt
+            z = p0[doubt, 2:3] + v[doubt, 2:3] * t
+            z -= 0.5 * gravity_mps2 * t * t
+            under = z <= 0.0
+            counts[doubt] = np.where(under.any(axis=1), np.argmax(under, axis=1) + 1, k_max)
+        return counts
+
+    def _candidate_samples(self, p0, v, gravity_mps2: float, q, last) -> np.ndarray:
+        """Sample indices (10 x P) that hold each pair's nearest sample: 0, ``last`` (P,) and four around each
+        of the continuous squared distance's local minima in time (launch points, velocities, points P x 3)."""
+        g, dt = gravity_mps2, self.sample_dt_s
+        r, vx, vy, vz = p0 - q, v[:, 0], v[:, 1], v[:, 2]
+        b = 2.0 * (vx * vx + vy * vy + vz * vz - g * r[:, 2]) / (g * g)
+        c = 2.0 * (r[:, 0] * vx + r[:, 1] * vy + r[:, 2] * vz) / (g * g)
+        roots = cubic_real_roots(-3.0 * vz / g, b, c)                                 # 3 x P, NaN where absent
+        k = roots[[0, 2]] / dt                                                        # the minima, 2 x P (samples)
+        k[np.isnan(k)] = 0.0
+        np.clip(k, -4.0, last + 4, out=k)
+        out = np.empty((10, len(last)), dtype=int)
+        out[0], out[1] = 0, last
+        out[2:] = (np.floor(k).astype(int)[:, None, :] + np.arange(-1, 3)[:, None]).reshape(8, -1)
+        return np.clip(out, 0, last, out=out)
 
     def flight_targets(self, throw: Throw, count: int, min_height_m: float = 0.0) -> tuple:
-        s, counts = self.samples(throw.launch_point, throw.launch_velocity, throw.gravity_mps2)
-        last = counts[0] - 1 if min_height_m <= 0.0 else max(int(np.sum(s[0, :counts[0], 2] >= min_height_m)) - 1, 0)
-        pick = np.unique(np.linspace(0, last, count).round().astype(int))
-        return pick * self.sample_dt_s, s[0, pick], self.chords(s, counts)[0, pick]
+        return self.flights_targets(throw.launch_point, throw.launch_velocity, throw.gravity_mps2, count, min_height_m)
+
+    def flights_targets(self, launch_points, velocities, gravity_mps2: float, count: int,
+                        min_height_m: float = 0.0) -> tuple:
+        """As the base's, the M flights sampled in one batch (padding past a flight's last sample is never
+        picked, and a chord depends on its own flight's count alone: the same values as one by one)."""
+        s, counts = self.samples(launch_points, velocities, gravity_mps2)
+        chords = self.chords(s, counts)
+        parts = []
+        for i, n in enumerate(counts.tolist()):
+            last = n - 1 if min_height_m <= 0.0 else max(int(np.sum(s[i, :n, 2] >= min_height_m)) - 1, 0)
+            pick = np.unique(np.linspace(0, last, count).round().astype(int))
+            parts.append((pick * self.sample_dt_s, s[i, pick], chords[i, pick]))
+        return tuple(np.concatenate([part[j] for part in parts]) for j in range(3))
 
     def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
         """R with -R^T z = direction: the transpose of a frame whose +z is -direction."""
         return (frame_with_z(-np.asarray(direction, dtype=float)) @ axis_rotation(2, roll_rad)).T
 
+    def catch_rotations(self, direction, rolls) -> list:
+        """As the base's, the frame whose +z is -direction taken once for every roll: the same matrices."""
+        frame = frame_with_z(-np.asarray(direction, dtype=float))
+        return [(frame @ _about_z(float(roll))).T for roll in rolls]
 
-@lru_cache(maxsize=8)
-def _sampled_flight(profile: CourseworkProfile, p0: bytes, v: bytes, shape: tuple, gravity_mps2: float) -> tuple:
-    """``CourseworkProfile._flight``'s cache (read-only arrays): launch points and velocities as bytes."""
-    s, counts = profile.samples(np.frombuffer(p0).reshape(shape), np.frombuffer(v).reshape(shape), gravity_mps2)
-    chords = profile.chords(s, counts)
-    for array in (s, counts, chords):
-        array.flags.writeable = False
-    return s, counts, chords
+
+@lru_cache(maxsize=64)
+def _about_z(roll_rad: float) -> np.ndarray:
+    """axis_rotation(2, roll_rad), kept (read-only): catch poses turn through the same few rolls."""
+    R = axis_rotation(2, roll_rad)
+    R.flags.writeable = False
+    return R
+
+
+# Up to this many (throw, pose) pairs, CourseworkProfile.errors searches every sample (a move's feedback:
+# 0.14 ms for one pair where the candidates' arithmetic takes 0.32); beyond, the candidates (250 x 1: 1.2 ms
+# where the search took 2.8).
+SEARCH_ALL_PAIRS = 4
+
+
+def _throw_count(launch_points, velocities) -> int:
+    """How many throws these launch points and velocities (3 or M x 3 each) are."""
+    return np.broadcast(np.atleast_2d(launch_points), np.atleast_2d(velocities)).shape[0]
+
+
+def _broadcast_launch(launch_points, velocities, count: int) -> tuple:
+    """Launch points and velocities (count x 3 each; m, m/s) of ``count`` throws, one row each."""
+    p0 = np.atleast_2d(np.asarray(launch_points, dtype=float))
+    v = np.atleast_2d(np.asarray(velocities, dtype=float))
+    return np.broadcast_to(p0, (count, 3)), np.broadcast_to(v, (count, 3))
 
 
 EXACT = ExactProfile()

@@ -18,7 +18,7 @@ from ..config import MotionConfig
 from ..kinematics import Ur10Model
 from ..motion import sampled_segment
 from ..profiles import EXACT, Profile
-from ..reach import manipulability
+from ..reach import at_least, manipulabilities, manipulability
 from ..throws import Throw
 
 
@@ -40,6 +40,11 @@ class AimConfig:
     check_step_rad: float = MotionConfig().check_step_rad   # joint step of the path check, as the simulation's
     max_checked: int = 12            # candidates collision-checked before giving up
     max_tried: int = 40              # catch poses (in a given order) tried for IK before giving up
+
+
+# Catch poses whose rolls' reach tests (kinematics.may_solve) are batched: first_catch tries 17 on average
+# (coursework, 40 at most).
+REACH_BATCH = 16
 
 
 @dataclass(frozen=True)
@@ -71,19 +76,29 @@ class Aim:
 
     def solutions(self, position, hand, q_now) -> list:
         """In-limit IK solutions for tool0 at ``position`` with the hand along ``hand``, cheapest move first."""
+        Ts = self._transforms([position], [hand])[0]
+        return self._solved(Ts, kinematics.may_solve(Ts, self.model), q_now)
+
+    def _transforms(self, positions, hands) -> np.ndarray:
+        """Tool0 transforms (n x rolls x 4 x 4) at n positions (m) with the hands along n ``hands``, a roll each."""
+        Ts = np.repeat(np.eye(4)[None, None], len(positions), axis=0).repeat(len(self._rolls), axis=1)
+        Ts[:, :, :3, 3] = np.reshape(positions, (-1, 1, 3))
+        for i, hand in enumerate(hands):
+            Ts[i, :, :3, :3] = self.profile.catch_rotations(hand, self._rolls)
+        return Ts
+
+    def _solved(self, Ts, may, q_now) -> list:
+        """solutions() of one pose's roll transforms Ts (rolls x 4 x 4): IK where kinematics.may_solve ``may``."""
+        if not np.any(may):
+            return []
         q_now = np.asarray(q_now, dtype=float)
-        T = np.eye(4)
-        T[:3, 3] = position
-        found = []
-        for roll in self._rolls:
-            T[:3, :3] = self.profile.catch_rotation(hand, roll)
-            for q in kinematics.inverse_all(T, self.model, q_now):
-                if self.profile.hand_is_tool_z:
-                    q[5] = q_now[5]
-                q = kinematics.unwrap_near(q, q_now, self._lower, self._upper)
-                if q is not None:
-                    found.append(q)
-        return sorted(found, key=lambda q: _travel(q, q_now))
+        rows = [kinematics.inverse_all(T, self.model, q_now) for T in Ts[may]]
+        Q = np.concatenate(rows) if rows else np.empty((0, 6))
+        if self.profile.hand_is_tool_z:
+            Q[:, 5] = q_now[5]
+        Q, fits = kinematics.unwrap_rows(Q, q_now, self._lower, self._upper)   # row by row: unwrap_near's
+        Q = Q[fits]
+        return list(Q[np.argsort(np.max(np.abs(Q - q_now), axis=1), kind="stable")])   # by _travel, stably
 
     def path_free(self, q_now, q_goal) -> bool:
         """Whether the straight joint path q_now -> q_goal (rad) is free of self- and floor collision."""
@@ -111,19 +126,34 @@ class Aim:
         conditioned and collision-free; each pose's cheapest IK solution first. Checks a few; with none
         well conditioned, the first one reached at the fallback conditioning."""
         c = self.config
-        target = self._first_catch(positions, hands, times, q_now, c.min_manipulability)
+        seen: dict = {}       # pose index: its candidates and their manipulabilities (both bars ask); -1 - k:
+        #                       the k-th REACH_BATCH poses' roll transforms and where each may be solved
+        target = self._first_catch(positions, hands, times, q_now, c.min_manipulability, seen)
         if target is None and c.fallback_manipulability < c.min_manipulability:
-            target = self._first_catch(positions, hands, times, q_now, c.fallback_manipulability)
+            target = self._first_catch(positions, hands, times, q_now, c.fallback_manipulability, seen)
         return target
 
-    def _first_catch(self, positions, hands, times, q_now, min_manipulability: float) -> Target | None:
-        """first_catch at one conditioning bar (m^3)."""
+    def _first_catch(self, positions, hands, times, q_now, min_manipulability: float, seen: dict) -> Target | None:
+        """first_catch at one conditioning bar (m^3); ``seen`` keeps each pose's IK solutions and their
+        manipulabilities (in one batch, decided as the scalar's: reach.at_least) for the next bar."""
         q_now = np.asarray(q_now, dtype=float)
         checked = 0
-        for position, hand, t in list(zip(positions, hands, times))[:self.config.max_tried]:
-            candidates = [Target(position, hand, q, float(t)) for q in self.solutions(position, hand, q_now)]
-            good = list(islice((c for c in candidates
-                                if manipulability(c.joints, self.model) >= min_manipulability), 2))  # lazily: costly
+        tried = list(zip(positions, hands, times))[:self.config.max_tried]
+        for i, (position, hand, t) in enumerate(tried):
+            if i not in seen:
+                chunk = -1 - i // REACH_BATCH
+                if chunk not in seen:     # the next poses' rolls' reach tests in one batch (pose by pose cost more)
+                    batch = tried[i:i + REACH_BATCH]
+                    Ts = self._transforms([p for p, _, _ in batch], [h for _, h, _ in batch])
+                    may = kinematics.may_solve(Ts.reshape(-1, 4, 4), self.model).reshape(Ts.shape[:2])
+                    seen[chunk] = (Ts, may)
+                Ts, may = seen[chunk]
+                solutions = self._solved(Ts[i % REACH_BATCH], may[i % REACH_BATCH], q_now)
+                seen[i] = ([Target(position, hand, q, float(t)) for q in solutions],
+                           manipulabilities(np.reshape(solutions, (-1, 6)), self.model))
+            candidates, rated = seen[i]
+            good = list(islice((c for c, m in zip(candidates, rated)
+                                if at_least(c.joints, m, min_manipulability, self.model)), 2))
             for target in good:
                 if self.path_free(q_now, target.joints):
                     return target
