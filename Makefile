@@ -91,7 +91,7 @@ demo: setup
 test: setup lint unit rostest
 
 lint: $(BUILD)/.venv.stamp
-	$(VENV)/bin/ruff check src scripts tests examples
+	$(VENV)/bin/ruff check src scripts tests examples tools
 
 unit: $(BUILD)/.venv.stamp
 	$(PY) -m pytest -q tests
