@@ -249,6 +249,28 @@ def test_cubic_roots_equal_main_s_in_both_branches():
     assert 0.2 < three.mean() < 0.8
 
 
+def test_extreme_roots_are_the_polished_least_and_greatest_well_inside_the_candidates_margin():
+    """cubic_extreme_roots against cubic_real_roots' polished roots: on the coursework's closest-approach
+    cubics (times in samples of 10 ms) within a tenth of CANDIDATE_MARGIN, near double roots too."""
+    from ur10_catch.feedback import cubic_extreme_roots, cubic_real_roots
+    from ur10_catch.profiles import CANDIDATE_MARGIN, COURSEWORK
+    rng = np.random.default_rng(13)
+    p0, v = coursework_flights(rng, 4000)
+    q = coursework_points(rng, COURSEWORK, p0, v, 4000)
+    g = 9.81
+    r = p0 - q
+    a = -3.0 * v[:, 2] / g
+    b = 2.0 * (np.sum(v * v, axis=1) - g * r[:, 2]) / (g * g)
+    c = 2.0 * np.sum(r * v, axis=1) / (g * g)
+    b[:300] = a[:300] ** 2 / 3.0 * (1.0 - rng.uniform(0.0, 1e-6, 300))     # two of three roots nearly one
+    got, want = cubic_extreme_roots(a, b, c), cubic_real_roots(a, b, c)
+    least, greatest = np.nanmin(want, axis=0), np.nanmax(want, axis=0)
+    error = np.maximum(np.abs(got[0] - least), np.abs(got[1] - greatest)) / COURSEWORK.sample_dt_s
+    assert got.shape == (2, 4000) and np.max(error) < CANDIDATE_MARGIN / 10
+    assert 0.2 < np.mean(~np.isnan(want[1])) and np.mean(np.isnan(want[1])) > 0.01     # both branches
+    assert cubic_extreme_roots(1.0, 0.0, 0.0).shape == (2,)
+
+
 def test_collision_checks_equal_main_s_placing(scene):
     """first_collision and contacts with one multi-DOF reset against six single resets, on configurations
     near collision (the elbow folded, the arm low) and the limits; the arm is shown where it was after."""

@@ -61,6 +61,38 @@ def _cubic_roots(a, b, c) -> tuple:
     other two roots polished only where they exist; flat indices gather and scatter much faster than
     boolean masks. Every root's operations are the dense formula's, so its bits are too.
     """
+    p, q, disc = _depressed(a, b, c)
+    negative = disc < 0.0                              # implies p < 0: three real roots (trigonometric)
+    three, one = np.flatnonzero(negative), np.flatnonzero(~negative)
+    s, others = np.empty(disc.size), _trigonometric_roots(p[three], q[three])
+    s[three], s[one] = others[0], _cardano_root(q[one], disc[one])
+    first = _polished(s.reshape(b.shape), a, b, c)
+    throw = three // b.shape[1]
+    return first, three, _polished(others[1:], a.reshape(-1)[throw], b.reshape(-1)[three], c.reshape(-1)[three])
+
+
+def cubic_extreme_roots(a, b, c) -> np.ndarray:
+    """The least and the greatest real root (2 x ..., equal where only one is real) of t^3 + a t^2 + b t + c,
+    in closed form, not polished: within about 1e-9 s of cubic_real_roots' on the closest-approach cubics,
+    2e-6 s where two roots nearly meet (and either is ill-conditioned), for callers whose margin is far
+    wider (CourseworkProfile's candidate samples). A cos and the Newton steps fewer than cubic_real_roots,
+    whose middle root such callers do not need."""
+    shape = np.broadcast(a, b, c).shape
+    a, b, c = (np.reshape(x, -1) for x in np.broadcast_arrays(a, b, c))
+    p, q, disc = _depressed(a, b, c)
+    roots = np.empty((2, disc.size))
+    three, one = np.flatnonzero(disc < 0.0), np.flatnonzero(disc >= 0.0)
+    m = 2.0 * np.sqrt(np.maximum(-p[three] / 3.0, 0.0))
+    phase = np.arccos(np.clip(3.0 * q[three] / (p[three] * m), -1.0, 1.0)) / 3.0
+    roots[0, three], roots[1, three] = m * np.cos(phase - 4.0 * np.pi / 3.0), m * np.cos(phase)
+    roots[:, one] = _cardano_root(q[one], disc[one])
+    roots -= a / 3.0
+    return roots.reshape((2,) + shape)
+
+
+def _depressed(a, b, c) -> tuple:
+    """p, q of the depressed cubic s^3 + p s + q of t^3 + a t^2 + b t + c (t = s - a / 3) and its
+    discriminant q^2 / 4 + p^3 / 27 (negative: three real roots), each flat."""
     p = b - a * a / 3.0
     q = np.subtract(2.0 * a * a / 27.0, b / 3.0)   # (2 a^2 / 27 - b / 3) a + c, in place from here
     q *= a
@@ -70,14 +102,7 @@ def _cubic_roots(a, b, c) -> tuple:
     cube *= p
     cube /= 27.0
     disc += cube                                   # q^2 / 4 + p^3 / 27
-    p, q, disc = p.reshape(-1), q.reshape(-1), disc.reshape(-1)
-    negative = disc < 0.0                              # implies p < 0: three real roots (trigonometric)
-    three, one = np.flatnonzero(negative), np.flatnonzero(~negative)
-    s, others = np.empty(disc.size), _trigonometric_roots(p[three], q[three])
-    s[three], s[one] = others[0], _cardano_root(q[one], disc[one])
-    first = _polished(s.reshape(b.shape), a, b, c)
-    throw = three // b.shape[1]
-    return first, three, _polished(others[1:], a.reshape(-1)[throw], b.reshape(-1)[three], c.reshape(-1)[three])
+    return p.reshape(-1), q.reshape(-1), disc.reshape(-1)
 
 
 def _trigonometric_roots(p, q) -> np.ndarray:

@@ -20,7 +20,7 @@ import numpy as np
 
 from .config import CatchConfig, ThrowConfig
 from .error_gradients import errors_with_gradients
-from .feedback import Feedback, cubic_real_roots, may_pass_within
+from .feedback import Feedback, cubic_extreme_roots, may_pass_within
 from .feedback import errors as exact_errors
 from .feedback import errors_near as exact_errors_near
 from .motion_rules import STRICT, URSIM, MotionRules
@@ -223,7 +223,9 @@ class CourseworkProfile(Profile):
         if m * n <= SEARCH_ALL_PAIRS:
             return self._errors_over_all_samples(launch_points, velocities, gravity_mps2, q, h)
         pair = np.arange(m * n)
-        d, a = self._pair_errors(launch_points, velocities, gravity_mps2, q, h, pair // n, pair % n)
+        p0, v = _broadcast_launch(launch_points, velocities, m)
+        last = self._sample_counts(p0, v, gravity_mps2) - 1
+        d, a = self._pair_errors(p0, v, last, gravity_mps2, q, h, pair // n, pair % n)
         return d.reshape(m, n), a.reshape(m, n)
 
     def _errors_over_all_samples(self, launch_points, velocities, gravity_mps2: float, q, h) -> tuple:
@@ -248,30 +250,30 @@ class CourseworkProfile(Profile):
         h = np.atleast_2d(np.asarray(hands, dtype=float))
         m = _throw_count(launch_points, velocities)
         p0, v = _broadcast_launch(launch_points, velocities, m)
-        until = (self._sample_counts(p0, v, gravity_mps2) - 1) * self.sample_dt_s      # the last sample's time, s
+        last = self._sample_counts(p0, v, gravity_mps2) - 1
+        until = last * self.sample_dt_s                                                # the last sample's time, s
         at = np.flatnonzero(may_pass_within(p0, v, gravity_mps2, q, radius_m, flight_times_s=until))
         d, a = np.full(m * len(q), np.inf), np.full(m * len(q), np.inf)
-        d[at], a[at] = self._pair_errors(launch_points, velocities, gravity_mps2, q, h, at // len(q), at % len(q))
+        d[at], a[at] = self._pair_errors(p0, v, last, gravity_mps2, q, h, at // len(q), at % len(q))
         return d.reshape(m, len(q)), a.reshape(m, len(q))
 
-    def _pair_errors(self, launch_points, velocities, gravity_mps2: float, q, h, throw, pose) -> tuple:
-        """errors() of P (throw, pose) pairs, by index into the throws and into q, h (N x 3): distances (P, m)
-        and angles (P, deg).
+    def _pair_errors(self, p0, v, last, gravity_mps2: float, q, h, throw, pose) -> tuple:
+        """errors() of P (throw, pose) pairs, by index into the throws (launch points, velocities M x 3; m, m/s;
+        their last samples' indices M) and into q, h (N x 3): distances (P, m) and angles (P, deg).
 
         The nearest sample is the first of least squared distance among a few candidates: the first and
-        the last sample, and the four samples around each local minimum of the continuous flight's squared
-        distance (the closest-approach cubic's least and greatest real roots; the middle one is a maximum).
-        Any sample no farther than both its neighbours has such a minimum strictly between them, so the
-        search over every sample cannot find another; a margin of one sample on each side absorbs the roots'
-        rounding. The samples, distances and chords are taken with samples()' and chords()' own operations
-        (np.sum over x, y, z adds them in that order), so their bits are the same.
+        the last sample, and the samples around each local minimum of the continuous flight's squared
+        distance (the closest-approach cubic's least and greatest real roots; the middle one is a maximum;
+        see _candidate_samples), so the search over every sample cannot find another. The samples, distances
+        and chords are taken with samples()' and chords()' own operations (np.sum over x, y, z adds them in
+        that order), so their bits are the same. The pairs' launches and points are gathered as rows (3 x P),
+        by np.take (a third of [] 's time here), so that every operation runs along contiguous memory.
         """
-        p0, v = _broadcast_launch(launch_points, velocities, _throw_count(launch_points, velocities))
-        last = (self._sample_counts(p0, v, gravity_mps2) - 1)[throw]                  # P
-        p0, v, q_at = p0[throw], v[throw], q[pose]
+        p0, v, q_at = np.take(p0.T, throw, axis=1), np.take(v.T, throw, axis=1), np.take(q.T, pose, axis=1)
+        last = np.take(last, throw)
         candidates = self._candidate_samples(p0, v, gravity_mps2, q_at, last)        # C x P
         d2 = None
-        for e, qi in zip(self._sample_points(p0, v, gravity_mps2, candidates), q_at.T):
+        for e, qi in zip(self._sample_points(p0, v, gravity_mps2, candidates), q_at):
             e -= qi
             e *= e
             d2 = e if d2 is None else np.add(d2, e, out=d2)
@@ -280,23 +282,23 @@ class CourseworkProfile(Profile):
         j = np.minimum(first, np.maximum(last - 1, 0))        # the chord from sample j: at the end, the last segment
         ends = self._sample_points(p0, v, gravity_mps2, np.stack([j, np.minimum(j + 1, last)]))
         cx, cy, cz = (e[1] - e[0] for e in ends)                                      # P each
-        hx, hy, hz = h[pose].T
+        hx, hy, hz = np.take(h, pose, axis=0).T
         dot = cx * hx + cy * hy + cz * hz
-        norms = np.sqrt(cx * cx + cy * cy + cz * cz) * np.linalg.norm(h, axis=-1)[pose]
+        norms = np.sqrt(cx * cx + cy * cy + cz * cz) * np.take(np.linalg.norm(h, axis=-1), pose)
         with np.errstate(invalid="ignore", divide="ignore"):
             angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
         return np.sqrt(best), angle
 
     def _sample_points(self, p0, v, gravity_mps2: float, k) -> tuple:
-        """x, y, z (C x P each, m) of samples k (C x P) of P throws (launch points, velocities P x 3), with
-        samples()' operations: the same bits."""
+        """x, y, z (C x P each, m) of samples k (C x P) of P throws (launch points, velocities as rows, 3 x P),
+        with samples()' operations: the same bits."""
         t = k * self.sample_dt_s
-        z = v[:, 2] * t
-        z += p0[:, 2]
+        z = v[2] * t
+        z += p0[2]
         z -= 0.5 * gravity_mps2 * t * t
-        x, y = v[:, 0] * t, v[:, 1] * t
-        x += p0[:, 0]
-        y += p0[:, 1]
+        x, y = v[0] * t, v[1] * t
+        x += p0[0]
+        y += p0[1]
         return x, y, z
 
     def _sample_counts(self, p0, v, gravity_mps2: float) -> np.ndarray:
@@ -308,7 +310,7 @@ class CourseworkProfile(Profile):
         k_max = int(np.ceil(np.max(flight) / dt)) + 2
         ks = np.clip(np.ceil(flight / dt).astype(int) - 1, 1, k_max - 1) + np.arange(-1, 3)[:, None]   # 4 x M
         np.clip(ks, 0, k_max - 1, out=ks)
-        below = self._sample_points(p0, v, gravity_mps2, ks)[2] <= 0.0
+        below = self._sample_points(p0.T, v.T, gravity_mps2, ks)[2] <= 0.0
         counts = ks[1:][np.argmax(below[1:], axis=0), np.arange(len(p0))] + 1
         counts[p0[:, 2] <= 0.0] = 1                               # the first sample is the launch point
         doubt = np.flatnonzero((p0[:, 2] > 0.0) & (below[0] | ~below[1:].any(axis=0)))
@@ -321,19 +323,27 @@ class CourseworkProfile(Profile):
         return counts
 
     def _candidate_samples(self, p0, v, gravity_mps2: float, q, last) -> np.ndarray:
-        """Sample indices (10 x P) that hold each pair's nearest sample: 0, ``last`` (P,) and four around each
-        of the continuous squared distance's local minima in time (launch points, velocities, points P x 3)."""
+        """Sample indices (8 x P) that hold each pair's nearest sample: 0, ``last`` (P,) and three around each
+        of the continuous squared distance's local minima in time (launch points, velocities, points as rows,
+        3 x P).
+
+        A nearest sample other than the first and the last is no farther than both its neighbours, so a
+        local minimum k (in samples) lies strictly between them: the sample is floor(k) or floor(k) + 1.
+        CANDIDATE_MARGIN each side absorbs the roots' error (cubic_extreme_roots'): floor(k - margin), the
+        next one, and floor(k + margin) + 1 (the same one, but at a boundary).
+        """
         g, dt = gravity_mps2, self.sample_dt_s
-        r, vx, vy, vz = p0 - q, v[:, 0], v[:, 1], v[:, 2]
-        b = 2.0 * (vx * vx + vy * vy + vz * vz - g * r[:, 2]) / (g * g)
-        c = 2.0 * (r[:, 0] * vx + r[:, 1] * vy + r[:, 2] * vz) / (g * g)
-        roots = cubic_real_roots(-3.0 * vz / g, b, c)                                 # 3 x P, NaN where absent
-        k = roots[[0, 2]] / dt                                                        # the minima, 2 x P (samples)
+        r, (vx, vy, vz) = p0 - q, v
+        b = 2.0 * (vx * vx + vy * vy + vz * vz - g * r[2]) / (g * g)
+        c = 2.0 * (r[0] * vx + r[1] * vy + r[2] * vz) / (g * g)
+        k = cubic_extreme_roots(-3.0 * vz / g, b, c) / dt                              # the minima, 2 x P (samples)
         k[np.isnan(k)] = 0.0
         np.clip(k, -4.0, last + 4, out=k)
-        out = np.empty((10, len(last)), dtype=int)
+        out = np.empty((8, len(last)), dtype=int)
         out[0], out[1] = 0, last
-        out[2:] = (np.floor(k).astype(int)[:, None, :] + np.arange(-1, 3)[:, None]).reshape(8, -1)
+        out[2:4] = np.floor(k - CANDIDATE_MARGIN)
+        out[4:6] = out[2:4] + 1
+        out[6:8] = np.floor(k + CANDIDATE_MARGIN) + 1
         return np.clip(out, 0, last, out=out)
 
     def flight_targets(self, throw: Throw, count: int, min_height_m: float = 0.0) -> tuple:
@@ -369,6 +379,12 @@ def _about_z(roll_rad: float) -> np.ndarray:
     R.flags.writeable = False
     return R
 
+
+# _candidate_samples' margin (samples of 10 ms) for the local minima's rounding: fifty times the worst of
+# cubic_extreme_roots' against the polished roots on 120,000 closest-approach cubics (2e-4 samples, where two
+# roots nearly meet and a root is ill-conditioned; 1e-9 elsewhere). It costs nothing: the third candidate of a
+# minimum differs from the second only within the margin of a sample.
+CANDIDATE_MARGIN = 0.01
 
 # Up to this many (throw, pose) pairs, CourseworkProfile.errors searches every sample (a move's feedback:
 # 0.14 ms for one pair where the candidates' arithmetic takes 0.32); beyond, the candidates (250 x 1: 1.2 ms

@@ -83,7 +83,7 @@ class Reach:
     def catch_poses(self, point, direction) -> list:
         """Poses at ``point`` (m) with the hand along ``direction``, one per roll about the hand axis."""
         rolls = np.linspace(0.0, 2 * np.pi, self.config.rolls, endpoint=False)
-        return [Pose.from_matrix(_transform(self.profile.catch_rotation(direction, r), point)) for r in rolls]
+        return [Pose.from_matrix(_transform(R, point)) for R in self.profile.catch_rotations(direction, rolls)]
 
     def options(self, throw: Throw, q_ref=None, first_only: bool = False) -> list:
         """Catch options along the flight (evenly spread, launch to the floor), each checked with the
