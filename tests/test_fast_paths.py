@@ -477,7 +477,7 @@ def test_coursework_catch_rotations_equal_catch_rotation():
 
 
 def test_aim_first_catch_equals_main_s(aims):
-    """Both bars sharing each pose's solutions and manipulabilities, the reach tests batched by 16 poses: the
+    """Both bars sharing each pose's solutions and manipulabilities, the reach tests batched (4, 8, 16 ... poses): the
     same target (or none)."""
     rng = np.random.default_rng(23)
     found = 0
@@ -492,6 +492,14 @@ def test_aim_first_catch_equals_main_s(aims):
             found += 1
             assert np.array_equal(got.joints, want.joints) and np.array_equal(got.position, want.position)
     assert found > 20
+
+
+def test_reach_batches_cover_the_tried_poses_in_order_growing_to_reach_batch():
+    from ur10_catch.strategies.aim import FIRST_REACH_BATCH, REACH_BATCH, reach_batch
+    bounds = sorted({reach_batch(i) for i in range(100)})
+    assert bounds[0][0] == 0 and all(a[1] == b[0] for a, b in zip(bounds, bounds[1:])) and bounds[-1][1] >= 100
+    assert [stop - start for start, stop in bounds[:4]] == [FIRST_REACH_BATCH, 8, REACH_BATCH, REACH_BATCH]
+    assert all(start <= i < stop for i in range(100) for start, stop in [reach_batch(i)])
 
 
 def test_batched_manipulabilities_within_their_rounding_bound():

@@ -42,9 +42,19 @@ class AimConfig:
     max_tried: int = 40              # catch poses (in a given order) tried for IK before giving up
 
 
-# Catch poses whose rolls' reach tests (kinematics.may_solve) are batched: first_catch tries 17 on average
-# (coursework, 40 at most).
+# Catch poses whose rolls' reach tests (kinematics.may_solve) are batched: FIRST_REACH_BATCH, then twice as
+# many each time up to REACH_BATCH. first_catch tries 2 or 3 poses on average on the exact profile (one roll
+# each) and 17 on coursework (eight rolls, 40 at most), so a first batch of 16 was mostly waste on exact.
+FIRST_REACH_BATCH = 4
 REACH_BATCH = 16
+
+
+def reach_batch(i: int) -> tuple:
+    """(start, stop) of the batch of tried poses whose reach tests include pose ``i``'s."""
+    start, size = 0, FIRST_REACH_BATCH
+    while i >= start + size:
+        start, size = start + size, min(2 * size, REACH_BATCH)
+    return start, start + size
 
 
 @dataclass(frozen=True)
@@ -100,6 +110,13 @@ class Aim:
         Q = Q[fits]
         return list(Q[np.argsort(np.max(np.abs(Q - q_now), axis=1), kind="stable")])   # by _travel, stably
 
+    def _may_solve(self, Ts) -> np.ndarray:
+        """kinematics.may_solve of roll transforms Ts (n x rolls x 4 x 4), n x rolls; with one roll a pose
+        (a hand along tool0's +z) all True: the test cost more than the IK it would spare there."""
+        if Ts.shape[1] == 1:
+            return np.ones(Ts.shape[:2], dtype=bool)
+        return kinematics.may_solve(Ts.reshape(-1, 4, 4), self.model).reshape(Ts.shape[:2])
+
     def path_free(self, q_now, q_goal) -> bool:
         """Whether the straight joint path q_now -> q_goal (rad) is free of self- and floor collision."""
         path = sampled_segment(np.asarray(q_now, dtype=float), q_goal, self.config.check_step_rad)
@@ -127,7 +144,7 @@ class Aim:
         well conditioned, the first one reached at the fallback conditioning."""
         c = self.config
         seen: dict = {}       # pose index: its candidates and their manipulabilities (both bars ask); -1 - k:
-        #                       the k-th REACH_BATCH poses' roll transforms and where each may be solved
+        #                       the batch from pose k's roll transforms and where each may be solved (reach_batch)
         target = self._first_catch(positions, hands, times, q_now, c.min_manipulability, seen)
         if target is None and c.fallback_manipulability < c.min_manipulability:
             target = self._first_catch(positions, hands, times, q_now, c.fallback_manipulability, seen)
@@ -141,14 +158,14 @@ class Aim:
         tried = list(zip(positions, hands, times))[:self.config.max_tried]
         for i, (position, hand, t) in enumerate(tried):
             if i not in seen:
-                chunk = -1 - i // REACH_BATCH
-                if chunk not in seen:     # the next poses' rolls' reach tests in one batch (pose by pose cost more)
-                    batch = tried[i:i + REACH_BATCH]
+                start, stop = reach_batch(i)
+                if -1 - start not in seen:    # the next poses' rolls' reach tests in one batch (pose by pose cost more)
+                    batch = tried[start:stop]
                     Ts = self._transforms([p for p, _, _ in batch], [h for _, h, _ in batch])
-                    may = kinematics.may_solve(Ts.reshape(-1, 4, 4), self.model).reshape(Ts.shape[:2])
-                    seen[chunk] = (Ts, may)
-                Ts, may = seen[chunk]
-                solutions = self._solved(Ts[i % REACH_BATCH], may[i % REACH_BATCH], q_now)
+                    may = self._may_solve(Ts)
+                    seen[-1 - start] = (Ts, may)
+                Ts, may = seen[-1 - start]
+                solutions = self._solved(Ts[i - start], may[i - start], q_now)
                 seen[i] = ([Target(position, hand, q, float(t)) for q in solutions],
                            manipulabilities(np.reshape(solutions, (-1, 6)), self.model))
             candidates, rated = seen[i]
