@@ -217,3 +217,13 @@ def test_also_profile_runs_the_course_model_beside_the_first(tmp_path, seed_11):
     assert course["suite"]["profile"] == "coursework"
     assert without_wall_times(other) == without_wall_times(course)
     assert all(r["throw"][:3] == [0.0, 0.0, 2.0] for r in course["records"])   # the staff's launch point
+
+
+def test_the_floor_client_s_figure_is_found_past_rospy_s_shutdown_error():
+    """Debian 11's rospy 1.15 on Python 3.9 prints an error after the client's figure as it shuts down."""
+    from ur10_catch.ros.floor_bench import FIGURE, _ms_per_call
+    log = (f"{FIGURE} 0.1234\nException in thread Thread-3:\n"
+           "AttributeError: 'Thread' object has no attribute 'isAlive'\n")
+    assert _ms_per_call(log) == 0.1234
+    with pytest.raises(RuntimeError, match="printed no figure"):
+        _ms_per_call("AttributeError: 'Thread' object has no attribute 'isAlive'")

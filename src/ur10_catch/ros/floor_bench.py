@@ -118,12 +118,24 @@ def measure(calls: int, rounds: int, setup_bash: Path | None = None) -> dict:
                     log = (Path(tmp) / f"client_{kind}_{r}.log").read_text()
                     if client.returncode != 0:
                         raise RuntimeError(f"the floor client failed:\n{log[-2000:]}")
-                    text = log.split()
-                    found[kind].append(float(text[-1]))
+                    found[kind].append(_ms_per_call(log))
                     procs.stop(server)
         finally:
             procs.stop_all()
     return {kind: statistics.median(ms) for kind, ms in found.items()}
+
+
+# The client's figure line: rospy 1.15 (Debian 11) on Python 3.9 prints an error after it at shutdown
+# ("'Thread' object has no attribute 'isAlive'"), so the figure is found by its name, not as the last word.
+FIGURE = "ms_per_call"
+
+
+def _ms_per_call(log: str) -> float:
+    """The ms per call a client printed in its log (the last FIGURE line)."""
+    for line in reversed(log.splitlines()):
+        if line.startswith(FIGURE + " "):
+            return float(line.split()[1])
+    raise RuntimeError(f"the floor client printed no figure:\n{log[-2000:]}")
 
 
 def main(argv=None) -> int:
@@ -138,7 +150,7 @@ def main(argv=None) -> int:
     if args.serve:
         serve(args.publish)
     elif args.call:
-        print(f"{call(args.calls):.4f}", flush=True)
+        print(f"{FIGURE} {call(args.calls):.4f}", flush=True)
     else:
         medians = measure(args.calls, args.rounds)
         print("rospy floor per move (persistent MovePose call, canned reply; median of rounds):\n  "
