@@ -103,11 +103,12 @@ rostest: setup
 # The core's pytest suite on the oldest versions supported, ROS Noetic's (Ubuntu 20.04's): Python 3.8 and
 # requirements-compat.txt's pins (numpy 1.17.4, scipy 1.3.3, pybullet 3.2.5, lark 1.1.0, ...) in
 # build/venv-compat, without ROS (the tests that need rospy, gymnasium or ray skip, saying why; those that build
-# an install space or a pip venv from the checkout are make test's). Not part of make test. The interpreter:
+# an install space or a pip venv from the checkout, and those of what make setup adds, are make test's). Not part
+# of make test. The interpreter:
 # PY38=..., else pyenv's 3.8 (pyenv prefix 3.8), else python3.8 on PATH.
 VENV_COMPAT := $(BUILD)/venv-compat
 test-compat: $(BUILD)/.venv-compat.stamp
-	$(VENV_COMPAT)/bin/python -m pytest -q -rs -m "not install" tests
+	$(VENV_COMPAT)/bin/python -m pytest -q -rs -m "not install and not setup" tests
 
 $(BUILD)/.venv-compat.stamp: requirements-compat.txt
 	@mkdir -p $(BUILD)

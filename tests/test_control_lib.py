@@ -9,6 +9,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+pytest.importorskip("geometry_msgs", reason="control_lib speaks ROS messages (make test-compat runs without ROS)")
 from geometry_msgs.msg import Pose as PoseMsg
 
 from ur10_catch.script_runner import WorldScriptTarget

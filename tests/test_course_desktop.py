@@ -3,6 +3,10 @@ GUI (Debian's python3-tk, python3-pil.imagetk) and, by an editor's stray auto-im
 
 from importlib.metadata import version
 
+import pytest
+
+pytestmark = pytest.mark.setup
+
 
 def test_a_course_programs_gui_imports():
     import tkinter  # noqa: F401

@@ -428,7 +428,7 @@ def test_coursework_errors_near_are_errors_or_certainly_far(radius):
     d, a = COURSEWORK.errors_near(p0, v, 9.81, q, h, radius)
     want_d, want_a = ref.coursework_errors(COURSEWORK, p0, v, 9.81, q, h)
     kept = np.isfinite(d)
-    assert np.array_equal(d[kept], want_d[kept]) and np.array_equal(a[kept], want_a[kept], equal_nan=True)
+    assert np.array_equal(d[kept], want_d[kept]) and equal_nan(a[kept], want_a[kept])
     assert np.all(want_d[~kept] >= radius) and np.all(np.isinf(a[~kept]))
     assert np.all(kept[want_d < radius]) and (radius == 0.0 or kept.sum() > 100)
 
@@ -528,7 +528,7 @@ def test_coursework_errors_of_a_few_pairs_equal_main_s():
         m, n = (1, 1) if i % 3 else (1, SEARCH_ALL_PAIRS)
         args = (p0[i:i + m], v[i:i + m], 9.81, q[i:i + n], h[i:i + n])
         got, want = COURSEWORK.errors(*args), ref.coursework_errors(COURSEWORK, *args)
-        assert all(np.array_equal(g, w, equal_nan=True) for g, w in zip(got, want))
+        assert all(equal_nan(g, w) for g, w in zip(got, want))
     got = COURSEWORK.errors(p0[0], v[0], 9.81, q[0], h[0])                          # 3-vectors, as measure gives them
     want = ref.coursework_errors(COURSEWORK, p0[:1], v[:1], 9.81, q[:1], h[:1])
     assert all(np.array_equal(g, w) for g, w in zip(got, want)) and got[0].shape == (1, 1)
