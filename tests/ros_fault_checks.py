@@ -30,6 +30,19 @@ STOP_S = 3.0          # s a Ctrl-C'd launch may take to end (about 1 s measured;
 START_S = 60.0        # s bound on a launch coming up (the nodes import scipy and PyBullet)
 
 
+# Debian 11's roslaunch 1.15.9 on Python 3.9 ends every launch with its own traceback (pmon.py calls
+# Thread.isAlive, which Python 3.9 removed): the distribution's bug, outside this package (its nodes work around
+# the same bug in rospy: ur10_catch/ros/rospy_fixes.py), so it is cut from a plain roslaunch's output before the
+# checks for tracebacks.
+ROSLAUNCH_PMON_BUG = re.compile(r"exception in shutdown_process_monitor: .*isAlive'\n"
+                                r"Traceback \(most recent call last\):\n(?:  .*\n)*"
+                                r"AttributeError: 'ProcessMonitor' object has no attribute 'isAlive'\n")
+
+
+def without_roslaunch_s_own_bug(out: str) -> str:
+    return ROSLAUNCH_PMON_BUG.sub("", out)
+
+
 def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -170,13 +183,24 @@ def test_the_simulation_keeps_serving_when_the_controller_is_killed(launches):
     assert launch.proc.poll() is None
 
 
+def test_only_debian_11_s_roslaunch_traceback_is_cut():
+    bug = ("exception in shutdown_process_monitor: 'ProcessMonitor' object has no attribute 'isAlive'\n"
+           "Traceback (most recent call last):\n"
+           '  File "/usr/lib/python3/dist-packages/roslaunch/pmon.py", line 116, in shutdown_process_monitor\n'
+           "    if process_monitor.isAlive():\n"
+           "AttributeError: 'ProcessMonitor' object has no attribute 'isAlive'\n")
+    other = 'Traceback (most recent call last):\n  File "x.py", line 1, in <module>\nValueError: x\n'
+    assert without_roslaunch_s_own_bug(f"a\n{bug}b\n") == "a\nb\n"
+    assert without_roslaunch_s_own_bug(f"a\n{other}") == f"a\n{other}"
+
+
 @pytest.mark.parametrize("strategy", ["greedy", "model"])
 def test_ctrl_c_ends_a_launch_cleanly(launches, strategy):
     launch = launches(["roslaunch", *CATCH, "throws:=50", f"strategy:={strategy}"])
     launch.wait_for(r"THE BALL HAS BEEN CAUGHT|CAUGHT after")
     launch.interrupt()
     launch.status(STOP_S)
-    out = launch.output()
+    out = without_roslaunch_s_own_bug(launch.output())
     assert "FATAL" not in out and "Traceback" not in out and "escalating" not in out, out
 
 

@@ -2,4 +2,9 @@
 
 conversions (messages <-> core types), params (ROS params -> core config), sim_node (the simulation
 node), arm_client (the Arm interface over ROS services and topics), controller_node (the controller).
+rospy_fixes works around a distribution's rospy bugs (Debian 11's shutdown) before any of them runs.
 """
+
+from . import rospy_fixes
+
+rospy_fixes.apply()
