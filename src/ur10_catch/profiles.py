@@ -266,8 +266,9 @@ class CourseworkProfile(Profile):
         distance (the closest-approach cubic's least and greatest real roots; the middle one is a maximum;
         see _candidate_samples), so the search over every sample cannot find another. The samples, distances
         and chords are taken with samples()' and chords()' own operations (np.sum over x, y, z adds them in
-        that order), so their bits are the same. The pairs' launches and points are gathered as rows (3 x P),
-        by np.take (a third of [] 's time here), so that every operation runs along contiguous memory.
+        that order), so their bits are the same. The pairs' launches and points are gathered as rows (3 x P)
+        by np.take (three times faster than indexing with [] here), so every operation runs along contiguous
+        memory.
         """
         p0, v, q_at = np.take(p0.T, throw, axis=1), np.take(v.T, throw, axis=1), np.take(q.T, pose, axis=1)
         last = np.take(last, throw)
