@@ -291,3 +291,23 @@ def test_a_joint_move_ends_exactly_at_its_target_even_at_a_limit(world):
     assert world.move_joints(goal).success
     np.testing.assert_array_equal(world.joints, goal)
     assert world.model.within_limits(world.joints)
+
+
+def test_the_catchability_filter_judges_with_the_world_s_own_catch_rule(make_world, monkeypatch):
+    """reach.is_catchable (the next throw's filter) measures options with the World's catch config, its
+    thresholds and the distance-only mode set at run time, not CatchConfig's defaults."""
+    world = make_world(catch=CatchConfig(distance_threshold_m=0.08, angle_threshold_deg=7.0))
+    judged = []
+    measure = type(world.profile).measure
+
+    def spy(profile, throw, pose, catch):
+        judged.append(catch)
+        return measure(profile, throw, pose, catch)
+
+    monkeypatch.setattr(type(world.profile), "measure", spy)     # profiles are frozen: spied on by class
+    assert world.reach.is_catchable(world.throw)
+    assert judged and all(c == world.config.catch for c in judged)
+    world.judge_distance_only(True)
+    judged.clear()
+    assert world.reach.is_catchable(world.throw)
+    assert judged and all(c.distance_only and c.distance_threshold_m == 0.08 for c in judged)

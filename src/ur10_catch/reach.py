@@ -7,6 +7,7 @@ measure (manipulability).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -60,14 +61,18 @@ def at_least(q, batched: float, bar: float, model: Ur10Model) -> bool:
 
 class Reach:
     """Finds collision-free, in-limit joint solutions for catch poses along a throw, as ``profile`` measures
-    the errors (its flight directions and hand vector)."""
+    the errors (its flight directions and hand vector). ``catch`` gives the catch rule's thresholds and mode
+    each time an option is judged: the World passes its own (``~distance_only`` may change it at run time);
+    alone, CatchConfig's defaults."""
 
     def __init__(self, scene: BulletScene, model: Ur10Model = kinematics.UR10,
-                 config: ReachConfig = ReachConfig(), profile: Profile = EXACT):
+                 config: ReachConfig = ReachConfig(), profile: Profile = EXACT,
+                 catch: Callable[[], CatchConfig] = CatchConfig):
         self.scene = scene
         self.model = model
         self.config = config
         self.profile = profile
+        self.catch = catch
 
     def free_solutions(self, pose: Pose, q_ref=None) -> list:
         """Every in-limit, collision-free IK solution for ``pose``, each unwrapped nearest ``q_ref``."""
@@ -122,7 +127,7 @@ class Reach:
         return [pose for pose, k in zip(poses, keep) if k]
 
     def _catches(self, throw: Throw, q) -> bool:
-        return self.profile.measure(throw, Pose.from_matrix(kinematics.forward(q, self.model)), CatchConfig()).caught
+        return self.profile.measure(throw, Pose.from_matrix(kinematics.forward(q, self.model)), self.catch()).caught
 
     def is_catchable(self, throw: Throw) -> bool:
         """Whether some point of the throw can be reached with the hand along the flight."""

@@ -46,7 +46,7 @@ class World:
         self.profile = config.profile
         self.motion = self.profile.motion
         self._move_model = self.motion.joint_model(model)   # the joint limits moves are planned in
-        self.reach = Reach(self.scene, model, config.reach, self.profile)
+        self.reach = Reach(self.scene, model, config.reach, self.profile, catch=lambda: self.config.catch)
         self.sampler = ThrowSampler(self.profile, np.random.default_rng(config.seed), self._acceptable)
         self._noise_entropy = config.seed if config.seed is not None else np.random.SeedSequence().entropy
         self._noise_rng: np.random.Generator | None = None
