@@ -86,8 +86,8 @@ class Aim:
 
     def solutions(self, position, hand, q_now) -> list:
         """In-limit IK solutions for tool0 at ``position`` with the hand along ``hand``, cheapest move first."""
-        Ts = self._transforms([position], [hand])[0]
-        return self._solved(Ts, kinematics.may_solve(Ts, self.model), q_now)
+        Ts = self._transforms([position], [hand])
+        return self._solved(Ts[0], self._may_solve(Ts)[0], q_now)
 
     def _transforms(self, positions, hands) -> np.ndarray:
         """Tool0 transforms (n x rolls x 4 x 4) at n positions (m) with the hands along n ``hands``, a roll each."""
