@@ -9,8 +9,8 @@ shrinking on failure. Nothing in the package is edited to run it; from this fold
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from ur10_catch.robot.transforms import Pose
 from ur10_catch.strategies.base import Strategy
-from ur10_catch.transforms import Pose
 
 
 class RandomSearch(Strategy):

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from ur10_catch.bullet import BulletScene
 from ur10_catch.config import SimConfig
-from ur10_catch.world import World
+from ur10_catch.game.world import World
+from ur10_catch.robot.bullet import BulletScene
 
 # scipy < 1.4 (Noetic's 1.3.3) names Rotation's matrix conversions as_dcm / from_dcm and has no magnitude();
 # the tests use the new names.

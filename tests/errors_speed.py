@@ -15,9 +15,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).parent))
 import reference_impl as ref  # noqa: E402
 
-from ur10_catch.feedback import errors_array  # noqa: E402
-from ur10_catch.profiles import EXACT  # noqa: E402
-from ur10_catch.strategies.forward import ThrowSpace  # noqa: E402
+from ur10_catch.game.feedback import errors_array  # noqa: E402
+from ur10_catch.game.profiles import EXACT  # noqa: E402
+from ur10_catch.strategies.model.forward import ThrowSpace  # noqa: E402
 
 SHAPES = ((250, 160), (600, 1), (600, 3), (60000, 1))
 

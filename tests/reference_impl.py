@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ur10_catch import kinematics
-from ur10_catch.kinematics import Ur10Model, WristSingularity
-from ur10_catch.throws import fall_time
+from ur10_catch.game.throws import fall_time
+from ur10_catch.robot import kinematics
+from ur10_catch.robot.kinematics import Ur10Model, WristSingularity
 
 
 def _dh_matrix(theta: float, d: float, a: float, alpha: float) -> np.ndarray:
@@ -180,7 +180,7 @@ def errors_array(launch_points, velocities, gravity_mps2: float, points, hands) 
 
 def frame_with_z(z_axis, roll_rad: float = 0.0) -> np.ndarray:
     """transforms.frame_with_z with numpy's cross products (main 07795dd)."""
-    from ur10_catch.transforms import axis_rotation
+    from ur10_catch.robot.transforms import axis_rotation
     z = np.asarray(z_axis, dtype=float)
     z = z / np.linalg.norm(z)
     helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
@@ -250,8 +250,8 @@ def aim_first_catch(aim, positions, hands, times, q_now):
     """Aim.first_catch as main 2b0667b had it: each bar from scratch, every manipulability taken anew."""
     from itertools import islice
 
-    from ur10_catch.reach import manipulability
-    from ur10_catch.strategies.aim import Target
+    from ur10_catch.game.reach import manipulability
+    from ur10_catch.strategies.model.aim import Target
 
     def at_bar(bar):
         q = np.asarray(q_now, dtype=float)

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from ur10_catch.exceptions import MoveRefused
-from ur10_catch.kinematics import (
+from ur10_catch.robot.kinematics import (
     _UNWRAP_SNAP_RAD,
     REACH_ROUNDING_M,
     UR10,
@@ -22,7 +22,7 @@ from ur10_catch.kinematics import (
     _singular_solutions,
     _wrapped,
 )
-from ur10_catch.transforms import Pose
+from ur10_catch.robot.transforms import Pose
 
 
 def pose_matrix(pose: Pose) -> np.ndarray:

@@ -10,15 +10,15 @@ import numpy as np
 import rospy
 import rostest
 
-from ur10_catch import kinematics
-from ur10_catch.arm import InProcessArm
 from ur10_catch.config import SimConfig
 from ur10_catch.exceptions import SimulationUnavailable
+from ur10_catch.game.arm import InProcessArm
+from ur10_catch.game.runner import run_throw
+from ur10_catch.game.world import World
+from ur10_catch.robot import kinematics
 from ur10_catch.ros import params
 from ur10_catch.ros.arm_client import RosArm
-from ur10_catch.runner import run_throw
 from ur10_catch.strategies import make_strategy
-from ur10_catch.world import World
 
 SEED = 13  # as in arm.test
 

@@ -18,11 +18,11 @@ from geometry_msgs.msg import Pose, PoseStamped
 from robot_control_simulation.srv import ball_traj
 from std_msgs.msg import Float64MultiArray, String, UInt32
 
-from ur10_catch.bullet import BulletScene
-from ur10_catch.profiles import COURSEWORK
-from ur10_catch.reach import Reach
-from ur10_catch.throws import Throw
-from ur10_catch.transforms import quat_to_rotvec
+from ur10_catch.game.profiles import COURSEWORK
+from ur10_catch.game.reach import Reach
+from ur10_catch.game.throws import Throw
+from ur10_catch.robot.bullet import BulletScene
+from ur10_catch.robot.transforms import quat_to_rotvec
 
 HOME_3 = [1.5708, -1.5708, -2.61799, -0.802851, 4.71239, -0.031]   # the report's home 3 (rad)
 TIMEOUT_S = 20.0
@@ -138,7 +138,7 @@ class CourseController(unittest.TestCase):
 
     @staticmethod
     def _fk_position(q):
-        from ur10_catch import kinematics
+        from ur10_catch.robot import kinematics
         return kinematics.forward(q)[:3, 3]
 
 

@@ -29,9 +29,9 @@ from geometry_msgs.msg import Pose as PoseMsg
 from sensor_msgs.msg import JointState
 from ur10_catch.srv import MoveJoints, MovePose
 
-from ur10_catch import kinematics
+from ur10_catch.robot import kinematics
+from ur10_catch.robot.transforms import Pose, quat_to_matrix
 from ur10_catch.ros import conversions
-from ur10_catch.transforms import Pose, quat_to_matrix
 
 CALL_TIMEOUT_S = 10.0          # per request: longer is a hang
 LOWER, UPPER = np.array(kinematics.UR10.lower), np.array(kinematics.UR10.upper)

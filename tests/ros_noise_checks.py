@@ -15,10 +15,10 @@ from std_msgs.msg import Float64, Float64MultiArray, UInt32
 from ur10_catch.msg import Feedback
 from ur10_catch.srv import MoveJoints, MovePose
 
-from ur10_catch.bullet import BulletScene
-from ur10_catch.reach import Reach
+from ur10_catch.game.reach import Reach
+from ur10_catch.game.throws import Throw
+from ur10_catch.robot.bullet import BulletScene
 from ur10_catch.ros import conversions, params
-from ur10_catch.throws import Throw
 
 SIM = "/throw_sim/"
 

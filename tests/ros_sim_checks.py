@@ -14,12 +14,12 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, UInt32
 from ur10_catch.srv import MoveJoints, MovePose
 
-from ur10_catch import kinematics
-from ur10_catch.bullet import BulletScene
-from ur10_catch.reach import Reach
+from ur10_catch.game.reach import Reach
+from ur10_catch.game.throws import Throw
+from ur10_catch.robot import kinematics
+from ur10_catch.robot.bullet import BulletScene
 from ur10_catch.ros import conversions, params
 from ur10_catch.ros.sim_node import REFUSAL_LOG_PERIOD_S
-from ur10_catch.throws import Throw
 
 TIMEOUT_S = 20.0
 

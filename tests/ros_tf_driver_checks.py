@@ -19,7 +19,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 
-from ur10_catch.transforms import quat_to_matrix
+from ur10_catch.robot.transforms import quat_to_matrix
 
 MIN_RAW_SHARE = 0.3     # of raw wait_for_message('/tf') reads whose transforms[-1] is tool0_controller
 RAW_READS = 60

@@ -13,9 +13,9 @@ import pytest
 pytest.importorskip("geometry_msgs", reason="control_lib speaks ROS messages (make test-compat runs without ROS)")
 from geometry_msgs.msg import Pose as PoseMsg
 
-from ur10_catch.script_runner import WorldScriptTarget
-from ur10_catch.transforms import Pose, quat_to_rotvec, rotvec_to_quat
-from ur10_catch.urscript import compile_program, run
+from ur10_catch.course.script_runner import WorldScriptTarget
+from ur10_catch.course.urscript import compile_program, run
+from ur10_catch.robot.transforms import Pose, quat_to_rotvec, rotvec_to_quat
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "compat" / "robot_control_simulation" / "src"))
 from control_lib import UR_Controller  # noqa: E402

@@ -37,7 +37,7 @@ def test_a_movej_of_numpy_floats_is_a_program(numpy_major):
     """str() of a list of numpy floats, pasted into movej(...), as course programs build their URScript."""
     if numpy_major >= 2:
         pytest.skip("this distribution's numpy is 2.x, whose repr is np.float64(...): not URScript, here or on URSim")
-    code = ("import numpy; from ur10_catch.urscript import compile_program; "
+    code = ("import numpy; from ur10_catch.course.urscript import compile_program; "
             "q = [numpy.float64(1.5708), numpy.float64(-1.5708), numpy.float64(1.5708), 0.0, 1.5708, 0.0]; "
             "print(len(compile_program('movej(' + str(q) + ', a=1.0, v=1.0)').body))")
     assert sourced_python3(code) == "1"

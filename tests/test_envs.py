@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ur10_catch.exceptions import ConfigError
-from ur10_catch.transforms import matrix_to_quat, quat_to_matrix, quat_to_rotvec
+from ur10_catch.robot.transforms import matrix_to_quat, quat_to_matrix, quat_to_rotvec
 
 # Gymnasium needs numpy >= 1.21: absent from an environment with Noetic's numpy 1.17 (make test-compat).
 gym = pytest.importorskip("gymnasium", reason="gymnasium is not installed (it needs numpy >= 1.21)")

@@ -11,9 +11,9 @@ import pytest
 import reference_main as ref
 from test_fast_paths import poses, special_joints
 
-from ur10_catch import kinematics, motion, transforms
 from ur10_catch.exceptions import MoveRefused
-from ur10_catch.transforms import Pose
+from ur10_catch.robot import kinematics, motion, transforms
+from ur10_catch.robot.transforms import Pose
 
 LOWER, UPPER = np.array(kinematics.UR10.lower), np.array(kinematics.UR10.upper)
 

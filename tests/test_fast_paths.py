@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 import reference_impl as ref
 
-from ur10_catch import kinematics
-from ur10_catch.transforms import axis_rotation
+from ur10_catch.robot import kinematics
+from ur10_catch.robot.transforms import axis_rotation
 
 TOL = 1e-9
 LOWER, UPPER = np.array(kinematics.UR10.lower), np.array(kinematics.UR10.upper)
@@ -152,7 +152,7 @@ def test_forward_equals_the_dh_chain_bit_for_bit():
 
 
 def test_feedback_for_one_pose_equals_the_arrays_bit_for_bit():
-    from ur10_catch.feedback import errors, errors_array
+    from ur10_catch.game.feedback import errors, errors_array
     rng = np.random.default_rng(4)
     for _ in range(4000):
         p0 = rng.uniform([-1.0, 1.0, 0.5], [1.0, 3.0, 2.5]) * rng.choice([1.0, 0.0, 1e-9])
@@ -169,8 +169,8 @@ def test_feedback_for_one_pose_equals_the_arrays_bit_for_bit():
 def flights(rng, n: int) -> tuple:
     """n throws (launch points m, velocities m/s): the profile's ranges and wider, launched at the floor,
     with vz = 0, straight up or down, nearly still and still, up from the floor and back (end points tie)."""
-    from ur10_catch.profiles import EXACT
-    from ur10_catch.strategies.forward import ThrowSpace
+    from ur10_catch.game.profiles import EXACT
+    from ur10_catch.strategies.model.forward import ThrowSpace
     space = ThrowSpace(EXACT)
     wide = space.widened(1.0)
     p0, v = (np.vstack(x) for x in zip(space.launch_state(space.params(space.sample(rng, n // 2))),
@@ -189,7 +189,7 @@ def flights(rng, n: int) -> tuple:
 def points_for(rng, p0, v, n: int) -> np.ndarray:
     """n points (m) for the throws: near and far, on a throw's flight (near its launch, its landing and in
     between) and at its launch point, so that roots fall near 0, near the flight time and inside."""
-    from ur10_catch.throws import fall_time
+    from ur10_catch.game.throws import fall_time
     q = rng.uniform([-0.5, 0.3, 0.5], [0.5, 1.0, 1.5], (n, 3)) * rng.choice([1.0, 4.0], (n, 1))
     i = rng.integers(0, len(p0), n)
     T = fall_time(p0[i, 2], v[i, 2], 9.81)
@@ -209,7 +209,7 @@ def unit_hands(rng, n: int) -> np.ndarray:
 def test_errors_array_equals_main_s_bit_for_bit(throws, poses):
     """Distances and angles as main's stacked errors_array gives them, in one block and (250 x 160,
     60000 x 1) in several."""
-    from ur10_catch.feedback import errors_array
+    from ur10_catch.game.feedback import errors_array
     rng = np.random.default_rng(throws + poses)
     p0, v = flights(rng, throws)
     q, h = points_for(rng, p0, v, poses), unit_hands(rng, poses)
@@ -222,8 +222,8 @@ def test_errors_array_equals_main_s_bit_for_bit(throws, poses):
 
 def test_closest_approach_equals_main_s_on_every_kind_of_candidate():
     """Times and distances bit for bit; the inputs give the end points, interior roots and ties each."""
-    from ur10_catch.feedback import closest_approach
-    from ur10_catch.throws import fall_time
+    from ur10_catch.game.feedback import closest_approach
+    from ur10_catch.game.throws import fall_time
     rng = np.random.default_rng(11)
     p0, v = flights(rng, 400)
     q = points_for(rng, p0, v, 120)
@@ -237,7 +237,7 @@ def test_closest_approach_equals_main_s_on_every_kind_of_candidate():
 
 
 def test_cubic_roots_equal_main_s_in_both_branches():
-    from ur10_catch.feedback import cubic_real_roots
+    from ur10_catch.game.feedback import cubic_real_roots
     rng = np.random.default_rng(12)
     a = rng.normal(0.0, 2.0, (200, 1)) * rng.choice([1.0, 1e-6, 0.0], (200, 1))
     b, c = rng.normal(0.0, 2.0, (2, 200, 50)) * rng.choice([1.0, 1e-6, 0.0], (2, 200, 50))
@@ -252,8 +252,8 @@ def test_cubic_roots_equal_main_s_in_both_branches():
 def test_extreme_roots_are_the_polished_least_and_greatest_well_inside_the_candidates_margin():
     """cubic_extreme_roots against cubic_real_roots' polished roots: on the coursework's closest-approach
     cubics (times in samples of 10 ms) within a tenth of CANDIDATE_MARGIN, near double roots too."""
-    from ur10_catch.feedback import cubic_extreme_roots, cubic_real_roots
-    from ur10_catch.profiles import CANDIDATE_MARGIN, COURSEWORK
+    from ur10_catch.game.feedback import cubic_extreme_roots, cubic_real_roots
+    from ur10_catch.game.profiles import CANDIDATE_MARGIN, COURSEWORK
     rng = np.random.default_rng(13)
     p0, v = coursework_flights(rng, 4000)
     q = coursework_points(rng, COURSEWORK, p0, v, 4000)
@@ -303,7 +303,7 @@ def test_collision_checks_equal_main_s_placing(scene):
 def test_errors_near_are_the_arrays_where_near_and_inf_only_where_far(radius_m):
     """errors_near: errors_array's bits wherever it computes, inf only where the exact distance is at least
     the radius (may_pass_within never rules out a near pair), and most far pairs ruled out."""
-    from ur10_catch.feedback import errors_array, errors_near, may_pass_within
+    from ur10_catch.game.feedback import errors_array, errors_near, may_pass_within
     rng = np.random.default_rng(31)
     p0, v = flights(rng, 300)
     q = points_for(rng, p0, v, 200)
@@ -319,7 +319,7 @@ def test_errors_near_are_the_arrays_where_near_and_inf_only_where_far(radius_m):
 
 
 def test_errors_pairs_equal_the_arrays_bit_for_bit():
-    from ur10_catch.feedback import errors_array, errors_pairs
+    from ur10_catch.game.feedback import errors_array, errors_pairs
     rng = np.random.default_rng(32)
     p0, v = flights(rng, 200)
     q, h = points_for(rng, p0, v, 60), unit_hands(rng, 60)
@@ -330,7 +330,7 @@ def test_errors_pairs_equal_the_arrays_bit_for_bit():
 
 
 def test_frame_with_z_equals_numpy_s_cross_products_bit_for_bit():
-    from ur10_catch.transforms import frame_with_z
+    from ur10_catch.robot.transforms import frame_with_z
     rng = np.random.default_rng(33)
     for _ in range(3000):
         z = rng.normal(size=3) * rng.choice([1.0, 1e-9, 1e9])
@@ -343,7 +343,7 @@ def test_frame_with_z_equals_numpy_s_cross_products_bit_for_bit():
 def test_position_jacobian_is_the_forward_kinematics_derivative():
     """The exact Jacobian against forward differences (1e-6 rad: their error is ~1e-6 m/rad), and the
     manipulability built on it against the differences', at random joints and at singular ones."""
-    from ur10_catch.reach import manipulability
+    from ur10_catch.game.reach import manipulability
     rng = np.random.default_rng(34)
     for q in np.vstack([rng.uniform(LOWER, UPPER, size=(300, 6)), special_joints(rng, 300)]):
         J, J_ref = kinematics.position_jacobian(q), ref.position_jacobian(q)
@@ -353,7 +353,7 @@ def test_position_jacobian_is_the_forward_kinematics_derivative():
 
 
 def test_scoring_rows_group_as_numpy_s_unique():
-    from ur10_catch.strategies.posterior import distinct_rows
+    from ur10_catch.strategies.model.posterior import distinct_rows
     rng = np.random.default_rng(35)
     for _ in range(300):
         base = rng.uniform(size=(int(rng.integers(1, 300)), 6))
@@ -369,8 +369,8 @@ def test_scoring_rows_group_as_numpy_s_unique():
 def coursework_flights(rng, n: int) -> tuple:
     """n throws for the coursework profile: its own draws and wider ones (other launch points and heights,
     faster, up as well as down, level, straight down, at the floor)."""
-    from ur10_catch.profiles import COURSEWORK
-    from ur10_catch.strategies.forward import ThrowSpace
+    from ur10_catch.game.profiles import COURSEWORK
+    from ur10_catch.strategies.model.forward import ThrowSpace
     space = ThrowSpace(COURSEWORK)
     p0, v = space.launch_state(space.params(space.sample(rng, n)))
     p0, v = np.array(p0, dtype=float), np.array(v, dtype=float)
@@ -406,7 +406,7 @@ def coursework_points(rng, profile, p0, v, n: int) -> np.ndarray:
 def test_coursework_errors_equal_main_s_bit_for_bit(throws, poses, seed):
     """The nearest sample found among a few candidates gives the search over every sample's distances and
     angles (2b0667b's CourseworkProfile.errors), ties kept on the first sample, at the last sample too."""
-    from ur10_catch.profiles import COURSEWORK
+    from ur10_catch.game.profiles import COURSEWORK
     rng = np.random.default_rng(seed)
     p0, v = coursework_flights(rng, throws)
     q, h = coursework_points(rng, COURSEWORK, p0, v, poses), unit_hands(rng, poses)
@@ -421,7 +421,7 @@ def test_coursework_errors_equal_main_s_bit_for_bit(throws, poses, seed):
 def test_coursework_errors_near_are_errors_or_certainly_far(radius):
     """errors_near: errors' figures, bit for bit, wherever it gives them, and inf only where the nearest
     sample is at least the radius away."""
-    from ur10_catch.profiles import COURSEWORK
+    from ur10_catch.game.profiles import COURSEWORK
     rng = np.random.default_rng(int(radius * 1e6) + 7)
     p0, v = coursework_flights(rng, 300)
     q, h = coursework_points(rng, COURSEWORK, p0, v, 60), unit_hands(rng, 60)
@@ -436,9 +436,9 @@ def test_coursework_errors_near_are_errors_or_certainly_far(radius):
 @pytest.fixture(scope="module")
 def aims():
     """An Aim for each profile (one roll where the hand is tool0's +z, eight for coursework's -R^T z)."""
-    from ur10_catch.bullet import BulletScene
-    from ur10_catch.profiles import COURSEWORK, EXACT
-    from ur10_catch.strategies.aim import Aim
+    from ur10_catch.game.profiles import COURSEWORK, EXACT
+    from ur10_catch.robot.bullet import BulletScene
+    from ur10_catch.strategies.model.aim import Aim
     scene = BulletScene()
     yield [Aim(scene, profile=p) for p in (EXACT, COURSEWORK)]
     scene.close()
@@ -467,7 +467,7 @@ def test_aim_solutions_equal_main_s(aims):
 
 
 def test_coursework_catch_rotations_equal_catch_rotation():
-    from ur10_catch.profiles import COURSEWORK, EXACT
+    from ur10_catch.game.profiles import COURSEWORK, EXACT
     rng = np.random.default_rng(22)
     rolls = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
     for h in np.vstack([unit_hands(rng, 500), [[0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]]]):
@@ -495,7 +495,7 @@ def test_aim_first_catch_equals_main_s(aims):
 
 
 def test_reach_batches_cover_the_tried_poses_in_order_growing_to_reach_batch():
-    from ur10_catch.strategies.aim import FIRST_REACH_BATCH, REACH_BATCH, reach_batch
+    from ur10_catch.strategies.model.aim import FIRST_REACH_BATCH, REACH_BATCH, reach_batch
     bounds = sorted({reach_batch(i) for i in range(100)})
     assert bounds[0][0] == 0 and all(a[1] == b[0] for a, b in zip(bounds, bounds[1:])) and bounds[-1][1] >= 100
     assert [stop - start for start, stop in bounds[:4]] == [FIRST_REACH_BATCH, 8, REACH_BATCH, REACH_BATCH]
@@ -505,7 +505,7 @@ def test_reach_batches_cover_the_tried_poses_in_order_growing_to_reach_batch():
 def test_batched_manipulabilities_within_their_rounding_bound():
     """The batch's manipulabilities against the scalar one's over random, singular and limit joints: far
     inside MANIPULABILITY_ROUNDING, so at_least decides as the scalar does; at the bar, it asks the scalar."""
-    from ur10_catch.reach import MANIPULABILITY_ROUNDING, at_least, manipulabilities, manipulability
+    from ur10_catch.game.reach import MANIPULABILITY_ROUNDING, at_least, manipulabilities, manipulability
     rng = np.random.default_rng(24)
     q = np.vstack([rng.uniform(LOWER, UPPER, (3000, 6)), special_joints(rng, 3000)])
     batched = manipulabilities(q, kinematics.UR10)
@@ -520,7 +520,7 @@ def test_batched_manipulabilities_within_their_rounding_bound():
 
 def test_coursework_errors_of_a_few_pairs_equal_main_s():
     """A move's feedback (one throw at one pose, up to SEARCH_ALL_PAIRS pairs) searches every sample, as main."""
-    from ur10_catch.profiles import COURSEWORK, SEARCH_ALL_PAIRS
+    from ur10_catch.game.profiles import COURSEWORK, SEARCH_ALL_PAIRS
     rng = np.random.default_rng(25)
     p0, v = coursework_flights(rng, 600)
     q, h = coursework_points(rng, COURSEWORK, p0, v, 600), unit_hands(rng, 600)
@@ -536,8 +536,8 @@ def test_coursework_errors_of_a_few_pairs_equal_main_s():
 
 @pytest.mark.parametrize("count, min_height", [(10, 0.2), (16, 0.0), (3, 1.9), (200, 0.2)])
 def test_coursework_flights_targets_in_one_batch_equal_main_s_one_by_one(count, min_height):
-    from ur10_catch.profiles import COURSEWORK
-    from ur10_catch.throws import Throw
+    from ur10_catch.game.profiles import COURSEWORK
+    from ur10_catch.game.throws import Throw
     rng = np.random.default_rng(count)
     p0, v = coursework_flights(rng, 300)
     got = COURSEWORK.flights_targets(p0, v, 9.81, count, min_height)
@@ -551,7 +551,7 @@ def test_coursework_flights_targets_in_one_batch_equal_main_s_one_by_one(count, 
 def test_coursework_sample_counts_from_the_fall_time_equal_samples_own():
     """The first sample at or below the floor found around the fall time: samples()' counts, for launches
     above, at, just above and below the floor, up, down and level, and batches of one and of many."""
-    from ur10_catch.profiles import COURSEWORK
+    from ur10_catch.game.profiles import COURSEWORK
     rng = np.random.default_rng(26)
     p0, v = coursework_flights(rng, 5000)
     p0[::7, 2] = rng.choice([-0.3, -1e-12, 0.0, 1e-12, 1e-6, 1e-3], len(p0[::7]))

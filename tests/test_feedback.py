@@ -7,10 +7,10 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from ur10_catch.config import CatchConfig
-from ur10_catch.feedback import closest_time
-from ur10_catch.profiles import EXACT
-from ur10_catch.throws import Throw, ThrowSampler
-from ur10_catch.transforms import Pose
+from ur10_catch.game.feedback import closest_time
+from ur10_catch.game.profiles import EXACT
+from ur10_catch.game.throws import Throw, ThrowSampler
+from ur10_catch.robot.transforms import Pose
 
 SAMPLES = 200_001
 

@@ -9,8 +9,8 @@ import numpy as np
 from conftest import random_joints
 from scipy.spatial.transform import Rotation
 
-from ur10_catch import kinematics
-from ur10_catch.bullet import URDF_PATH
+from ur10_catch.robot import kinematics
+from ur10_catch.robot.bullet import URDF_PATH
 
 JOINTS = {j.get("name"): j for j in ET.parse(URDF_PATH).getroot().findall("joint")}
 

@@ -5,12 +5,12 @@ import re
 import numpy as np
 import pytest
 
-from ur10_catch.arm import InProcessArm
 from ur10_catch.config import CatchConfig, SimConfig
-from ur10_catch.runner import run_throw, run_throws, summary_line
+from ur10_catch.game.arm import InProcessArm
+from ur10_catch.game.runner import run_throw, run_throws, summary_line
+from ur10_catch.game.world import World
 from ur10_catch.strategies import make_strategy
 from ur10_catch.strategies.greedy import HOME_3, HOMES, TABLE_1, GreedyConfig, GreedyStrategy
-from ur10_catch.world import World
 
 
 class RecordingGreedy(GreedyStrategy):

@@ -9,8 +9,8 @@ import pytest
 from conftest import LOWER, UPPER, random_joints, rotation_angle_deg
 from scipy.spatial.transform import Rotation
 
-from ur10_catch import kinematics
-from ur10_catch.bullet import URDF_PATH
+from ur10_catch.robot import kinematics
+from ur10_catch.robot.bullet import URDF_PATH
 
 # The UR10 CB3's published standard DH parameters (issue 2), written out here, not imported.
 DH_D = (0.1273, 0.0, 0.0, 0.163941, 0.1157, 0.0922)

@@ -6,13 +6,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ur10_catch import kinematics, motion, reach, workspace
 from ur10_catch.config import MotionConfig, ReachConfig, SimConfig, ThrowConfig
 from ur10_catch.exceptions import MoveRefused
-from ur10_catch.profiles import COURSEWORK, EXACT, CourseworkProfile, ExactProfile
-from ur10_catch.reach import CatchOption, Reach
-from ur10_catch.transforms import Pose, frame_with_z, rotation_angle, slerp
-from ur10_catch.world import World
+from ur10_catch.game import reach
+from ur10_catch.game.profiles import COURSEWORK, EXACT, CourseworkProfile, ExactProfile
+from ur10_catch.game.reach import CatchOption, Reach
+from ur10_catch.game.world import World
+from ur10_catch.robot import kinematics, motion, workspace
+from ur10_catch.robot.transforms import Pose, frame_with_z, rotation_angle, slerp
 
 UR10 = kinematics.UR10
 START = np.array([-1.5708, -1.3, 1.6, -1.9, -1.5708, 0.0])

@@ -11,7 +11,7 @@ import pytest
 from ur10_catch.bench import results
 from ur10_catch.bench.cli import main
 from ur10_catch.exceptions import ConfigError
-from ur10_catch.profiles import COURSEWORK
+from ur10_catch.game.profiles import COURSEWORK
 from ur10_catch.strategies import GreedyStrategy, StrategyError, make_strategy, options_by_strategy, parse_options
 
 USER_MODULE = textwrap.dedent('''

@@ -5,12 +5,12 @@ import numpy as np
 import pytest
 
 from ur10_catch.config import SimConfig
-from ur10_catch.feedback import Feedback
-from ur10_catch.gui_drawing import GuiDrawing, sphere_dots
-from ur10_catch.profiles import COURSEWORK, EXACT
-from ur10_catch.readings import Reading, ThrowReadings, angle_colour, closest_on_flight
-from ur10_catch.transforms import Pose
-from ur10_catch.world import World
+from ur10_catch.game.feedback import Feedback
+from ur10_catch.game.profiles import COURSEWORK, EXACT
+from ur10_catch.game.world import World
+from ur10_catch.robot.transforms import Pose
+from ur10_catch.viz.gui_drawing import GuiDrawing, sphere_dots
+from ur10_catch.viz.readings import Reading, ThrowReadings, angle_colour, closest_on_flight
 
 markers = pytest.importorskip("ur10_catch.ros.markers", reason="Debian's python3-visualization-msgs is missing")
 Marker = markers.Marker

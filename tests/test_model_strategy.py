@@ -5,22 +5,22 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from ur10_catch import kinematics
-from ur10_catch.arm import InProcessArm
 from ur10_catch.config import CatchConfig, NoiseConfig, ThrowConfig
-from ur10_catch.feedback import closest_time
-from ur10_catch.profiles import COURSEWORK, EXACT, ExactProfile
-from ur10_catch.runner import run_throw, run_throws
+from ur10_catch.game.arm import InProcessArm
+from ur10_catch.game.feedback import closest_time
+from ur10_catch.game.profiles import COURSEWORK, EXACT, ExactProfile
+from ur10_catch.game.runner import run_throw, run_throws
+from ur10_catch.game.throws import Throw, launch_velocity
+from ur10_catch.robot import kinematics
+from ur10_catch.robot.transforms import Pose, frame_with_z, matrix_to_quat
 from ur10_catch.strategies import make_strategy
-from ur10_catch.strategies.aim import Aim, AimConfig
-from ur10_catch.strategies.choose import ChoiceConfig, candidate_poses, choose_catch, two_attempt_scores
-from ur10_catch.strategies.fit import FitConfig, TrajectoryFit
-from ur10_catch.strategies.forward import Reading, ThrowSpace
-from ur10_catch.strategies.model import ModelConfig, ModelStrategy
-from ur10_catch.strategies.posterior import Posterior, PosteriorConfig
-from ur10_catch.strategies.probes import ProbeConfig
-from ur10_catch.throws import Throw, launch_velocity
-from ur10_catch.transforms import Pose, frame_with_z, matrix_to_quat
+from ur10_catch.strategies.model.aim import Aim, AimConfig
+from ur10_catch.strategies.model.choose import ChoiceConfig, candidate_poses, choose_catch, two_attempt_scores
+from ur10_catch.strategies.model.fit import FitConfig, TrajectoryFit
+from ur10_catch.strategies.model.forward import Reading, ThrowSpace
+from ur10_catch.strategies.model.posterior import Posterior, PosteriorConfig
+from ur10_catch.strategies.model.probes import ProbeConfig
+from ur10_catch.strategies.model.strategy import ModelConfig, ModelStrategy
 
 CATCH = CatchConfig()
 
@@ -211,7 +211,7 @@ def bench_tasks():
 
 
 def test_bench_worker_reuses_one_model_strategy_and_client_over_20_throws(bench_tasks, monkeypatch):
-    from ur10_catch.strategies import model
+    from ur10_catch.strategies.model import strategy as model
     worker, tasks = bench_tasks
     made = []
 

@@ -7,17 +7,17 @@ import math
 import numpy as np
 import pytest
 
-from ur10_catch import kinematics
 from ur10_catch.config import MotionConfig
 from ur10_catch.exceptions import MoveRefused
-from ur10_catch.motion import (
+from ur10_catch.robot import kinematics
+from ur10_catch.robot.motion import (
     check_speed_scale,
     joint_limit_time,
     plan_joint_move,
     plan_linear_move,
     trapezoid_time,
 )
-from ur10_catch.transforms import Pose
+from ur10_catch.robot.transforms import Pose
 
 UR10 = kinematics.UR10
 # URScript's movej defaults (issue 2).

@@ -8,12 +8,12 @@ import math
 import numpy as np
 import pytest
 
-from ur10_catch.kinematics import UR10
-from ur10_catch.motion_rules import STRICT, URSIM
-from ur10_catch.profiles import COURSEWORK, EXACT
-from ur10_catch.script_runner import WorldScriptTarget
-from ur10_catch.transforms import pose_from_urscript
-from ur10_catch.urscript import run
+from ur10_catch.course.script_runner import WorldScriptTarget
+from ur10_catch.course.urscript import run
+from ur10_catch.game.profiles import COURSEWORK, EXACT
+from ur10_catch.robot.kinematics import UR10
+from ur10_catch.robot.motion_rules import STRICT, URSIM
+from ur10_catch.robot.transforms import pose_from_urscript
 
 FLOOR = [0.0, 0.6, 0.0, 0.0, 0.0, 0.0]               # upper arm lowered: the wrist in the floor
 FOLDED = [0.0, -1.57, 3.0, 0.0, 0.0, 0.0]            # forearm folded onto the upper arm

@@ -5,10 +5,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ur10_catch import kinematics, world
 from ur10_catch.bench.move_profile import PARTS, REST, profile_moves, table_lines
 from ur10_catch.bench.report import render
 from ur10_catch.bench.speed import SpeedOptions
+from ur10_catch.game import world
+from ur10_catch.robot import kinematics
 
 
 def test_every_part_is_timed_and_the_functions_are_restored():

@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from ur10_catch import kinematics
 from ur10_catch.config import MotionConfig
 from ur10_catch.exceptions import MoveRefused
-from ur10_catch.motion import MoveTiming, joint_limit_time, plan_joint_move, plan_linear_move, trapezoid_time
-from ur10_catch.transforms import Pose
+from ur10_catch.robot import kinematics
+from ur10_catch.robot.motion import MoveTiming, joint_limit_time, plan_joint_move, plan_linear_move, trapezoid_time
+from ur10_catch.robot.transforms import Pose
 
 UR10 = kinematics.UR10
 START = np.array([-1.5708, -1.3, 1.6, -1.9, -1.5708, 0.0])

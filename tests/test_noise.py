@@ -8,9 +8,9 @@ import pytest
 
 from ur10_catch.config import NoiseConfig
 from ur10_catch.exceptions import ConfigError
-from ur10_catch.profiles import COURSEWORK
-from ur10_catch.transforms import Pose
-from ur10_catch.world import World
+from ur10_catch.game.profiles import COURSEWORK
+from ur10_catch.game.world import World
+from ur10_catch.robot.transforms import Pose
 
 NOISE = NoiseConfig(distance_m=0.01, angle_deg=1.0)
 

@@ -12,7 +12,8 @@ from pathlib import Path
 import pytest
 
 import ur10_catch
-from ur10_catch import bullet, urscript
+from ur10_catch.course import urscript
+from ur10_catch.robot import bullet
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "src" / "ur10_catch"

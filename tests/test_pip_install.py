@@ -46,7 +46,7 @@ def python(bin_dir: Path, code: str, cwd: Path) -> subprocess.CompletedProcess:
 
 def test_no_ros_in_the_venv_and_the_package_is_the_installed_one(plain_venv, tmp_path):
     assert python(plain_venv, "import rospy", tmp_path).returncode != 0
-    where = python(plain_venv, "import importlib.metadata as m, ur10_catch, ur10_catch.bullet as b; "
+    where = python(plain_venv, "import importlib.metadata as m, ur10_catch, ur10_catch.robot.bullet as b; "
                                "print(m.version('ur10_catch'), ur10_catch.__file__, b.URDF_PATH.is_file())", tmp_path)
     version, path, urdf = where.stdout.split()
     assert (version, urdf) == (ur10_catch.__version__, "True") and str(plain_venv.parent) in path, where.stderr

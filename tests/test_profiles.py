@@ -10,10 +10,10 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from ur10_catch.config import CatchConfig, ThrowConfig
-from ur10_catch.feedback import errors as exact_errors
-from ur10_catch.profiles import COURSEWORK, EXACT, CourseworkProfile, feedback_of, profile_named
-from ur10_catch.throws import Throw
-from ur10_catch.transforms import Pose
+from ur10_catch.game.feedback import errors as exact_errors
+from ur10_catch.game.profiles import COURSEWORK, EXACT, CourseworkProfile, feedback_of, profile_named
+from ur10_catch.game.throws import Throw
+from ur10_catch.robot.transforms import Pose
 
 
 def staff_samples(v0, theta_deg, phi_deg, dt=0.01, g=9.81):

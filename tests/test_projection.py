@@ -1,4 +1,4 @@
-"""The exact errors' derivatives (ur10_catch.error_gradients) against central differences, and the
+"""The exact errors' derivatives (ur10_catch.game.error_gradients) against central differences, and the
 projection of candidate throws onto the readings (strategies.projection) as the posterior uses it."""
 
 from __future__ import annotations
@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 
 from ur10_catch.config import CatchConfig, NoiseConfig
-from ur10_catch.error_gradients import errors_with_gradients
-from ur10_catch.feedback import errors_array
-from ur10_catch.profiles import COURSEWORK, EXACT, Profile
-from ur10_catch.strategies.forward import Reading, ThrowSpace
-from ur10_catch.strategies.posterior import Posterior, PosteriorConfig
-from ur10_catch.strategies.projection import ProjectionConfig, project, residuals_and_jacobian
-from ur10_catch.throws import Throw
+from ur10_catch.game.error_gradients import errors_with_gradients
+from ur10_catch.game.feedback import errors_array
+from ur10_catch.game.profiles import COURSEWORK, EXACT, Profile
+from ur10_catch.game.throws import Throw
+from ur10_catch.strategies.model.forward import Reading, ThrowSpace
+from ur10_catch.strategies.model.posterior import Posterior, PosteriorConfig
+from ur10_catch.strategies.model.projection import ProjectionConfig, project, residuals_and_jacobian
 
 EPS = 1e-7
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ur10_catch.bench.scaling import ScalingRow, outcomes, table
-from ur10_catch.runner import ThrowRecord
+from ur10_catch.game.runner import ThrowRecord
 
 
 def test_speed_up_is_against_one_worker_of_the_same_size():

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from ur10_catch.bench.suite import CHECK_CHUNK, check_chunk, make_suite, throw_to_list
-from ur10_catch.bullet import BulletScene
 from ur10_catch.config import SimConfig, replace
 from ur10_catch.exceptions import Ur10CatchError
-from ur10_catch.profiles import profile_named
-from ur10_catch.throws import ThrowSampler
-from ur10_catch.world import World
+from ur10_catch.game.profiles import profile_named
+from ur10_catch.game.throws import ThrowSampler
+from ur10_catch.game.world import World
+from ur10_catch.robot.bullet import BulletScene
 
 
 def world_suite(throws: int, seed: int, sim: SimConfig) -> list:

@@ -15,7 +15,7 @@ from ur10_catch.bench.suite import make_suite, throw_from_list
 from ur10_catch.bench.table import text_table
 from ur10_catch.bench.worker import run_suite
 from ur10_catch.config import NoiseConfig, SimConfig
-from ur10_catch.profiles import COURSEWORK
+from ur10_catch.game.profiles import COURSEWORK
 
 WALL_TIMES = ("wall_time_s", "move_wall_time_s")
 NOISY = SimConfig(noise=NoiseConfig(distance_m=0.01, angle_deg=1.0))

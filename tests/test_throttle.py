@@ -1,6 +1,6 @@
 """ThrottledLog: the first line at once, then at most one a period, each with the count left out before it."""
 
-from ur10_catch.throttle import ThrottledLog
+from ur10_catch.ros.throttle import ThrottledLog
 
 
 class Clock:

@@ -9,9 +9,9 @@ from scipy.spatial.transform import Rotation
 
 from ur10_catch.config import CatchConfig, ReachConfig, ThrowConfig
 from ur10_catch.exceptions import ConfigError, Ur10CatchError
-from ur10_catch.profiles import EXACT, ExactProfile
-from ur10_catch.reach import Reach
-from ur10_catch.throws import Throw, ThrowSampler
+from ur10_catch.game.profiles import EXACT, ExactProfile
+from ur10_catch.game.reach import Reach
+from ur10_catch.game.throws import Throw, ThrowSampler
 
 CONFIGS = [
     ThrowConfig(),

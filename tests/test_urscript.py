@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from ur10_catch.feedback import Feedback, MoveResult
-from ur10_catch.motion import joint_limit_time, trapezoid_time
-from ur10_catch.script_runner import ProgramRunner, WorldScriptTarget
-from ur10_catch.transforms import Pose, pose_from_urscript, pose_to_urscript, quat_to_rotvec, rotvec_to_quat
-from ur10_catch.urscript import ScriptRejected, compile_program, run
+from ur10_catch.course.script_runner import ProgramRunner, WorldScriptTarget
+from ur10_catch.course.urscript import ScriptRejected, compile_program, run
+from ur10_catch.game.feedback import Feedback, MoveResult
+from ur10_catch.robot.motion import joint_limit_time, trapezoid_time
+from ur10_catch.robot.transforms import Pose, pose_from_urscript, pose_to_urscript, quat_to_rotvec, rotvec_to_quat
 
 # The course's joint move (rad), and two reachable tool poses near the start (hand down, in front).
 COURSE_Q = [1.5708, -1.5708, -2.61799, -0.802851, 4.71239, -0.031]

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from ur10_catch import kinematics
 from ur10_catch.config import CatchConfig, SimConfig
 from ur10_catch.exceptions import MoveRefused
-from ur10_catch.motion import trapezoid_time
-from ur10_catch.transforms import Pose
+from ur10_catch.robot import kinematics
+from ur10_catch.robot.motion import trapezoid_time
+from ur10_catch.robot.transforms import Pose
 
 LINKS = ("base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link", "wrist_2_link",
          "wrist_3_link", "tool0")

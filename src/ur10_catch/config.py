@@ -104,7 +104,7 @@ class ReachConfig:
 
 
 def _exact_profile():
-    from .profiles import EXACT  # profiles build on this module's records
+    from .game.profiles import EXACT  # profiles build on this module's records
     return EXACT
 
 

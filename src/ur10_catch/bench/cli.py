@@ -11,7 +11,7 @@ from pathlib import Path
 
 from ..config import NoiseConfig, SimConfig
 from ..exceptions import ConfigError, Ur10CatchError
-from ..profiles import PROFILES, profile_named
+from ..game.profiles import PROFILES, profile_named
 from ..strategies import options_by_strategy, parse_options
 from . import results, sweep
 from .options import BACKENDS, BenchOptions

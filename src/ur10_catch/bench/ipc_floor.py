@@ -16,10 +16,10 @@ import statistics
 import sys
 from dataclasses import dataclass
 
-from ..arm import Arm, InProcessArm
-from ..bullet import BulletScene
 from ..config import SimConfig
-from ..runner import run_throw
+from ..game.arm import Arm, InProcessArm
+from ..game.runner import run_throw
+from ..robot.bullet import BulletScene
 from .suite import make_suite
 from .worker import fresh_world, worker_strategy
 

@@ -19,11 +19,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import kinematics
 from ..config import SimConfig
-from ..profiles import PROFILES
-from ..transforms import Pose
-from ..world import World
+from ..game.profiles import PROFILES
+from ..game.world import World
+from ..robot import kinematics
+from ..robot.transforms import Pose
 
 TARGET_KINDS = ("valid", "far", "unreachable", "colliding", "long")
 

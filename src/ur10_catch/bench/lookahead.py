@@ -17,12 +17,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arm import InProcessArm
 from ..config import CatchConfig, SimConfig
-from ..profiles import profile_named
-from ..strategies.choose import ChoiceConfig, candidate_poses
-from ..strategies.forward import Reading, ThrowSpace
-from ..strategies.posterior import Posterior
+from ..game.arm import InProcessArm
+from ..game.profiles import profile_named
+from ..strategies.model.choose import ChoiceConfig, candidate_poses
+from ..strategies.model.forward import Reading, ThrowSpace
+from ..strategies.model.posterior import Posterior
 from .suite import make_suite
 from .worker import fresh_world
 

@@ -13,9 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import kinematics, world
-from ..arm import InProcessArm
 from ..config import SimConfig
+from ..game import world
+from ..game.arm import InProcessArm
+from ..robot import kinematics
 from .speed import SpeedOptions
 from .worker import fresh_world
 

@@ -14,12 +14,12 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
-from ..arm import InProcessArm
-from ..bullet import BulletScene, CameraView
 from ..config import SimConfig
-from ..runner import ThrowRecord, run_throw
+from ..game.arm import InProcessArm
+from ..game.runner import ThrowRecord, run_throw
+from ..game.throws import Throw
+from ..robot.bullet import BulletScene, CameraView
 from ..strategies import Strategy, make_strategy
-from ..throws import Throw
 from .worker import fresh_world, quiet
 
 

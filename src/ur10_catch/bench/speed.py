@@ -21,14 +21,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import kinematics
-from ..arm import InProcessArm
-from ..bullet import BulletScene
 from ..config import SimConfig
-from ..feedback import errors_array
-from ..profiles import EXACT
-from ..strategies.forward import ThrowSpace
-from ..transforms import Pose, rotation_angle
+from ..game.arm import InProcessArm
+from ..game.feedback import errors_array
+from ..game.profiles import EXACT
+from ..robot import kinematics
+from ..robot.bullet import BulletScene
+from ..robot.transforms import Pose, rotation_angle
+from ..strategies.model.forward import ThrowSpace
 from .worker import fresh_world
 
 

@@ -14,11 +14,11 @@ from typing import Callable  # collections.abc.Callable is subscriptable only fr
 
 import numpy as np
 
-from ..bullet import BulletScene
 from ..config import SimConfig, replace
 from ..exceptions import Ur10CatchError
-from ..throws import Throw, ThrowSampler
-from ..world import World
+from ..game.throws import Throw, ThrowSampler
+from ..game.world import World
+from ..robot.bullet import BulletScene
 
 CHECK_CHUNK = 8     # candidates per checking task: a few tens of ms of reach checks, against ~1 ms of messaging
 

@@ -22,7 +22,7 @@ import time
 from dataclasses import dataclass, field
 
 from ..config import NoiseConfig
-from ..profiles import PROFILES, profile_named
+from ..game.profiles import PROFILES, profile_named
 from .options import BenchOptions
 from .table import summarise
 from .worker import run_seeded, run_suite

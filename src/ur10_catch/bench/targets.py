@@ -11,10 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arm import InProcessArm
 from ..config import NoiseConfig, SimConfig
-from ..profiles import profile_named
-from ..runner import run_throw
+from ..game.arm import InProcessArm
+from ..game.profiles import profile_named
+from ..game.runner import run_throw
 from ..strategies import make_strategy
 from .suite import make_suite
 from .worker import fresh_world, quiet

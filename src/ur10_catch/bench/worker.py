@@ -19,13 +19,13 @@ from dataclasses import dataclass, field
 
 from tqdm import tqdm
 
-from ..arm import InProcessArm
-from ..bullet import BulletScene
 from ..config import NoiseConfig, SimConfig, replace
-from ..profiles import EXACT, Profile
-from ..runner import ThrowRecord, run_throw
+from ..game.arm import InProcessArm
+from ..game.profiles import EXACT, Profile
+from ..game.runner import ThrowRecord, run_throw
+from ..game.world import World
+from ..robot.bullet import BulletScene
 from ..strategies import Strategy, make_strategy
-from ..world import World
 from .options import BenchOptions
 from .suite import make_suite, throw_from_list, throw_to_list
 

@@ -13,9 +13,9 @@ import math
 import numpy as np
 from gymnasium import spaces
 
-from ..feedback import MoveResult
-from ..transforms import Pose
-from ..world import World
+from ..game.feedback import MoveResult
+from ..game.world import World
+from ..robot.transforms import Pose
 from .config import ActionScale
 
 ACTION_SIZE = 6

@@ -9,11 +9,11 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from .. import kinematics
-from ..bullet import BulletScene, CameraView
 from ..config import SimConfig
-from ..profiles import profile_named
-from ..world import World
+from ..game.profiles import profile_named
+from ..game.world import World
+from ..robot import kinematics
+from ..robot.bullet import BulletScene, CameraView
 from .actions import action_space, apply, checked_action
 from .config import ActionScale, EnvConfig, RewardConfig
 from .observation import Observer

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 from ..config import NoiseConfig
 from ..exceptions import ConfigError
-from ..profiles import PROFILES
+from ..game.profiles import PROFILES
 
 CONTROLS = ("tool", "joints")
 REWARD_TYPES = ("sparse", "dense")

@@ -11,8 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 from gymnasium import spaces
 
-from ..kinematics import Ur10Model
-from ..world import World
+from ..game.world import World
+from ..robot.kinematics import Ur10Model
 from .config import EnvConfig
 
 

@@ -3,7 +3,7 @@ catch; a refused move costs the refusal penalty more."""
 
 from __future__ import annotations
 
-from ..feedback import MoveResult
+from ..game.feedback import MoveResult
 from .config import RewardConfig
 
 

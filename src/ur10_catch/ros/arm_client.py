@@ -15,11 +15,11 @@ from std_srvs.srv import Trigger
 
 from ur10_catch.srv import MoveJoints, MovePose, MovePoseRequest
 
-from .. import kinematics
-from ..arm import Arm, checked_motion
 from ..exceptions import ShuttingDown, SimulationUnavailable, ThrowInterrupted
-from ..feedback import Feedback, MoveResult
-from ..transforms import Pose
+from ..game.arm import Arm, checked_motion
+from ..game.feedback import Feedback, MoveResult
+from ..robot import kinematics
+from ..robot.transforms import Pose
 from . import conversions
 
 SERVICES = {"move_j_pose": MovePose, "move_l": MovePose, "move_joints": MoveJoints, "new_throw": Trigger}

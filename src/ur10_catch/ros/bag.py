@@ -17,7 +17,7 @@ import rosbag
 
 from ..bench.plots import PlotOptions, errors_by_move, throw_3d
 from ..config import SimConfig
-from ..profiles import profile_named
+from ..game.profiles import profile_named
 
 FEEDBACK, THROW = "/feedback", "/debug/throw"
 NAME = "bag"   # the records' strategy: the bag does not say which controller made the moves

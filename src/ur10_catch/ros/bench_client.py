@@ -18,7 +18,7 @@ from sensor_msgs.msg import JointState
 
 from ..config import SimConfig
 from ..exceptions import SimulationUnavailable, ThrowInterrupted
-from ..runner import run_throw
+from ..game.runner import run_throw
 from ..strategies import make_strategy
 from . import conversions, params
 from .arm_client import RosArm

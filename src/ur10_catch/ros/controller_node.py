@@ -6,7 +6,7 @@ import rospy
 from std_msgs.msg import String
 
 from ..exceptions import ConfigError, ShuttingDown, SimulationUnavailable
-from ..runner import run_throws, summary_line
+from ..game.runner import run_throws, summary_line
 from ..strategies import StrategyError, make_strategy
 from . import params, startup
 from .arm_client import RosArm

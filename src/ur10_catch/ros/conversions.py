@@ -11,10 +11,10 @@ from tf2_msgs.msg import TFMessage
 
 from ur10_catch.msg import Feedback as FeedbackMsg
 
-from ..feedback import Feedback, MoveResult
-from ..kinematics import BASE_FRAME, JOINT_NAMES
-from ..throws import Throw
-from ..transforms import Pose
+from ..game.feedback import Feedback, MoveResult
+from ..game.throws import Throw
+from ..robot.kinematics import BASE_FRAME, JOINT_NAMES
+from ..robot.transforms import Pose
 
 FRAME = BASE_FRAME
 

@@ -32,7 +32,7 @@ def serve(publish: str) -> None:
     from sensor_msgs.msg import JointState
     from std_msgs.msg import Bool, Float64, UInt32
 
-    from ur10_catch.kinematics import JOINT_NAMES
+    from ur10_catch.robot.kinematics import JOINT_NAMES
     from ur10_catch.srv import MovePose, MovePoseResponse
 
     rospy.init_node("floor_server", disable_signals=False)

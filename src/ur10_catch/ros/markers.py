@@ -18,10 +18,10 @@ from geometry_msgs.msg import Pose as PoseMsg
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
-from ..kinematics import BASE_FRAME as FRAME
-from ..profiles import Profile
-from ..readings import Reading, ThrowReadings, angle_colour, closest_on_flight
-from ..throws import Throw
+from ..game.profiles import Profile
+from ..game.throws import Throw
+from ..robot.kinematics import BASE_FRAME as FRAME
+from ..viz.readings import Reading, ThrowReadings, angle_colour, closest_on_flight
 
 
 @dataclass(frozen=True)

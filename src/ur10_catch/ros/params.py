@@ -13,10 +13,10 @@ from dataclasses import dataclass, field
 
 import rospy
 
-from ..arm import MOTIONS
 from ..config import CatchConfig, NoiseConfig, SimConfig, ThrowConfig
 from ..exceptions import ConfigError
-from ..profiles import PROFILES, Profile, profile_named
+from ..game.arm import MOTIONS
+from ..game.profiles import PROFILES, Profile, profile_named
 from ..strategies import STRATEGIES, StrategyError, options_by_strategy, parse_options, strategy_class
 from .conversions import JOINT_ORDERS
 

@@ -17,10 +17,10 @@ from pathlib import Path
 import rospy
 
 from ..bench.ros_bench import Processes, RosOptions, free_port, ros_environment, wait_for_master
-from ..pictures import PictureOptions, screenshot, xvfb
-from ..profiles import COURSEWORK
-from ..runner import run_throw
+from ..game.profiles import COURSEWORK
+from ..game.runner import run_throw
 from ..strategies import make_strategy
+from ..viz.pictures import PictureOptions, screenshot, xvfb
 from .arm_client import RosArm
 
 

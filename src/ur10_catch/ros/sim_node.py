@@ -21,18 +21,18 @@ from visualization_msgs.msg import MarkerArray
 from ur10_catch.msg import Feedback as FeedbackMsg
 from ur10_catch.srv import MoveJoints, MoveJointsResponse, MovePose, MovePoseResponse
 
-from ..bullet import BulletScene
+from ..course.script_runner import ProgramRunner
 from ..exceptions import MoveRefused
-from ..feedback import Feedback, MoveResult
-from ..gui_drawing import GuiDrawing
-from ..kinematics import forward
-from ..readings import Reading, ThrowReadings
-from ..script_runner import ProgramRunner
-from ..throttle import ThrottledLog
-from ..throws import Throw
-from ..transforms import Pose
-from ..world import World
+from ..game.feedback import Feedback, MoveResult
+from ..game.throws import Throw
+from ..game.world import World
+from ..robot.bullet import BulletScene
+from ..robot.kinematics import forward
+from ..robot.transforms import Pose
+from ..viz.gui_drawing import GuiDrawing
+from ..viz.readings import Reading, ThrowReadings
 from . import conversions, markers, params
+from .throttle import ThrottledLog
 
 SCRIPT_TOPIC = "/ur_hardware_interface/script_command"   # the UR ROS driver's URScript topic
 MARKER_PERIOD_S = 0.05     # /catch_markers at most this often (s); the last change always goes out
@@ -86,7 +86,7 @@ class ThrowSimNode:
         robot_state_publisher makes /tf; beside each, as the UR driver does, base -> tool0_controller (the
         controller's TCP: tool0 here) as its own one-transform tf2_msgs/TFMessage on /tf, same stamp.
     Subscribes: /ur_hardware_interface/script_command (std_msgs/String): URScript programs, run as the UR
-        controller runs them (the subset in ur10_catch.urscript); a new program replaces the running one.
+        controller runs them (the subset in ur10_catch.course.urscript); a new program replaces the running one.
     Services:
         /move_j_pose, /move_l (ur10_catch/MovePose), /move_joints (ur10_catch/MoveJoints),
         A move executed under URSim's motion rules (profile coursework) that a real UR10 would have

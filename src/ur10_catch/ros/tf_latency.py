@@ -16,7 +16,7 @@ import numpy as np
 import rospy
 import tf2_ros
 
-from ..kinematics import BASE_FRAME, TOOL_FRAME
+from ..robot.kinematics import BASE_FRAME, TOOL_FRAME
 
 
 def first_lookup_s(timeout_s: float) -> float:

@@ -5,11 +5,11 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from ..config import NoiseConfig
-from ..profiles import EXACT, Profile
+from ..game.profiles import EXACT, Profile
 from .base import Strategy
 from .greedy import GreedyConfig, GreedyStrategy
 from .loading import StrategyError, configured, constructed, options_by_strategy, parse_options, strategy_class
-from .model import ModelConfig, ModelStrategy
+from .model.strategy import ModelConfig, ModelStrategy
 
 STRATEGIES = {"greedy": GreedyStrategy, "model": ModelStrategy}
 

@@ -9,10 +9,10 @@ from typing import Callable  # collections.abc.Callable is subscriptable only fr
 
 import numpy as np
 
-from ..arm import Arm
 from ..exceptions import Ur10CatchError
-from ..feedback import Feedback, MoveResult
-from ..transforms import Pose
+from ..game.arm import Arm
+from ..game.feedback import Feedback, MoveResult
+from ..robot.transforms import Pose
 
 Log = Callable[[str], None]
 

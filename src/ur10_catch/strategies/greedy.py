@@ -10,9 +10,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arm import Arm
-from ..feedback import MoveResult
-from ..transforms import Pose, frame_with_z, matrix_to_quat
+from ..game.arm import Arm
+from ..game.feedback import MoveResult
+from ..robot.transforms import Pose, frame_with_z, matrix_to_quat
 from .base import Log, Strategy, ThrowCaught
 
 # (while distance error > threshold m, step forward m, step back m): the report's Table 1.

@@ -50,7 +50,7 @@ from .transforms import Pose  # noqa: E402
 
 # Package data, so it is there wherever the package is installed (catkin devel or install space, pip); the
 # ROS package's urdf/ur10.urdf (robot_description) is the same file.
-URDF_PATH = Path(__file__).resolve().parent / "data" / "ur10.urdf"
+URDF_PATH = Path(__file__).resolve().parents[1] / "data" / "ur10.urdf"   # the package's data/
 
 # The URDF's root is base_link (REP-103); it is loaded turned pi about z, so that PyBullet's world frame is
 # base (kinematics.BASE_FRAME), the frame of every pose in this package.

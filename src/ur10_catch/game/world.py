@@ -18,17 +18,17 @@ from dataclasses import replace
 
 import numpy as np
 
-from . import kinematics
-from .bullet import BulletScene
-from .config import SimConfig
-from .exceptions import MoveRefused
+from ..config import SimConfig
+from ..exceptions import MoveRefused
+from ..robot import kinematics
+from ..robot.bullet import BulletScene
+from ..robot.kinematics import JOINT_NAMES, Ur10Model
+from ..robot.motion import MoveTiming, Plan, plan_joint_move, plan_linear_move, plan_pose_move
+from ..robot.motion_rules import HAZARD_KINDS, Hazard
+from ..robot.transforms import Pose, checked_pose
 from .feedback import Feedback, MoveResult
-from .kinematics import JOINT_NAMES, Ur10Model
-from .motion import MoveTiming, Plan, plan_joint_move, plan_linear_move, plan_pose_move
-from .motion_rules import HAZARD_KINDS, Hazard
 from .reach import Reach
 from .throws import Throw, ThrowSampler
-from .transforms import Pose, checked_pose
 
 
 class World:

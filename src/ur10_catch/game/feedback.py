@@ -7,9 +7,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .backports import broadcast_shapes, cbrt
+from ..backports import broadcast_shapes, cbrt
+from ..robot.transforms import Pose
 from .throws import Throw, fall_time
-from .transforms import Pose
 
 # Throws x poses per block of errors_array, so that a block's M x N temporaries (8 bytes an element) stay in
 # the cache. Measured (best of 5, tests/errors_speed.py's inputs): 250 x 160 took 7.5 ms in blocks of 10240,

@@ -11,9 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..config import MotionConfig
+from ..exceptions import MoveRefused
 from . import kinematics, workspace
-from .config import MotionConfig
-from .exceptions import MoveRefused
 from .kinematics import Ur10Model
 from .transforms import Pose, rotation_angle, slerp
 

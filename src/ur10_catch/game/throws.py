@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .exceptions import Ur10CatchError
+from ..exceptions import Ur10CatchError
 
 
 @dataclass(frozen=True)

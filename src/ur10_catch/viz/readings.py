@@ -8,10 +8,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .feedback import Feedback
-from .profiles import Profile
-from .throws import Throw
-from .transforms import Pose
+from ..game.feedback import Feedback
+from ..game.profiles import Profile
+from ..game.throws import Throw
+from ..robot.transforms import Pose
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass, replace
 from typing import ClassVar
 
-from .exceptions import MoveRefused
+from ..exceptions import MoveRefused
 from .kinematics import Ur10Model
 
 HAZARD_KINDS = ("floor", "self", "elbow")   # through the floor, through the arm's own links, elbow beyond +-pi

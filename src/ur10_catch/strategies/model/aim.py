@@ -12,14 +12,14 @@ from itertools import islice
 
 import numpy as np
 
-from .. import kinematics
-from ..bullet import BulletScene
-from ..config import MotionConfig
-from ..kinematics import Ur10Model
-from ..motion import sampled_segment
-from ..profiles import EXACT, Profile
-from ..reach import at_least, manipulabilities, manipulability
-from ..throws import Throw
+from ...config import MotionConfig
+from ...game.profiles import EXACT, Profile
+from ...game.reach import at_least, manipulabilities, manipulability
+from ...game.throws import Throw
+from ...robot import kinematics
+from ...robot.bullet import BulletScene
+from ...robot.kinematics import Ur10Model
+from ...robot.motion import sampled_segment
 
 
 @dataclass(frozen=True)

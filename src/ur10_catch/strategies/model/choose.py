@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import kinematics
-from ..config import CatchConfig
+from ...config import CatchConfig
+from ...robot import kinematics
 from .aim import Aim, Target
 from .posterior import Posterior, systematic
 

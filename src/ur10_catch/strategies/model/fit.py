@@ -11,8 +11,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..backports import least_squares_until
-from ..throws import Throw
+from ...backports import least_squares_until
+from ...game.throws import Throw
 from .forward import Reading, ThrowSpace
 
 

@@ -31,10 +31,10 @@ from typing import Protocol
 import lark
 import numpy as np
 
-from .exceptions import MoveRefused, Ur10CatchError
-from .feedback import MoveResult
-from .motion import MoveTiming
-from .transforms import Pose, pose_from_urscript, pose_to_urscript
+from ..exceptions import MoveRefused, Ur10CatchError
+from ..game.feedback import MoveResult
+from ..robot.motion import MoveTiming
+from ..robot.transforms import Pose, pose_from_urscript, pose_to_urscript
 
 GRAMMAR_PATH = Path(__file__).with_name("urscript.lark")
 

@@ -11,13 +11,13 @@ from typing import Callable
 
 import numpy as np
 
-from . import kinematics, workspace
-from .bullet import BulletScene
-from .config import CatchConfig, ReachConfig
-from .kinematics import Ur10Model
+from ..config import CatchConfig, ReachConfig
+from ..robot import kinematics, workspace
+from ..robot.bullet import BulletScene
+from ..robot.kinematics import Ur10Model
+from ..robot.transforms import Pose
 from .profiles import EXACT, Profile
 from .throws import Throw
-from .transforms import Pose
 
 
 @dataclass(frozen=True)

@@ -14,10 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .bullet import BulletScene
-from .profiles import Profile
+from ..game.profiles import Profile
+from ..game.throws import Throw
+from ..robot.bullet import BulletScene
 from .readings import Reading, ThrowReadings, angle_colour, closest_on_flight
-from .throws import Throw
 
 PATH_RGB, HAND_RGB, FLIGHT_RGB, CLOSEST_RGB, CATCH_RGB = (0.1, 0.3, 1.0), (0.1, 0.6, 1.0), (0.0, 0.0, 0.0), \
     (1.0, 0.0, 1.0), (1.0, 0.75, 0.0)

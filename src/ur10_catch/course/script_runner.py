@@ -12,14 +12,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..game.feedback import MoveResult
+from ..game.world import World
+from ..robot.motion import MoveTiming
+from ..robot.transforms import Pose
 from . import urscript
-from .feedback import MoveResult
-from .motion import MoveTiming
-from .transforms import Pose
 from .urscript import Program, ScriptRejected, compile_program
-from .world import World
 
-_log = logging.getLogger("ur10_catch.urscript")
+_log = logging.getLogger("ur10_catch.course.urscript")
 _LEVELS = {"info": logging.INFO, "warn": logging.WARNING, "error": logging.ERROR}
 
 

@@ -4,7 +4,7 @@
 and tool0's +z as the hand vector. ``coursework`` is the course staff's ``ball_traj`` model, quirks
 included: a fixed launch point, the flight sampled every 10 ms, the distance to the nearest *sample*, the
 flight direction as the chord to the next sample, and the hand vector -R^T z. A profile also carries its
-motion rules (``motion``, ur10_catch.motion_rules): ``exact`` this package's strict checks, ``coursework``
+motion rules (``motion``, ur10_catch.robot.motion_rules): ``exact`` this package's strict checks, ``coursework``
 URSim's (paths through the floor or the arm's own links and the elbow beyond +-pi executed, warned and
 counted). The world takes a profile; nothing else asks which one it is.
 """
@@ -18,14 +18,14 @@ from typing import ClassVar
 
 import numpy as np
 
-from .config import CatchConfig, ThrowConfig
+from ..config import CatchConfig, ThrowConfig
+from ..robot.motion_rules import STRICT, URSIM, MotionRules
+from ..robot.transforms import Pose, axis_rotation, frame_with_z, quat_to_matrix
 from .error_gradients import errors_with_gradients
 from .feedback import Feedback, cubic_extreme_roots, may_pass_within
 from .feedback import errors as exact_errors
 from .feedback import errors_near as exact_errors_near
-from .motion_rules import STRICT, URSIM, MotionRules
 from .throws import Throw, fall_time, launch_velocity
-from .transforms import Pose, axis_rotation, frame_with_z, quat_to_matrix
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
 """The docs' pictures of a throw being worked on, taken from a real window on a private X server (Xvfb).
 
-``python -m ur10_catch.pictures [OUT.png]`` opens PyBullet's GUI on Xvfb, lets the greedy strategy make a
+``python -m ur10_catch.viz.pictures [OUT.png]`` opens PyBullet's GUI on Xvfb, lets the greedy strategy make a
 few moves of a throw (profile coursework, the throw revealed) with the readings drawn (``gui_drawing``)
 and writes a screenshot (ImageMagick's ``import``), docs/img/pybullet.png by default. The RViz picture
 is ``ur10_catch.ros.rviz_picture``; both use ``Xvfb`` from here.
@@ -17,16 +17,16 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
-from .arm import InProcessArm
-from .bullet import BulletScene
-from .config import SimConfig
-from .exceptions import Ur10CatchError
+from ..config import SimConfig
+from ..exceptions import Ur10CatchError
+from ..game.arm import InProcessArm
+from ..game.profiles import COURSEWORK
+from ..game.runner import run_throw
+from ..game.world import World
+from ..robot.bullet import BulletScene
+from ..strategies import make_strategy
 from .gui_drawing import GuiDrawing
-from .profiles import COURSEWORK
 from .readings import Reading
-from .runner import run_throw
-from .strategies import make_strategy
-from .world import World
 
 
 @dataclass(frozen=True)

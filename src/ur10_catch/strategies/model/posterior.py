@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..config import CatchConfig, NoiseConfig
+from ...config import CatchConfig, NoiseConfig
 from .forward import Reading, ThrowSpace
 from .projection import ProjectionConfig, project
 

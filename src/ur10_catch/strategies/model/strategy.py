@@ -17,13 +17,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..arm import Arm
-from ..bullet import BulletScene
-from ..config import CatchConfig, NoiseConfig
-from ..feedback import MoveResult
-from ..profiles import EXACT, Profile
+from ...config import CatchConfig, NoiseConfig
+from ...game.arm import Arm
+from ...game.feedback import MoveResult
+from ...game.profiles import EXACT, Profile
+from ...robot.bullet import BulletScene
+from ..base import Log, Strategy, ThrowCaught
 from .aim import Aim, AimConfig, Target
-from .base import Log, Strategy, ThrowCaught
 from .choose import Choice, ChoiceConfig, choose_catch
 from .fit import FitConfig, TrajectoryFit
 from .forward import Reading, ThrowSpace

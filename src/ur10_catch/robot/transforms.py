@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .exceptions import MoveRefused
+from ..exceptions import MoveRefused
 
 
 @dataclass(frozen=True)

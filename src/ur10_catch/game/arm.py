@@ -10,8 +10,8 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
+from ..robot.transforms import Pose, axis_rotation, matrix_to_quat, quat_to_matrix
 from .feedback import Feedback, MoveResult
-from .transforms import Pose, axis_rotation, matrix_to_quat, quat_to_matrix
 from .world import World
 
 AXES = {"x": 0, "y": 1, "z": 2}
