@@ -15,7 +15,7 @@ from PIL import Image
 from ur10_catch.bench import results, ros_bench
 from ur10_catch.bench.cli import main, options_from, parser
 from ur10_catch.bench.recording import RecordOptions, record_throw
-from ur10_catch.bench.ros_bench import Processes, RosBenchError, RosOptions, free_port, ros_environment
+from ur10_catch.bench.ros_bench import Processes, RosBenchError, free_port, ros_environment
 from ur10_catch.bench.suite import throw_from_list
 from ur10_catch.bench.table import summarise_one
 from ur10_catch.strategies import STRATEGIES
@@ -167,38 +167,15 @@ def test_ros_client_says_when_the_simulation_never_comes_up():
 
 @pytest.mark.skipif(NO_ROS, reason="needs the catkin workspace (make setup) and rospy in this Python")
 def test_ros_mode_matches_in_process(tmp_path, seed_11):
-    doc = run_bench(tmp_path, "--seed", "11", "--throws", "2", "--ros", "--ros-throws", "2", "--floor-calls", "30",
-                   "--ros-setup", str(SETUP),
-                   "--ros-rounds", "2")
+    doc = run_bench(tmp_path, "--seed", "11", "--throws", "2", "--ros", "--ros-throws", "2",
+                   "--ros-setup", str(SETUP), "--ros-rounds", "2")
     ros = doc["ros"]
+    assert list(ros) == ["throws", "records", "comparison"]   # no floors measured beside (tools/speed.py's)
     assert ros["throws"] == 2 and len(ros["records"]) == 2
-    assert set(ros["floor_ms"]) == {"canned", "canned_and_publishes", "canned_and_thread_publishes"}
-    assert all(0 < ms < 1000 for ms in ros["floor_ms"].values())
     row = ros["comparison"][0]
-    assert 0 < row["process_boundary_ms_per_move"] < 100
     assert row["rounds"] == 2 and row["same_outcome"] == 2 and row["ros_ms_per_move"] > 0 and row["moves"] == sum(
         r["moves"] for r in doc["records"])
     assert [r["throw"] for r in ros["records"]] == [r["throw"] for r in seed_11["records"][:2]]
-
-
-def test_each_strategy_gets_its_own_process_boundary_on_the_same_throws(monkeypatch):
-    from ur10_catch.bench import ipc_floor
-    from ur10_catch.bench.suite import make_suite
-
-    seen, real = [], ipc_floor.measure
-
-    def measure(options, sim, suite):
-        seen.append((options.strategy, options.strategy_options, len(suite)))
-        return real(options, sim, suite)
-    monkeypatch.setattr(ipc_floor, "measure", measure)
-    options = options_from(parser().parse_args(["--max-moves", "40", "--seed", "5", "--strategies", "greedy",
-                                                "--strategy-options", "{home_selection: fixed}"]))
-    ms = ros_bench.process_boundary("greedy", options, RosOptions(floor_rounds=1), make_suite(2, 5, options.sim))
-    assert seen == [("greedy", {"home_selection": "fixed"}, 2)] and 0 < ms < 100
-    row = {"strategy": "greedy", "throws": 2, "caught_over_ros": 2, "moves": 9, "same_outcome": 2,
-           **dict.fromkeys(ros_bench.MEDIAN_KEYS, 1.0), "process_boundary_ms_per_move": ms}
-    headings, (cells,) = ros_bench.ros_cells({"comparison": [row]})
-    assert cells[headings.index("any process boundary ms/move")] == f"{ms:.2f}"
 
 
 def test_paired_rounds_give_the_median_of_each_rounds_own_overhead():
@@ -227,3 +204,11 @@ def test_the_floor_client_s_figure_is_found_past_rospy_s_shutdown_error():
     assert _ms_per_call(log) == 0.1234
     with pytest.raises(RuntimeError, match="printed no figure"):
         _ms_per_call("AttributeError: 'Thread' object has no attribute 'isAlive'")
+
+
+def test_the_ros_table_has_no_floor_columns():
+    row = {"strategy": "greedy", "throws": 2, "caught_over_ros": 2, "moves": 9, "same_outcome": 2,
+           **dict.fromkeys(ros_bench.MEDIAN_KEYS, 1.0)}
+    headings, (cells,) = ros_bench.ros_cells({"comparison": [row]})
+    assert len(headings) == len(cells) and not any("boundary" in h or "floor" in h for h in headings)
+    assert cells[headings.index("ROS overhead ms/move")] == "1.00"

@@ -76,9 +76,6 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--ros", action="store_true", help="also run the first --ros-throws throws through the real "
                                                       "nodes and report the ROS cost per move")
     p.add_argument("--ros-throws", type=int, default=10, help="throws per strategy over ROS (default 10)")
-    p.add_argument("--floor-calls", type=int, default=RosOptions.floor_calls, metavar="N",
-                   help="with --ros, also measure rospy's own floor per move (ur10_catch.ros.floor_bench) with N calls "
-                        f"per round (default {RosOptions.floor_calls}; 0: not measured)")
     p.add_argument("--ros-rounds", type=int, default=RosOptions.rounds, metavar="N",
                    help=f"with --ros, paired ROS and in-process rounds, figures their medians (default "
                         f"{RosOptions.rounds})")
@@ -185,13 +182,10 @@ def _over_ros(args, options: BenchOptions, suite: list) -> tuple:
     """(the JSON ros section, its table cells, failed rows) of the --ros comparison, printed."""
     from .ros_bench import RosOptions, compare, failures, ros_cells
     section = compare(options, RosOptions(throws=args.ros_throws, timeout_s=args.ros_timeout,
-                                          floor_calls=args.floor_calls, rounds=args.ros_rounds,
-                                          setup_bash=args.ros_setup), suite)
+                                          rounds=args.ros_rounds, setup_bash=args.ros_setup), suite)
     cells = ros_cells(section)
     _say("\nover ROS (same throws, own roscore and throw_sim):")
     _say(text_table([], cells))
-    if section.get("floor_ms"):
-        _say("rospy's own floor per move: " + ", ".join(f"{k} {v:.3f} ms" for k, v in section["floor_ms"].items()))
     for row in failures(section):
         print(f"ur10_catch.bench: over ROS, {row['error']}", file=sys.stderr)
     return section, cells, failures(section)

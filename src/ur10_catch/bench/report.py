@@ -105,20 +105,6 @@ def _other_suite_lines(doc: dict) -> list:
     return out
 
 
-def _floor_lines(floor: dict | None) -> list:
-    """rospy's own floor per move beside the overhead, when it was measured."""
-    if not floor:
-        return []
-    return ["rospy's own floor, measured the same way just after (`python -m ur10_catch.ros.floor_bench`: its "
-            "own master on loopback, a persistent MovePose service, median of interleaved rounds): "
-            f"{floor['canned']:.3f} ms per call with a canned reply, {floor['canned_and_thread_publishes']:.3f} ms "
-            "with the six state topics published by a thread after each call, as the simulation node does. "
-            "The column \"any process boundary\" is what the same strategy's moves cost over any process "
-            "boundary, no ROS (`python -m ur10_catch.bench.ipc_floor --strategy NAME`: the same throws with the "
-            "World in a forked child over a pipe, minus in-process, median of interleaved rounds): a move after "
-            "long thinking wakes a colder process than one of a run of quick moves.", ""]
-
-
 def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list | None = None,
            ros_table: str | None = None, recording=None, move_profile: list | None = None) -> str:
     """The Markdown text of the report."""
@@ -157,8 +143,7 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
                 "is the arm's move as the strategy sees it (in-process: the simulation's planning, path checks and "
                 "feedback; over ROS: the same in the node, plus the service round trip); ROS overhead = move call "
                 "ms over ROS minus in-process, the strategy's own thinking left out (target: at most 0.3 ms). The "
-                "whole-run ms/move columns include the thinking, which varies from run to run.", "", ros_table, "",
-                *_floor_lines(doc["ros"].get("floor_ms"))]
+                "whole-run ms/move columns include the thinking, which varies from run to run.", "", ros_table, ""]
         for row in (c for c in doc["ros"]["comparison"] if c.get("error")):
             out += [f"{row['strategy']} failed over ROS:", "", "```", row["error"], "```", ""]
     out += ["## Scaling", "",

@@ -34,11 +34,7 @@ TOP_FIELDS = (
                               "(per strategy: in_process_ms_per_move, ros_ms_per_move, ratio, "
                               "move_call_ms_in_process, move_call_ms_over_ros, overhead_ms_per_move: medians over "
                               "the paired ROS and in-process rounds, the overhead that of the rounds' own "
-                              "differences; same_outcome: the worst round's; rounds: --ros-rounds; "
-                              "process_boundary_ms_per_move: what any process boundary costs the strategy per move, "
-                              "bench.ipc_floor's overhead on the same throws, null with --floor-calls 0), and "
-                              "floor_ms (rospy's own floor per move, ms, by variant: "
-                              "canned, canned_and_publishes, canned_and_thread_publishes; null with --floor-calls 0)"),
+                              "differences; same_outcome: the worst round's; rounds: --ros-rounds)"),
 )
 
 # (field, JSON type, meaning): one per-throw record.

@@ -48,9 +48,7 @@ class RosOptions:
     # thread, and with no pause that work shares the interpreter with sending the catching move's response,
     # which then measured about 3 ms slower; the pause itself is spent outside any measured move.
     catch_pause_s: float = 0.05
-    floor_calls: int = 1000          # rospy's own floor (ros.floor_bench), measured beside: calls per round
     rounds: int = 3                  # paired ROS and in-process rounds; the figures are their medians
-    floor_rounds: int = 3
     setup_bash: Path | None = None   # a workspace's setup.bash to source; None: this environment, already sourced
 
 
@@ -247,25 +245,7 @@ def compare(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
         mine = [[r for r in run if r.strategy == name] for run in local]
         rows.append(_median_row([_row(name, throws, there[name], mine[i], mine[i + 1])
                                  for i, there in enumerate(over_ros)]))
-    floor = None
-    if ros.floor_calls > 0:
-        from ..ros.floor_bench import measure  # child processes too; no rospy in this one
-        floor = measure(ros.floor_calls, ros.floor_rounds, ros.setup_bash)
-        for row in rows:
-            row["process_boundary_ms_per_move"] = None if row.get("error") else process_boundary(
-                row["strategy"], options, ros, suite[:throws])
-    return {"throws": throws, "records": records, "comparison": rows, "floor_ms": floor}
-
-
-def process_boundary(strategy: str, options: BenchOptions, ros: RosOptions, suite: list) -> float:
-    """What any process boundary costs ``strategy`` per move (ms) on the same throws: bench.ipc_floor's
-    overhead (the World in a forked child over a pipe, no ROS). Per strategy: a move after long thinking
-    (the model's) wakes a colder process than one of a run of quick moves (greedy's)."""
-    from .ipc_floor import IpcOptions
-    from .ipc_floor import measure as pipe_measure
-    return pipe_measure(IpcOptions(throws=len(suite), rounds=ros.floor_rounds, strategy=strategy, seed=options.seed,
-                                   max_moves=options.max_moves, strategy_options=options.options_of(strategy)),
-                        options.sim, suite)["overhead"]
+    return {"throws": throws, "records": records, "comparison": rows}
 
 
 def failures(section: dict) -> list:
@@ -284,13 +264,8 @@ ROS_COLUMNS = (
     ("move call ms in-process", lambda c: f"{c['move_call_ms_in_process']:.2f}"),
     ("move call ms over ROS", lambda c: f"{c['move_call_ms_over_ros']:.2f}"),
     ("ROS overhead ms/move", lambda c: f"{c['overhead_ms_per_move']:.2f}"),
-    ("any process boundary ms/move", lambda c: _ms(c.get("process_boundary_ms_per_move"))),
     ("same outcome as in-process", lambda c: f"{c['same_outcome']}/{c['throws']}"),
 )
-
-
-def _ms(value: float | None) -> str:
-    return "-" if value is None else f"{value:.2f}"
 
 
 def _cells_of(row: dict) -> list:
