@@ -5,6 +5,9 @@ from __future__ import annotations
 import ur10_catch  # noqa: F401  before numpy: it holds BLAS to one thread, as in every process it starts
 
 # isort: split
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -19,6 +22,11 @@ if not hasattr(Rotation, "as_matrix"):
     Rotation.as_matrix, Rotation.from_matrix = Rotation.as_dcm, Rotation.from_dcm
 if not hasattr(Rotation, "magnitude"):
     Rotation.magnitude = lambda self: np.linalg.norm(self.as_rotvec(), axis=-1)
+
+# The measuring instruments are a checkout's tools/ (its package measure), not installed: their tests import them
+# from there.
+TOOLS = Path(__file__).resolve().parents[1] / "tools"
+sys.path.insert(0, str(TOOLS))
 
 # URDF joint limits (rad), the numbers: +-2 pi on every joint but the elbow (+-pi).
 LOWER = np.array([-2 * np.pi, -2 * np.pi, -np.pi, -2 * np.pi, -2 * np.pi, -2 * np.pi])

@@ -110,12 +110,13 @@ def test_an_unknown_strategy_is_refused(capsys):
     assert "unknown strategy 'no_such'" in capsys.readouterr().err
 
 
-@pytest.mark.skipif(importlib.util.find_spec("gymnasium") is None,
-                    reason="the report times the Gymnasium env: gymnasium is not installed")
 def test_report_embeds_table_and_plots(tmp_path):
     doc = run_bench(tmp_path, "--seed", "11", "--report", str(tmp_path / "docs"))
     text = (tmp_path / "docs" / "benchmarks.md").read_text()
-    assert doc["command"] in text and "| strategy |" in text and "moves/s" in text
+    assert doc["command"] in text and "| strategy |" in text
+    moves_per_s = doc["summary"][0]["moves_per_s"]
+    assert f"- greedy's moves in the run above: {moves_per_s:.0f} moves/s per process" in text
+    assert "`python tools/speed.py moves`" in text   # the simulation's own speed: the tools', not measured here
     links = [line.split("](")[1].rstrip(")") for line in text.splitlines() if line.startswith("![")]
     assert len(links) == 3
     for link in links:
@@ -196,14 +197,11 @@ def test_also_profile_runs_the_course_model_beside_the_first(tmp_path, seed_11):
     assert all(r["throw"][:3] == [0.0, 0.0, 2.0] for r in course["records"])   # the staff's launch point
 
 
-def test_the_floor_client_s_figure_is_found_past_rospy_s_shutdown_error():
-    """Debian 11's rospy 1.15 on Python 3.9 prints an error after the client's figure as it shuts down."""
-    from ur10_catch.ros.floor_bench import FIGURE, _ms_per_call
-    log = (f"{FIGURE} 0.1234\nException in thread Thread-3:\n"
-           "AttributeError: 'Thread' object has no attribute 'isAlive'\n")
-    assert _ms_per_call(log) == 0.1234
-    with pytest.raises(RuntimeError, match="printed no figure"):
-        _ms_per_call("AttributeError: 'Thread' object has no attribute 'isAlive'")
+@pytest.mark.parametrize("flag", ["--speed", "--profile-moves", "--floor-calls=30"])
+def test_the_instruments_are_the_tools_not_the_bench_s_flags(flag, capsys):
+    with pytest.raises(SystemExit):
+        parser().parse_args([flag])
+    assert "unrecognized arguments" in capsys.readouterr().err
 
 
 def test_the_ros_table_has_no_floor_columns():

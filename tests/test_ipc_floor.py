@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from ur10_catch.bench.ipc_floor import Child, IpcOptions, ms_per_move, run_records
+from measure.ipc_floor import Child, IpcOptions, ms_per_move, run_records
+
 from ur10_catch.bench.suite import make_suite
 from ur10_catch.config import SimConfig
 

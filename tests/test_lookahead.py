@@ -1,10 +1,10 @@
-"""bench.lookahead: the posterior after readings not taken, and the held-out two-move shares."""
+"""tools/lookahead.py: the posterior after readings not taken, and the held-out two-move shares."""
 
 from __future__ import annotations
 
 import numpy as np
+from measure.lookahead import caught, look_ahead, mean_moves
 
-from ur10_catch.bench.lookahead import caught, look_ahead, mean_moves
 from ur10_catch.bench.suite import make_suite
 from ur10_catch.bench.worker import fresh_world
 from ur10_catch.config import SimConfig

@@ -1,13 +1,11 @@
-"""The "where the time goes" table: every part of a move timed, the functions restored after, and the
-report rendering the table when the data is there (and not when it is not)."""
+"""tools/speed.py profile, "where the time goes": every part of a move timed, the functions restored after, and
+the table's lines."""
 
 from __future__ import annotations
 
-from pathlib import Path
+from measure.move_profile import PARTS, REST, profile_moves, table_lines
+from measure.moves import SpeedOptions
 
-from ur10_catch.bench.move_profile import PARTS, REST, profile_moves, table_lines
-from ur10_catch.bench.report import render
-from ur10_catch.bench.speed import SpeedOptions
 from ur10_catch.game import world
 from ur10_catch.robot import kinematics
 
@@ -22,15 +20,8 @@ def test_every_part_is_timed_and_the_functions_are_restored():
     assert kinematics.nearest_solution.__name__ == "nearest_solution" and world.World.measure.__name__ == "measure"
 
 
-def doc() -> dict:
-    return {"command": "python -m ur10_catch.bench --report docs/", "created": "today",
-            "suite": {"throws": 1, "seed": 1, "max_moves": 3, "profile": "exact"}, "workers": 1,
-            "wall_time_s": 1.0}
-
-
-def test_the_report_holds_the_table_when_profiled():
+def test_the_table_has_a_line_per_part_and_the_whole_move_last():
     lines = table_lines(profile_moves(SpeedOptions(moves=10)))
-    text = render(doc(), [], Path("."), {}, ["moves/s: 1"], move_profile=lines)
-    assert "### Where the time goes" in text
-    assert "\n".join(lines) in text and "| IK (kinematics.nearest_solution) |" in text
-    assert "### Where the time goes" not in render(doc(), [], Path("."), {}, ["moves/s: 1"])
+    assert lines[:2] == ["| part of a move | µs per move | share |", "|---|---:|---:|"]
+    assert len(lines) == 2 + len(PARTS) + 2 and "| IK (kinematics.nearest_solution) |" in lines[2]
+    assert lines[-1].startswith("| whole move |") and lines[-1].endswith("| 100% |")

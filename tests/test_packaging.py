@@ -121,3 +121,30 @@ def test_pyproject_requires_every_import_outside_ros():
 def test_pyproject_gives_every_dependency_a_lower_bound(module):
     text = (ROOT / "pyproject.toml").read_text()
     assert re.search(rf'"{PIP_NAMES[module]}>=[0-9]', text), module
+
+
+def _imported_modules(path: Path) -> set:
+    """The modules ``path`` imports, absolute (relative imports resolved against its package)."""
+    package = ".".join(path.relative_to(ROOT / "src").with_suffix("").parts[:-1])
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = ".".join(package.split(".")[:len(package.split(".")) - node.level + 1]) if node.level else ""
+            found.add(".".join(p for p in (base, node.module or "") if p))
+    return found
+
+
+def test_the_measuring_instruments_are_not_installed():
+    """tools/ (the instruments, package measure) is the checkout's: src/ never imports it, and outside ros/
+    nothing imports ros/ (its tools import the package, not the other way)."""
+    for path in PACKAGE.rglob("*.py"):
+        modules = _imported_modules(path)
+        assert not {m for m in modules if m.split(".")[0] in ("measure", "tools", "speed")}, path
+        if PACKAGE / "ros" not in path.parents:
+            assert not {m for m in modules if m.startswith("ur10_catch.ros")}, path
+    text = (ROOT / "pyproject.toml").read_text()
+    scripts = text[text.index("[project.scripts]"):].split("\n\n")[0].splitlines()[1:]
+    assert scripts and all(re.fullmatch(r'[\w-]+ = "ur10_catch[\w.]*:\w+"', line) for line in scripts), scripts
+    assert not re.search(r"\btools\b", (ROOT / "setup.py").read_text())

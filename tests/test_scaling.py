@@ -1,8 +1,9 @@
-"""The scaling bench's table: speed-ups against the one-worker run of the same size, records compared."""
+"""tools/scaling.py's table: speed-ups against the one-worker run of the same size, records compared."""
 
 from __future__ import annotations
 
-from ur10_catch.bench.scaling import ScalingRow, outcomes, table
+from measure.scaling import ScalingRow, outcomes, table
+
 from ur10_catch.game.runner import ThrowRecord
 
 

@@ -1,10 +1,10 @@
-"""bench.targets: a cell's pass rule, and the calibration table (forecast catch scores against catches)."""
+"""tools/targets.py: a cell's pass rule, and the calibration table (forecast catch scores against catches)."""
 
 from __future__ import annotations
 
 import numpy as np
+from measure.targets import CELLS, Cell, calibration_table, run_cell
 
-from ur10_catch.bench.targets import CELLS, Cell, calibration_table, run_cell
 from ur10_catch.config import NoiseConfig
 
 

@@ -1,10 +1,11 @@
-"""Old and new code side by side on bench.targets' cells: ``python tools/compare_targets.py OLD_TREE NEW_TREE``.
+"""Old and new code side by side on tools/targets.py's cells: ``python tools/compare_targets.py OLD_TREE NEW_TREE``.
 
 A measuring instrument, not part of the package. Each round runs every cell once in each tree, the two
 interleaved (their order swapped every round), each in a fresh process with the tree's ``src`` first on
-PYTHONPATH; the table gives per cell the median over rounds of each tree's ms a throw, their ratio, and the
-catches and moves of each (the same every round: the suites are seeded). Shared, noisy machines make one
-run's absolute figures unreliable; the ratio from one interleaved run is the figure to quote.
+PYTHONPATH, running the tree's tools/targets.py (a tree from before tools/: ``-m ur10_catch.bench.targets``);
+the table gives per cell the median over rounds of each tree's ms a throw, their ratio, and the catches and
+moves of each (the same every round: the suites are seeded). Shared, noisy machines make one run's absolute
+figures unreliable; the ratio from one interleaved run is the figure to quote.
 """
 
 from __future__ import annotations
@@ -21,11 +22,17 @@ LINE = re.compile(r"caught\s+(?P<caught>[\d.]+)%\s+moves mean (?P<mean>[\d.]+) m
 NAMES = ("exact", "exact noisy", "coursework", "coursework noisy")
 
 
+def targets_command(tree: str) -> list:
+    """How ``tree`` runs the targets: its tools/targets.py, or an old tree's module ur10_catch.bench.targets."""
+    script = os.path.join(os.path.abspath(tree), "tools", "targets.py")
+    return [sys.executable, script] if os.path.isfile(script) else [sys.executable, "-m", "ur10_catch.bench.targets"]
+
+
 def run_cell(tree: str, cell: int, throws: int, seed: int) -> dict:
-    """One cell of bench.targets in ``tree`` (a checkout): its figures parsed from the line it prints."""
+    """One cell of the targets in ``tree`` (a checkout): its figures parsed from the line it prints."""
     env = dict(os.environ, PYTHONPATH=os.path.join(os.path.abspath(tree), "src"))
-    out = subprocess.run([sys.executable, "-m", "ur10_catch.bench.targets", "--throws", str(throws), "--seed",
-                          str(seed), "--cells", str(cell)], env=env, capture_output=True, text=True, check=True)
+    out = subprocess.run([*targets_command(tree), "--throws", str(throws), "--seed", str(seed), "--cells", str(cell)],
+                         env=env, capture_output=True, text=True, check=True)
     found = LINE.search(out.stdout)
     if found is None:
         raise SystemExit(f"no figures in {tree}'s output:\n{out.stdout}{out.stderr}")

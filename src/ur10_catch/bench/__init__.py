@@ -21,6 +21,8 @@ angle_noise_deg}, ``workers``, ``wall_time_s``, ``strategies``, ``summary`` (the
 after the fact) and ``trace`` (after each move: distance m, angle deg, tool0 x, y, z m).
 
 Modules: options (settings), suite (seeded throws), worker (runs), sweep (grids of settings), table,
-results (JSON), plots, recording (GIF), speed (moves/IK/collision checks per second), report
-(docs/benchmarks.md), ros_bench (--ros; rospy only in the child process ``ur10_catch.ros.bench_client``), cli.
+results (JSON), plots, recording (GIF), report (docs/benchmarks.md), ros_bench (--ros, and the process
+plumbing the tools share; rospy only in the child process ``ur10_catch.ros.bench_client``), cli. The
+measuring instruments (the simulation's speed, latency tails, floors, scaling, issue 11's targets) are a
+checkout's tools/, not part of the package.
 """

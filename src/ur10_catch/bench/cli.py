@@ -68,11 +68,6 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--record", metavar="FILE.gif", help="render one throw of the first strategy as a GIF")
     p.add_argument("--record-throw", type=int, default=None, metavar="INDEX",
                    help="the suite index to record (default: the first throw every strategy caught)")
-    p.add_argument("--speed", action="store_true", help="also measure moves, IK and collision checks per second "
-                                                        "(always done with --report)")
-    p.add_argument("--profile-moves", action="store_true",
-                   help="also time the parts of a move (IK, path checks, feedback, forward kinematics, the rest) "
-                        "and print where the time goes (always done with --report)")
     p.add_argument("--ros", action="store_true", help="also run the first --ros-throws throws through the real "
                                                       "nodes and report the ROS cost per move")
     p.add_argument("--ros-throws", type=int, default=10, help="throws per strategy over ROS (default 10)")
@@ -191,22 +186,6 @@ def _over_ros(args, options: BenchOptions, suite: list) -> tuple:
     return section, cells, failures(section)
 
 
-def _speed(options: BenchOptions) -> list:
-    from ..envs.speed import speed_lines as env_speed_lines
-    from .speed import measure_speed, speed_lines
-    lines = speed_lines(measure_speed(sim=options.sim))
-    lines += [f"Gymnasium env (ur10_catch/Catch-v0, random actions), {line}" for line in env_speed_lines(3000)]
-    _say("\nspeed of the simulation, one process:\n  " + "\n  ".join(lines))
-    return lines
-
-
-def _move_profile(options: BenchOptions) -> list:
-    from .move_profile import profile_moves, table_lines
-    lines = table_lines(profile_moves(sim=options.sim))
-    _say("\nwhere a move's time goes, one process:\n" + "\n".join(lines))
-    return lines
-
-
 def run(args, command: str) -> int:
     """The whole run: 0, or 1 when a strategy failed over ROS (everything else is written all the same)."""
     options = options_from(args)
@@ -222,13 +201,11 @@ def run(args, command: str) -> int:
                            sweep_section)
     if args.json:
         _say(f"records: {results.write(args.json, doc)}")
-    speed = _speed(options) if args.speed or args.report else None
-    move_profile = _move_profile(options) if args.profile_moves or args.report else None
     images, recording = _pictures(args, options, doc, summaries)
     if args.report:
         from .report import write_report
         table = markdown_table([], ros_text) if ros_text else None
-        _say(f"report: {write_report(args.report, doc, summaries, images, speed, table, recording, move_profile)}")
+        _say(f"report: {write_report(args.report, doc, summaries, images, table, recording)}")
     return 1 if failed else 0
 
 

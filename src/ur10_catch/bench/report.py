@@ -1,7 +1,7 @@
 """docs/benchmarks.md: written by ``python -m ur10_catch.bench --report docs/``, never by hand.
 
 Holds the command, the machine, the summary table, the sweep (its matrix, plot and cells' tables), the
-speed figures, the ROS comparison when run, the plots (relative PNG links), the recording when it lies in
+run's moves per second, the ROS comparison when run, the plots (relative PNG links), the recording when it lies in
 the report folder, and the JSON schema.
 """
 
@@ -105,8 +105,21 @@ def _other_suite_lines(doc: dict) -> list:
     return out
 
 
-def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list | None = None,
-           ros_table: str | None = None, recording=None, move_profile: list | None = None) -> str:
+def _speed_lines(summaries: list) -> list:
+    """Each strategy's moves per second in the run; the simulation's own figures are the tools' (a checkout's)."""
+    if not summaries:
+        return []
+    return ["## Speed of the simulation", "",
+            *[f"- {x.strategy}'s moves in the run above: {x.moves_per_s:.0f} moves/s per process "
+              "(strategy included)" for x in summaries], "",
+            "The simulation's own speed (moves, IK solves, collision checks and feedback per second, the Gymnasium "
+            "env's steps) and where a move's time goes are measured apart, not by this run, with a checkout's "
+            "tools: `python tools/speed.py moves`, `python tools/speed.py env`, `python tools/speed.py profile` "
+            "(tools/README.md).", ""]
+
+
+def render(doc: dict, summaries: list, folder: Path, images: dict, ros_table: str | None = None,
+           recording=None) -> str:
     """The Markdown text of the report."""
     s = doc["suite"]
     out = ["# Benchmarks", "",
@@ -122,18 +135,7 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
            *_other_suite_lines(doc),
            "Wall time per move is the strategy's thinking plus the simulation's planning, path checks and "
            "feedback, in one process; simulated time is what a UR controller would take for the moves.", "",
-           *_sweep_lines(doc, folder, images)]
-    if speed:
-        out += ["## Speed of the simulation", "",
-                "One process, headless (`ur10_catch.bench.speed`, seeded):", "",
-                *[f"- {line}" for line in speed],
-                *[f"- {x.strategy}'s moves in the run above: {x.moves_per_s:.0f} moves/s per process "
-                  "(strategy included)" for x in summaries], ""]
-    if move_profile:
-        out += ["### Where the time goes", "",
-                "The same relative moves with each part timed apart (`--profile-moves`; the timing adds a "
-                "little to every part, so compare the parts, not the total, with the moves/s above):", "",
-                *move_profile, ""]
+           *_sweep_lines(doc, folder, images), *_speed_lines(summaries)]
     if ros_table:
         out += ["## The same over ROS", "",
                 f"The first {doc['ros']['throws']} throws of the suite through the real nodes (own roscore, "
@@ -148,8 +150,8 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
             out += [f"{row['strategy']} failed over ROS:", "", "```", row["error"], "```", ""]
     out += ["## Scaling", "",
             "Cost per throw against suite size and worker count, and what a second worker gains: "
-            "[scaling.md](scaling.md) (`python -m ur10_catch.bench.scaling`, which runs the bench six times, so "
-            "not part of this run).", ""]
+            "[scaling.md](scaling.md) (`python tools/scaling.py` in a checkout, which runs the bench six times, "
+            "so not part of this run).", ""]
     out += ["## Plots", ""]
     titles = {"moves": "Moves per throw", "errors": "Errors against move number",
               "throw3d": "One throw in 3D: trajectory, tool paths, catch points"}
@@ -168,11 +170,11 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, speed: list |
     return "\n".join(out)
 
 
-def write_report(folder, doc: dict, summaries: list, images: dict, speed: list | None = None,
-                 ros_table: str | None = None, recording=None, move_profile: list | None = None) -> Path:
+def write_report(folder, doc: dict, summaries: list, images: dict, ros_table: str | None = None,
+                 recording=None) -> Path:
     """Write ``folder``/benchmarks.md and return its path."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "benchmarks.md"
-    path.write_text(render(doc, summaries, folder, images, speed, ros_table, recording, move_profile))
+    path.write_text(render(doc, summaries, folder, images, ros_table, recording))
     return path

@@ -12,7 +12,7 @@ from ..robot.transforms import Pose
 from .throws import Throw, fall_time
 
 # Throws x poses per block of errors_array, so that a block's M x N temporaries (8 bytes an element) stay in
-# the cache. Measured (best of 5, tests/errors_speed.py's inputs): 250 x 160 took 7.5 ms in blocks of 10240,
+# the cache. Measured (best of 5, tools/speed.py errors' inputs): 250 x 160 took 7.5 ms in blocks of 10240,
 # 8.0 of 8192, 8.8 of 12288, 10.3 of 16384; 60000 x 1 11.4 ms in blocks of 10240, 12.2 of 8192, 10.7 of 16384.
 BLOCK_ELEMENTS = 10240
 

@@ -3,7 +3,8 @@
 ``python -m ur10_catch.viz.pictures [OUT.png]`` opens PyBullet's GUI on Xvfb, lets the greedy strategy make a
 few moves of a throw (profile coursework, the throw revealed) with the readings drawn (``gui_drawing``)
 and writes a screenshot (ImageMagick's ``import``), docs/img/pybullet.png by default. The RViz picture
-is ``ur10_catch.ros.rviz_picture``; both use ``Xvfb`` from here.
+is a checkout's ``python tools/rviz_picture.py``; both use ``xvfb`` and ``screenshot`` from here, as do the
+rostests (tests/ros_viz_checks.py).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The docs' RViz picture: a throw being worked on, seen in RViz (rviz/catch.rviz) on a private X server.
 
-``python -m ur10_catch.ros.rviz_picture OUT.png`` (in a sourced workspace) starts Xvfb, a ROS master on a
+``python tools/rviz_picture.py OUT.png`` (in a sourced workspace) starts Xvfb, a ROS master on a
 free loopback port (no rosout, as the bench does), ``sim.launch rviz:=true reveal_throw:=true`` on it, then
 makes a few moves of the greedy strategy from this process and writes a screenshot. Everything it starts is
 stopped in a ``finally``.
@@ -16,12 +16,12 @@ from pathlib import Path
 
 import rospy
 
-from ..bench.ros_bench import Processes, RosOptions, free_port, ros_environment, wait_for_master
-from ..game.profiles import COURSEWORK
-from ..game.runner import run_throw
-from ..strategies import make_strategy
-from ..viz.pictures import PictureOptions, screenshot, xvfb
-from .arm_client import RosArm
+from ur10_catch.bench.ros_bench import Processes, RosOptions, free_port, ros_environment, wait_for_master
+from ur10_catch.game.profiles import COURSEWORK
+from ur10_catch.game.runner import run_throw
+from ur10_catch.ros.arm_client import RosArm
+from ur10_catch.strategies import make_strategy
+from ur10_catch.viz.pictures import PictureOptions, screenshot, xvfb
 
 
 def rviz_picture(path: Path, options: PictureOptions | None = None, ros: RosOptions | None = None) -> Path:
@@ -57,7 +57,7 @@ def _work_on_a_throw(env: dict, options: PictureOptions) -> None:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python tools/rviz_picture.py", description=__doc__.splitlines()[0])
     parser.add_argument("out", type=Path, help="the PNG to write, e.g. docs/img/rviz.png")
     parser.add_argument("--seed", type=int, default=PictureOptions.seed)
     parser.add_argument("--moves", type=int, default=PictureOptions.moves)

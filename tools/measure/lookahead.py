@@ -1,4 +1,4 @@
-"""How far a two-move lookahead could take the model on exact readings: ``python -m ur10_catch.bench.lookahead``.
+"""How far a two-move lookahead could take the model on exact readings: ``python tools/lookahead.py``.
 
 After each throw's start reading, the ``candidates`` best-scoring first catch poses (strategies.choose's,
 reach ignored) are each judged by throws drawn from the posterior: caught there on move 1, or else by the
@@ -17,14 +17,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import CatchConfig, SimConfig
-from ..game.arm import InProcessArm
-from ..game.profiles import profile_named
-from ..strategies.model.choose import ChoiceConfig, candidate_poses
-from ..strategies.model.forward import Reading, ThrowSpace
-from ..strategies.model.posterior import Posterior
-from .suite import make_suite
-from .worker import fresh_world
+from ur10_catch.bench.suite import make_suite
+from ur10_catch.bench.worker import fresh_world
+from ur10_catch.config import CatchConfig, SimConfig
+from ur10_catch.game.arm import InProcessArm
+from ur10_catch.game.profiles import profile_named
+from ur10_catch.strategies.model.choose import ChoiceConfig, candidate_poses
+from ur10_catch.strategies.model.forward import Reading, ThrowSpace
+from ur10_catch.strategies.model.posterior import Posterior
 
 
 @dataclass(frozen=True)
@@ -82,7 +82,7 @@ def mean_moves(on_first: float, within_two: float) -> float:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python tools/lookahead.py", description=__doc__.splitlines()[0])
     parser.add_argument("--throws", type=int, default=30)
     parser.add_argument("--seed", type=int, default=777, help="of the suite")
     parser.add_argument("--candidates", type=int, default=16, help="first poses looked ahead from, best-scoring first")

@@ -1,7 +1,7 @@
 """How long a fresh tf listener takes to find base -> tool0, the way course controllers read the pose.
 
 With a simulation running (``roslaunch ur10_catch sim.launch``), in a sourced shell:
-``python -m ur10_catch.ros.tf_latency --listeners 20`` prints the median and the worst time (s) from
+``python tools/speed.py tf --listeners 20`` prints the median and the worst time (s) from
 creating a ``tf2_ros.TransformListener`` to its first ``lookup_transform('base', 'tool0', Time(0))``.
 A measurement, not a test: the figure depends on the machine's load.
 """
@@ -16,7 +16,7 @@ import numpy as np
 import rospy
 import tf2_ros
 
-from ..robot.kinematics import BASE_FRAME, TOOL_FRAME
+from ur10_catch.robot.kinematics import BASE_FRAME, TOOL_FRAME
 
 
 def first_lookup_s(timeout_s: float) -> float:
@@ -30,11 +30,14 @@ def first_lookup_s(timeout_s: float) -> float:
     return elapsed
 
 
+PROG = "python tools/speed.py tf"
+
+
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     parser.add_argument("--listeners", type=int, default=20, help="fresh listeners to time (default 20)")
     parser.add_argument("--timeout", type=float, default=5.0, help="s to wait for each lookup (default 5)")
-    args = parser.parse_args(rospy.myargv(sys.argv if argv is None else argv)[1:])
+    args = parser.parse_args(rospy.myargv([PROG, *(sys.argv[1:] if argv is None else argv)])[1:])
     rospy.init_node("tf_latency", anonymous=True)
     try:
         times = [first_lookup_s(args.timeout) for _ in range(args.listeners)]

@@ -5,7 +5,7 @@ every Arm call one round trip over a ``multiprocessing`` pipe (pickled arguments
 What a move costs over this minus in-process is what any out-of-process simulation costs on this machine
 (two wake-ups, a World woken cold in another process); rounds interleave pipe and in-process runs.
 
-``python -m ur10_catch.bench.ipc_floor [--throws N] [--rounds R] [--strategy NAME]`` prints ms per move.
+``python tools/speed.py ipc [--throws N] [--rounds R] [--strategy NAME]`` prints ms per move.
 """
 
 from __future__ import annotations
@@ -16,12 +16,12 @@ import statistics
 import sys
 from dataclasses import dataclass
 
-from ..config import SimConfig
-from ..game.arm import Arm, InProcessArm
-from ..game.runner import run_throw
-from ..robot.bullet import BulletScene
-from .suite import make_suite
-from .worker import fresh_world, worker_strategy
+from ur10_catch.bench.suite import make_suite
+from ur10_catch.bench.worker import fresh_world, worker_strategy
+from ur10_catch.config import SimConfig
+from ur10_catch.game.arm import Arm, InProcessArm
+from ur10_catch.game.runner import run_throw
+from ur10_catch.robot.bullet import BulletScene
 
 ARM_CALLS = ("move_j_pose", "move_l", "move_joints", "feedback", "tool_pose", "joints", "new_throw", "next_throw")
 
@@ -123,8 +123,11 @@ def measure(options: IpcOptions = IpcOptions(), sim: SimConfig | None = None, su
     return {**found, "overhead": statistics.median(p - q for p, q in zip(piped, local))}
 
 
+PROG = "python tools/speed.py ipc"
+
+
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m ur10_catch.bench.ipc_floor", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
     d = IpcOptions()
     p.add_argument("--throws", type=int, default=d.throws, help=f"throws per round (default {d.throws})")
     p.add_argument("--rounds", type=int, default=d.rounds, help=f"interleaved rounds (default {d.rounds})")

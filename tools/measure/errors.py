@@ -1,10 +1,12 @@
 """errors_array against main's (reference_impl.errors_array), side by side in one process: per shape (throws x
 poses), 5 interleaved rounds of old then new, each the best of 3 repeats; medians and their ratio.
 
-Run: ``build/venv/bin/python tests/errors_speed.py`` (seeded; throws of the exact profile's ranges)."""
+Run: ``python tools/speed.py errors`` (seeded; throws of the exact profile's ranges). The reference is the
+tests' (tests/reference_impl.py of this checkout)."""
 
 from __future__ import annotations
 
+import argparse
 import statistics
 import sys
 import timeit
@@ -12,12 +14,12 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).parent))
-import reference_impl as ref  # noqa: E402
+from ur10_catch.game.feedback import errors_array
+from ur10_catch.game.profiles import EXACT
+from ur10_catch.strategies.model.forward import ThrowSpace
 
-from ur10_catch.game.feedback import errors_array  # noqa: E402
-from ur10_catch.game.profiles import EXACT  # noqa: E402
-from ur10_catch.strategies.model.forward import ThrowSpace  # noqa: E402
+PROG = "python tools/speed.py errors"
+TESTS = Path(__file__).resolve().parents[2] / "tests"   # reference_impl.py, the tests' reference
 
 SHAPES = ((250, 160), (600, 1), (600, 3), (60000, 1))
 
@@ -35,7 +37,11 @@ def seconds(f, args: tuple, number: int) -> float:
     return min(timeit.repeat(lambda: f(*args), number=number, repeat=3)) / number
 
 
-def main(rounds: int = 5) -> None:
+def main(argv=None, rounds: int = 5) -> int:
+    argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0]).parse_args(argv)
+    sys.path.insert(0, str(TESTS))
+    import reference_impl as ref
+
     for throws, poses in SHAPES:
         args = inputs(throws, poses)
         number = max(1, 200000 // (throws * poses))
@@ -45,7 +51,8 @@ def main(rounds: int = 5) -> None:
             new.append(seconds(errors_array, args, number))
         o, n = statistics.median(old), statistics.median(new)
         print(f"{throws} x {poses}: main {o * 1e3:.3f} ms, now {n * 1e3:.3f} ms: {o / n:.2f}x")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -3,7 +3,7 @@
 
 Prints p50 / p95 / p99 / max per case in ms (perf_counter around each call); ``--cprofile`` adds where the
 time goes; ``--record FILE`` writes every outcome (throws, success, message, joints, duration) as JSON, so
-two versions of the code can be compared call for call. ``python -m ur10_catch.bench.latency --help``.
+two versions of the code can be compared call for call. ``python tools/speed.py latency --help``.
 """
 
 from __future__ import annotations
@@ -19,11 +19,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import SimConfig
-from ..game.profiles import PROFILES
-from ..game.world import World
-from ..robot import kinematics
-from ..robot.transforms import Pose
+from ur10_catch.config import SimConfig
+from ur10_catch.game.profiles import PROFILES
+from ur10_catch.game.world import World
+from ur10_catch.robot import kinematics
+from ur10_catch.robot.transforms import Pose
 
 TARGET_KINDS = ("valid", "far", "unreachable", "colliding", "long")
 
@@ -141,8 +141,11 @@ def table(figures: dict) -> str:
     return "\n".join(rows)
 
 
+PROG = "python tools/speed.py latency"
+
+
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     parser.add_argument("--seed", type=int, default=LatencyOptions.seed)
     parser.add_argument("--draws", type=int, default=LatencyOptions.draws, help="new_throw calls per profile")
     parser.add_argument("--moves-per-kind", type=int, default=LatencyOptions.moves_per_kind)

@@ -2,7 +2,7 @@
 state topics published per call, in the handler or by a publisher thread as the simulation does them), called
 as RosArm calls /move_j_pose, by a client subscribed to those topics.
 
-``python -m ur10_catch.ros.floor_bench [--calls N] [--rounds R]``: its own master on a loopback port (the
+``python tools/speed.py ros-floor [--calls N] [--rounds R]``: its own master on a loopback port (the
 ``bench --ros`` machinery), a server with and without the publishes, rounds interleaved; prints the mean
 ms per call of each (median over the rounds) and writes them as JSON with ``--json FILE``.
 """
@@ -18,7 +18,9 @@ import time
 from pathlib import Path
 
 SERVICE = "move_j_pose"
-MODULE = "ur10_catch.ros.floor_bench"
+PROG = "python tools/speed.py ros-floor"
+# The server and the client are this measurement again, in child processes: the one speed command's.
+COMMAND = (sys.executable, str(Path(__file__).resolve().parents[1] / "speed.py"), "ros-floor")
 PUBLISH = {"canned": "none", "canned_and_publishes": "inline", "canned_and_thread_publishes": "thread"}
 
 
@@ -31,9 +33,9 @@ def serve(publish: str) -> None:
     from geometry_msgs.msg import PoseStamped
     from sensor_msgs.msg import JointState
     from std_msgs.msg import Bool, Float64, UInt32
+    from ur10_catch.srv import MovePose, MovePoseResponse
 
     from ur10_catch.robot.kinematics import JOINT_NAMES
-    from ur10_catch.srv import MovePose, MovePoseResponse
 
     rospy.init_node("floor_server", disable_signals=False)
     topics = {"distance_error": Float64, "angular_error": Float64, "caught": Bool, "throw_id": UInt32,
@@ -76,9 +78,9 @@ def call(calls: int) -> float:
     topics as RosArm is (so the server's publishes are sent to someone)."""
     import rospy
     from geometry_msgs.msg import Pose
+    from ur10_catch.srv import MovePose
 
     from ur10_catch.ros.arm_client import TOPICS
-    from ur10_catch.srv import MovePose
 
     rospy.init_node("floor_client", anonymous=True)
     latest = {}
@@ -110,10 +112,10 @@ def measure(calls: int, rounds: int, setup_bash: Path | None = None) -> dict:
             wait_for_master(f"http://127.0.0.1:{port}", core, 30.0)
             for r in range(rounds):
                 for kind in found:
-                    server = procs.start(f"server_{kind}_{r}", [sys.executable, "-m", MODULE, "--serve",
-                                                                "--publish", PUBLISH[kind]])
-                    client = procs.start(f"client_{kind}_{r}", [sys.executable, "-m", MODULE, "--call",
-                                                                "--calls", str(calls)])
+                    server = procs.start(f"server_{kind}_{r}", [*COMMAND, "--serve", "--publish",
+                                                                PUBLISH[kind]])
+                    client = procs.start(f"client_{kind}_{r}", [*COMMAND, "--call", "--calls",
+                                                                str(calls)])
                     client.wait(120)
                     log = (Path(tmp) / f"client_{kind}_{r}.log").read_text()
                     if client.returncode != 0:
@@ -139,7 +141,7 @@ def _ms_per_call(log: str) -> float:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m ur10_catch.ros.floor_bench", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
     p.add_argument("--serve", action="store_true", help=argparse.SUPPRESS)
     p.add_argument("--publish", default="none", help=argparse.SUPPRESS)
     p.add_argument("--call", action="store_true", help=argparse.SUPPRESS)

@@ -1,10 +1,10 @@
 """Speed of the in-process simulation, one process: moves, IK solves, collision checks, feedback per second,
 and the exact errors of many throws at many poses at once.
 
-Seeded and headless; each figure is a count divided by the wall time (perf_counter) of one loop. Part of
-every ``--report``; on its own: ``python -m ur10_catch.bench.speed [--json FILE]``. ``--compare TREE ...``
-measures checkouts side by side (each ``TREE/src`` on the path, in its own process, rounds interleaved,
-medians), so a speed-up is measured against the same machine load.
+Seeded and headless; each figure is a count divided by the wall time (perf_counter) of one loop.
+``python tools/speed.py moves [--json FILE]``. ``--compare TREE ...`` measures checkouts side by side (each
+``TREE/src`` on the path, in its own process, rounds interleaved, medians), so a speed-up is measured against
+the same machine load; a tree from before tools/ had this as ``ur10_catch.bench.speed``, which is run there.
 """
 
 from __future__ import annotations
@@ -21,15 +21,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import SimConfig
-from ..game.arm import InProcessArm
-from ..game.feedback import errors_array
-from ..game.profiles import EXACT
-from ..robot import kinematics
-from ..robot.bullet import BulletScene
-from ..robot.transforms import Pose, rotation_angle
-from ..strategies.model.forward import ThrowSpace
-from .worker import fresh_world
+from ur10_catch.bench.worker import fresh_world
+from ur10_catch.config import SimConfig
+from ur10_catch.game.arm import InProcessArm
+from ur10_catch.game.feedback import errors_array
+from ur10_catch.game.profiles import EXACT
+from ur10_catch.robot import kinematics
+from ur10_catch.robot.bullet import BulletScene
+from ur10_catch.robot.transforms import Pose, rotation_angle
+from ur10_catch.strategies.model.forward import ThrowSpace
 
 
 @dataclass(frozen=True)
@@ -140,15 +140,28 @@ def speed_lines(figures: SpeedFigures) -> list:
             f"at once, the model strategy's forward model): {f.error_pairs_per_s:.3g}"]
 
 
-# Run inside another checkout's interpreter: its measure_speed as JSON on stdout (older trees have no --json).
-_CHILD = ("import json; from ur10_catch.bench.speed import measure_speed; "
+PROG = "python tools/speed.py moves"
+# Run inside another checkout's interpreter: its measure_speed as JSON on stdout (older trees have no --json):
+# this module there (tools/measure/moves.py), or in a tree from before tools/, the package's bench.speed.
+_CHILD = ("import json; from {module} import measure_speed; "
           "print(json.dumps(measure_speed().as_dict()))")
+
+
+def child_command(tree: Path) -> tuple:
+    """(the command, PYTHONPATH) that measures the checkout at ``tree`` in a fresh process."""
+    tree = Path(tree).resolve()
+    if (tree / "tools" / "measure" / "moves.py").is_file():
+        path, module = [tree / "src", tree / "tools"], "measure.moves"
+    else:
+        path, module = [tree / "src"], "ur10_catch.bench.speed"
+    return [sys.executable, "-c", _CHILD.format(module=module)], os.pathsep.join(map(str, path))
 
 
 def measure_tree(tree: Path) -> dict:
     """The SpeedFigures (as a dict) of the checkout at ``tree``, measured in a fresh process."""
-    env = {**os.environ, "PYTHONPATH": str(Path(tree).resolve() / "src")}
-    out = subprocess.run([sys.executable, "-c", _CHILD], env=env, check=True, capture_output=True, text=True)
+    command, pythonpath = child_command(tree)
+    env = {**os.environ, "PYTHONPATH": pythonpath}
+    out = subprocess.run(command, env=env, check=True, capture_output=True, text=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -170,7 +183,7 @@ def comparison_lines(medians: dict) -> list:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m ur10_catch.bench.speed", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
     p.add_argument("--json", metavar="FILE", help="also write the figures (or the comparison) as JSON")
     p.add_argument("--compare", nargs="+", metavar="TREE", help="checkouts to measure side by side")
     p.add_argument("--rounds", type=int, default=3, help="interleaved rounds of --compare (default 3)")

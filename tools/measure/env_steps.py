@@ -1,4 +1,4 @@
-"""Env steps per second, one process: ``python -m ur10_catch.envs.speed [--steps N] [--profile P] [--control C]``.
+"""Env steps per second, one process: ``python tools/speed.py env [--steps N] [--profile P] [--control C]``.
 
 Seeded random actions (drawn before the loop) through ``gymnasium.make`` (its wrappers included), resetting
 on every episode's end; the figures are the steps divided by the loop's wall time (perf_counter) and by its
@@ -13,7 +13,7 @@ import time
 import gymnasium as gym
 import numpy as np
 
-from . import ENV_ID
+from ur10_catch.envs import ENV_ID
 
 
 def steps_per_s(steps: int = 5000, seed: int = 0, **kwargs) -> tuple:
@@ -43,8 +43,11 @@ def speed_lines(steps: int = 5000, profiles=("exact", "coursework"), controls=("
     return lines
 
 
+PROG = "python tools/speed.py env"
+
+
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=5000)
     parser.add_argument("--profile", nargs="+", default=["exact", "coursework"])
     parser.add_argument("--control", nargs="+", default=["tool", "joints"])

@@ -1,4 +1,4 @@
-"""The model strategy against issue 11's four targets: ``python -m ur10_catch.bench.targets [--throws 1000]``.
+"""The model strategy against issue 11's four targets: ``python tools/targets.py [--throws 1000]``.
 
 Each cell (profile x sensor noise) runs the model strategy, made with the cell's noise, over a seeded suite
 in this process and prints pass/fail with caught %, moves mean / median / p95 / max and wall ms per throw.
@@ -11,13 +11,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import NoiseConfig, SimConfig
-from ..game.arm import InProcessArm
-from ..game.profiles import profile_named
-from ..game.runner import run_throw
-from ..strategies import make_strategy
-from .suite import make_suite
-from .worker import fresh_world, quiet
+from ur10_catch.bench.suite import make_suite
+from ur10_catch.bench.worker import fresh_world, quiet
+from ur10_catch.config import NoiseConfig, SimConfig
+from ur10_catch.game.arm import InProcessArm
+from ur10_catch.game.profiles import profile_named
+from ur10_catch.game.runner import run_throw
+from ur10_catch.strategies import make_strategy
 
 NOISY = NoiseConfig(distance_m=0.005, angle_deg=0.5)
 
@@ -77,7 +77,7 @@ def calibration_table(forecasts: list) -> str:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python tools/targets.py", description=__doc__.splitlines()[0])
     parser.add_argument("--throws", type=int, default=100, help="per cell (the targets are on 1000)")
     parser.add_argument("--seed", type=int, default=31337, help="of the suites (tuned on 123456 and 2026)")
     parser.add_argument("--cells", default="0,1,2,3", help="which cells, by index: exact, exact noisy, "

@@ -1,6 +1,6 @@
 """How the bench's wall time grows with the throws and shrinks with the workers, in-process.
 
-``python -m ur10_catch.bench.scaling [--throws 100,200,400] [--workers 1,2] [--strategies ...]``: the default
+``python tools/scaling.py [--throws 100,200,400] [--workers 1,2] [--strategies ...]``: the default
 suite (seed 2026, profile exact) at each size, built and run in each number of worker processes
 (``worker.run_seeded``: one pool checks the suite's throws, then runs them); prints a markdown table of the
 wall time (suite, runs, all), ms per throw, the CPU time (which a shared machine's load does not change) and
@@ -19,10 +19,10 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from .options import BenchOptions
-from .suite import throw_to_list
-from .table import markdown_table
-from .worker import run_seeded
+from ur10_catch.bench.options import BenchOptions
+from ur10_catch.bench.suite import throw_to_list
+from ur10_catch.bench.table import markdown_table
+from ur10_catch.bench.worker import run_seeded
 
 WALL_TIMES = ("wall_time_s", "move_wall_time_s")
 
@@ -94,7 +94,7 @@ def table(rows: list) -> str:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m ur10_catch.bench.scaling", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python tools/scaling.py", description=__doc__.splitlines()[0])
     p.add_argument("--throws", default="100,200,400", help="suite sizes, comma-separated (default 100,200,400)")
     p.add_argument("--workers", default="1,2", help="worker counts, comma-separated (default 1,2)")
     p.add_argument("--strategies", help="comma-separated (default: all)")

@@ -1,5 +1,5 @@
-"""Where a move's time goes: ``bench.speed``'s relative moves with IK, path collision checks, feedback and
-forward kinematics timed apart (perf_counter around each call), the rest by difference.
+"""Where a move's time goes: ``moves``' relative moves with IK, path collision checks, feedback and forward
+kinematics timed apart (perf_counter around each call), the rest by difference: ``python tools/speed.py profile``.
 
 The parts are timed by wrapping the functions for the measurement only (restored after); the wrapping
 adds its own small cost to each part, so the figures are for comparing parts, not for the moves/s.
@@ -7,18 +7,20 @@ adds its own small cost to each part, so the figures are for comparing parts, no
 
 from __future__ import annotations
 
+import argparse
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import SimConfig
-from ..game import world
-from ..game.arm import InProcessArm
-from ..robot import kinematics
-from .speed import SpeedOptions
-from .worker import fresh_world
+from ur10_catch.bench.worker import fresh_world
+from ur10_catch.config import SimConfig
+from ur10_catch.game import world
+from ur10_catch.game.arm import InProcessArm
+from ur10_catch.robot import kinematics
+
+from .moves import SpeedOptions
 
 # (part, owner of the function, its name): none of them calls another during a move.
 PARTS = (("IK (kinematics.nearest_solution)", kinematics, "nearest_solution"),
@@ -81,5 +83,14 @@ def table_lines(parts: list) -> list:
             f"| whole move | {total:.0f} | 100% |"]
 
 
-if __name__ == "__main__":
+PROG = "python tools/speed.py profile"
+
+
+def main(argv=None) -> int:
+    argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0]).parse_args(argv)
     print("\n".join(table_lines(profile_moves())))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,6 @@
+"""The measuring instruments behind tools/*.py: one module per measurement, each with its ``main(argv)``.
+
+Not part of the installed package: they import ``ur10_catch`` (the checkout's src/, or what is installed),
+and nothing in src/ imports them. The commands are tools/speed.py (its subcommands), tools/scaling.py,
+tools/targets.py, tools/lookahead.py and tools/rviz_picture.py; tools/README.md lists them.
+"""
