@@ -68,17 +68,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--record", metavar="FILE.gif", help="render one throw of the first strategy as a GIF")
     p.add_argument("--record-throw", type=int, default=None, metavar="INDEX",
                    help="the suite index to record (default: the first throw every strategy caught)")
-    p.add_argument("--speed", action="store_true", help="also measure moves, IK and collision checks per second "
-                                                        "(always done with --report)")
-    p.add_argument("--profile-moves", action="store_true",
-                   help="also time the parts of a move (IK, path checks, feedback, forward kinematics, the rest) "
-                        "and print where the time goes (always done with --report)")
     p.add_argument("--ros", action="store_true", help="also run the first --ros-throws throws through the real "
                                                       "nodes and report the ROS cost per move")
     p.add_argument("--ros-throws", type=int, default=10, help="throws per strategy over ROS (default 10)")
-    p.add_argument("--floor-calls", type=int, default=RosOptions.floor_calls, metavar="N",
-                   help="with --ros, also measure rospy's own floor per move (ur10_catch.ros.floor_bench) with N calls "
-                        f"per round (default {RosOptions.floor_calls}; 0: not measured)")
     p.add_argument("--ros-rounds", type=int, default=RosOptions.rounds, metavar="N",
                    help=f"with --ros, paired ROS and in-process rounds, figures their medians (default "
                         f"{RosOptions.rounds})")
@@ -185,32 +177,13 @@ def _over_ros(args, options: BenchOptions, suite: list) -> tuple:
     """(the JSON ros section, its table cells, failed rows) of the --ros comparison, printed."""
     from .ros_bench import RosOptions, compare, failures, ros_cells
     section = compare(options, RosOptions(throws=args.ros_throws, timeout_s=args.ros_timeout,
-                                          floor_calls=args.floor_calls, rounds=args.ros_rounds,
-                                          setup_bash=args.ros_setup), suite)
+                                          rounds=args.ros_rounds, setup_bash=args.ros_setup), suite)
     cells = ros_cells(section)
     _say("\nover ROS (same throws, own roscore and throw_sim):")
     _say(text_table([], cells))
-    if section.get("floor_ms"):
-        _say("rospy's own floor per move: " + ", ".join(f"{k} {v:.3f} ms" for k, v in section["floor_ms"].items()))
     for row in failures(section):
         print(f"ur10_catch.bench: over ROS, {row['error']}", file=sys.stderr)
     return section, cells, failures(section)
-
-
-def _speed(options: BenchOptions) -> list:
-    from ..envs.speed import speed_lines as env_speed_lines
-    from .speed import measure_speed, speed_lines
-    lines = speed_lines(measure_speed(sim=options.sim))
-    lines += [f"Gymnasium env (ur10_catch/Catch-v0, random actions), {line}" for line in env_speed_lines(3000)]
-    _say("\nspeed of the simulation, one process:\n  " + "\n  ".join(lines))
-    return lines
-
-
-def _move_profile(options: BenchOptions) -> list:
-    from .move_profile import profile_moves, table_lines
-    lines = table_lines(profile_moves(sim=options.sim))
-    _say("\nwhere a move's time goes, one process:\n" + "\n".join(lines))
-    return lines
 
 
 def run(args, command: str) -> int:
@@ -228,13 +201,11 @@ def run(args, command: str) -> int:
                            sweep_section)
     if args.json:
         _say(f"records: {results.write(args.json, doc)}")
-    speed = _speed(options) if args.speed or args.report else None
-    move_profile = _move_profile(options) if args.profile_moves or args.report else None
     images, recording = _pictures(args, options, doc, summaries)
     if args.report:
         from .report import write_report
         table = markdown_table([], ros_text) if ros_text else None
-        _say(f"report: {write_report(args.report, doc, summaries, images, speed, table, recording, move_profile)}")
+        _say(f"report: {write_report(args.report, doc, summaries, images, table, recording)}")
     return 1 if failed else 0
 
 
