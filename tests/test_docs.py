@@ -64,6 +64,24 @@ def test_every_relative_link_points_at_a_file(page):
     assert not broken, f"{page.relative_to(ROOT)} links to missing files: {broken}"
 
 
+def slug(heading: str) -> str:
+    """GitHub's anchor of a heading: lower case, punctuation dropped, spaces to hyphens."""
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+def anchors(page: Path) -> set:
+    text = re.sub(r"^```.*?^```", "", page.read_text(), flags=re.S | re.M)
+    return {slug(h) for h in re.findall(r"^#+\s+(.*)$", text, flags=re.M)}
+
+
+@pytest.mark.parametrize("page", pages(), ids=page_ids())
+def test_every_anchor_of_a_relative_link_is_a_heading_there(page):
+    links = re.findall(r"\]\(([^)\s#]*)#([^)\s]+)\)", page.read_text())
+    broken = [f"{t}#{a}" for t, a in links if not re.match(r"[a-z]+:", t)
+              and (page.parent / t if t else page).is_file() and a not in anchors(page.parent / t if t else page)]
+    assert not broken, f"{page.relative_to(ROOT)} links to headings that do not exist: {broken}"
+
+
 def test_every_docs_page_is_linked_from_the_readme():
     linked = {(ROOT / t).resolve() for t in relative_links(README.read_text())}
     unlinked = [p.name for p in sorted(DOCS.glob("*.md")) if p.resolve() not in linked]
