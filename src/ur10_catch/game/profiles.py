@@ -86,9 +86,9 @@ class Profile(ABC):
     def catch_rotation(self, direction, roll_rad: float = 0.0) -> np.ndarray:
         """A tool rotation (3 x 3) whose hand vector is ``direction``; ``roll_rad`` turns it about the hand."""
 
-    def catch_rotations(self, direction, rolls) -> list:
-        """catch_rotation(direction, roll) for each of ``rolls`` (rad): 3 x 3 each."""
-        return [self.catch_rotation(direction, roll) for roll in rolls]
+    def catch_rotations(self, direction, rolls) -> np.ndarray:
+        """catch_rotation(direction, roll) for each of ``rolls`` (rad): rolls x 3 x 3."""
+        return np.array([self.catch_rotation(direction, roll) for roll in rolls]).reshape(-1, 3, 3)
 
     def hand(self, pose: Pose) -> np.ndarray:
         """The hand vector (unit, base) of one tool pose."""
@@ -367,16 +367,18 @@ class CourseworkProfile(Profile):
         """R with -R^T z = direction: the transpose of a frame whose +z is -direction."""
         return (frame_with_z(-np.asarray(direction, dtype=float)) @ axis_rotation(2, roll_rad)).T
 
-    def catch_rotations(self, direction, rolls) -> list:
-        """As the base's, the frame whose +z is -direction taken once for every roll: the same matrices."""
+    def catch_rotations(self, direction, rolls) -> np.ndarray:
+        """As the base's, the frame whose +z is -direction taken once, turned through every roll in one stacked
+        matmul (which multiplies each pair as the 2-D one does): the same matrices."""
         frame = frame_with_z(-np.asarray(direction, dtype=float))
-        return [(frame @ _about_z(float(roll))).T for roll in rolls]
+        return np.matmul(frame, _about_z(tuple(map(float, rolls)))).transpose(0, 2, 1)
 
 
 @lru_cache(maxsize=64)
-def _about_z(roll_rad: float) -> np.ndarray:
-    """axis_rotation(2, roll_rad), kept (read-only): catch poses turn through the same few rolls."""
-    R = axis_rotation(2, roll_rad)
+def _about_z(rolls_rad: tuple) -> np.ndarray:
+    """axis_rotation(2, roll) for each roll (rolls x 3 x 3), kept (read-only): catch poses turn through the
+    same few rolls."""
+    R = np.array([axis_rotation(2, roll) for roll in rolls_rad]).reshape(-1, 3, 3)
     R.flags.writeable = False
     return R
 

@@ -102,8 +102,7 @@ class Aim:
         if not np.any(may):
             return []
         q_now = np.asarray(q_now, dtype=float)
-        rows = [kinematics.inverse_all(T, self.model, q_now) for T in Ts[may]]
-        Q = np.concatenate(rows) if rows else np.empty((0, 6))
+        Q = kinematics.inverse_all_many(Ts[may], self.model, q_now)
         if self.profile.hand_is_tool_z:
             Q[:, 5] = q_now[5]
         Q, fits = kinematics.unwrap_rows(Q, q_now, self._lower, self._upper)   # row by row: unwrap_near's
