@@ -96,6 +96,15 @@ def test_inverse_all_equals_the_reference(cases):
         assert all(reaches(q, T) for q in got if tolerance(q) > TOL and not np.any(np.isnan(q)))
 
 
+def test_inverse_all_many_stacks_inverse_all_bit_for_bit(cases):
+    targets, refs = cases
+    for start in range(0, 600, 6):      # 6 transforms a call, each group with its first reference
+        Ts, q_ref = targets[start:start + 6], refs[start]
+        want = np.concatenate([kinematics.inverse_all(T, q_ref=q_ref) for T in Ts])
+        assert equal_nan(kinematics.inverse_all_many(Ts, q_ref=q_ref), want), start
+    assert kinematics.inverse_all_many(np.empty((0, 4, 4))).shape == (0, 6)
+
+
 def same_choice(got, want, T, q_ref) -> bool:
     """got is want (to its tolerance), or an equally near solution: the elbow-up and elbow-down solutions
     have one sum of shoulder-lift, elbow and wrist 1, so their L1 distances to a far reference tie exactly

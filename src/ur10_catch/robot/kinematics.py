@@ -183,7 +183,8 @@ def inverse_all(T: np.ndarray, model: Ur10Model = UR10, q_ref=None,
     return np.array(solutions) if solutions else np.empty((0, 6))
 
 
-def inverse_all_many(Ts, model: Ur10Model = UR10, q_ref=None, wrist: WristSingularity = WRIST_SINGULARITY) -> np.ndarray:
+def inverse_all_many(Ts, model: Ur10Model = UR10, q_ref=None,
+                     wrist: WristSingularity = WRIST_SINGULARITY) -> np.ndarray:
     """inverse_all of each of n tool0 transforms Ts (n x 4 x 4), their solutions stacked in order (m x 6, rad):
     one array for all of them, not one each."""
     solutions = [q for T in Ts for q in _solutions(T, model, q_ref, wrist)]
