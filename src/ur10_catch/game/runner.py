@@ -9,8 +9,8 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ..exceptions import ShuttingDown, ThrowInterrupted
-from ..strategies.base import Log, Strategy, ThrowOver, TrackedArm
 from .arm import Arm
+from .player import Log, Strategy, ThrowOver, TrackedArm
 
 
 @dataclass
