@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from ur10_catch.config import SimConfig
+from ur10_catch.game.profiles import EXACT, Profile
+from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.game.world import World
 from ur10_catch.robot.bullet import BulletScene
 
@@ -41,11 +42,15 @@ def rng():
 
 @pytest.fixture
 def make_world():
-    """Build Worlds (each with its own scene, closed afterwards): ``make_world(seed=3, **SimConfig fields)``."""
+    """Build Worlds (each with its own scene, closed afterwards): ``make_world(seed=3, **SimConfig fields)``.
+
+    Profile ``exact`` unless a test names another: the core's unit tests check this package's strict motion
+    rules (refusals) and its analytic errors, and their seeds were chosen on it (SimConfig's own default is
+    the course's profile, coursework)."""
     built = []
 
-    def build(seed: int = 11, **fields) -> World:
-        world = World(SimConfig(seed=seed, **fields))
+    def build(seed: int = 11, profile: Profile = EXACT, **fields) -> World:
+        world = World(SimConfig(seed=seed, profile=profile, **fields))
         built.append(world)
         return world
 
@@ -56,7 +61,7 @@ def make_world():
 
 @pytest.fixture
 def world(make_world):
-    """A fresh World, seed 11, at the default start joints."""
+    """A fresh exact-profile World, seed 11, at the default start joints."""
     return make_world()
 
 

@@ -10,10 +10,10 @@ import numpy as np
 import rospy
 import rostest
 
-from ur10_catch.config import SimConfig
 from ur10_catch.exceptions import SimulationUnavailable
 from ur10_catch.game.arm import InProcessArm
 from ur10_catch.game.runner import run_throw
+from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.game.world import World
 from ur10_catch.robot import kinematics
 from ur10_catch.ros import params

@@ -43,8 +43,8 @@ def seed_11(tmp_path_factory) -> dict:
 
 def test_json_has_the_documented_schema(seed_11):
     assert [k for k, _, _ in results.TOP_FIELDS] == list(seed_11)
-    assert seed_11["suite"] == {"throws": 3, "seed": 11, "max_moves": 300, "gravity_mps2": 9.81, "profile": "exact",
-                                "distance_noise_m": 0.0, "angle_noise_deg": 0.0}
+    assert seed_11["suite"] == {"throws": 3, "seed": 11, "max_moves": 300, "gravity_mps2": 9.81,
+                                "profile": "coursework", "distance_noise_m": 0.0, "angle_noise_deg": 0.0}
     assert seed_11["sweep"] is None
     assert [r["index"] for r in seed_11["records"]] == [0, 1, 2]
     for r in seed_11["records"]:

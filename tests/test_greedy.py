@@ -5,9 +5,11 @@ import re
 import numpy as np
 import pytest
 
-from ur10_catch.config import CatchConfig, SimConfig
+from ur10_catch.config import CatchConfig
 from ur10_catch.game.arm import InProcessArm
+from ur10_catch.game.profiles import EXACT
 from ur10_catch.game.runner import run_throw, run_throws, summary_line
+from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.game.world import World
 from ur10_catch.strategies import make_strategy
 from ur10_catch.strategies.greedy import HOME_3, HOMES, TABLE_1, GreedyConfig, GreedyStrategy
@@ -35,7 +37,7 @@ class RecordingGreedy(GreedyStrategy):
 
 def greedy_run(seed, throw_index=0, max_moves=300, **options):
     """One greedy throw on the seed's throw number ``throw_index``: (record, strategy calls, log lines)."""
-    world = World(SimConfig(seed=seed))
+    world = World(SimConfig(profile=EXACT, seed=seed))
     for _ in range(throw_index):
         world.new_throw()
     lines = []
@@ -136,7 +138,7 @@ def test_rotation_rule(caught_runs):
 
 @pytest.mark.parametrize("selection, homes", [("all", HOMES), ("fixed", (HOMES[HOME_3],))])
 def test_home_selection_visits_the_homes_then_keeps_the_best(selection, homes):
-    world = World(SimConfig(seed=13))
+    world = World(SimConfig(profile=EXACT, seed=13))
     visited = []
     arm = InProcessArm(world)
     original = arm.move_j_pose
@@ -147,7 +149,7 @@ def test_home_selection_visits_the_homes_then_keeps_the_best(selection, homes):
         return result
 
     arm.move_j_pose = noting
-    strategy = make_strategy("greedy", log=lambda line: None, home_selection=selection)
+    strategy = make_strategy("greedy", profile=EXACT, log=lambda line: None, home_selection=selection)
     strategy.go_home(arm)
     for (pose, _), home in zip(visited, homes):
         np.testing.assert_allclose(pose.position, home.position)
@@ -165,8 +167,8 @@ def test_a_tiny_budget_ends_the_throw_as_a_miss():
 
 
 def test_runner_asks_for_a_new_throw_after_a_miss_and_goes_on():
-    world = World(SimConfig(seed=13))
-    records = run_throws(make_strategy("greedy", log=lambda line: None), InProcessArm(world), throws=2,
+    world = World(SimConfig(profile=EXACT, seed=13))
+    records = run_throws(make_strategy("greedy", profile=EXACT, log=lambda line: None), InProcessArm(world), throws=2,
                          max_moves=5, log=lambda line: None)
     assert [r.moves for r in records] == [5, 5] and not any(r.caught for r in records)
     assert world.throws == 3  # the first throw, then one new throw after each miss
@@ -196,13 +198,16 @@ def test_invalid_home_selection_is_refused_clearly():
 def test_tighter_simulation_thresholds_are_worked_to_and_never_hang():
     """With the simulation's thresholds at 0.03 m / 3 deg the loops run down to those (given them), and
     without them the strategy ends the throw instead of looping forever once its own are met."""
-    world = World(SimConfig(seed=7, catch=CatchConfig(distance_threshold_m=0.03, angle_threshold_deg=3.0)))
-    told = make_strategy("greedy", log=lambda line: None, distance_threshold_m=0.03, rotation_threshold_deg=3.0)
+    tight = CatchConfig(distance_threshold_m=0.03, angle_threshold_deg=3.0)
+    world = World(SimConfig(profile=EXACT, seed=7, catch=tight))
+    told = make_strategy("greedy", profile=EXACT, log=lambda line: None, distance_threshold_m=0.03,
+                         rotation_threshold_deg=3.0)
     record = run_throw(told, InProcessArm(world), max_moves=300)
     assert record.caught or record.moves == 300
     lines = []
-    untold = make_strategy("greedy", log=lines.append)
-    world = World(SimConfig(seed=7, catch=CatchConfig(distance_threshold_m=0.001, angle_threshold_deg=0.01)))
+    untold = make_strategy("greedy", profile=EXACT, log=lines.append)
+    tiny = CatchConfig(distance_threshold_m=0.001, angle_threshold_deg=0.01)
+    world = World(SimConfig(profile=EXACT, seed=7, catch=tiny))
     record = run_throw(untold, InProcessArm(world), max_moves=300)
     assert not record.caught
     assert record.moves < 300 and lines[-1].startswith("STUCK")

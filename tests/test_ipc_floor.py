@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ur10_catch.bench.ipc_floor import Child, IpcOptions, ms_per_move, run_records
 from ur10_catch.bench.suite import make_suite
-from ur10_catch.config import SimConfig
+from ur10_catch.game.sim_config import SimConfig
 
 
 def test_the_world_in_a_child_gives_the_in_process_records():

@@ -6,11 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ur10_catch.config import MotionConfig, ReachConfig, SimConfig, ThrowConfig
+from ur10_catch.config import MotionConfig, ReachConfig, ThrowConfig
 from ur10_catch.exceptions import MoveRefused
 from ur10_catch.game import reach
 from ur10_catch.game.profiles import COURSEWORK, EXACT, CourseworkProfile, ExactProfile
 from ur10_catch.game.reach import CatchOption, Reach
+from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.game.world import World
 from ur10_catch.robot import kinematics, motion, workspace
 from ur10_catch.robot.transforms import Pose, frame_with_z, rotation_angle, slerp

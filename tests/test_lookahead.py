@@ -7,9 +7,9 @@ import numpy as np
 from ur10_catch.bench.lookahead import caught, look_ahead, mean_moves
 from ur10_catch.bench.suite import make_suite
 from ur10_catch.bench.worker import fresh_world
-from ur10_catch.config import SimConfig
 from ur10_catch.game.arm import InProcessArm
 from ur10_catch.game.profiles import EXACT
+from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.strategies.model.forward import Reading, ThrowSpace
 from ur10_catch.strategies.model.posterior import Posterior
 

@@ -4,9 +4,9 @@ built from, and the same readings as PyBullet debug items (headless, so the call
 import numpy as np
 import pytest
 
-from ur10_catch.config import SimConfig
 from ur10_catch.game.feedback import Feedback
 from ur10_catch.game.profiles import COURSEWORK, EXACT
+from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.game.world import World
 from ur10_catch.robot.transforms import Pose
 from ur10_catch.viz.gui_drawing import GuiDrawing, sphere_dots

@@ -5,6 +5,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from ur10_catch.bench.suite import throw_from_list
 from ur10_catch.config import CatchConfig, NoiseConfig, ThrowConfig
 from ur10_catch.game.arm import InProcessArm
 from ur10_catch.game.feedback import closest_time
@@ -108,8 +109,9 @@ def test_catch_target_puts_the_hand_on_the_flight_along_it(scene):
 
 @pytest.fixture(scope="module")
 def strategy():
-    """One model strategy (and its own scene) for the module, reused across throws like a controller's."""
-    s = ModelStrategy(log=lambda line: None)
+    """One exact-profile model strategy (and its own scene) for the module, reused across throws like a
+    controller's (make_world's worlds are exact)."""
+    s = ModelStrategy(ModelConfig(profile=EXACT), log=lambda line: None)
     yield s
     s.close()
 
@@ -135,7 +137,7 @@ class JointlessArm(InProcessArm):
 def test_catches_without_joint_feedback_as_over_ros(make_world):
     world = make_world(seed=23)
     lines = []
-    strategy = make_strategy("model", log=lines.append)
+    strategy = make_strategy("model", log=lines.append, profile=EXACT)
     records = run_throws(strategy, JointlessArm(world), throws=3, max_moves=300, log=lines.append)
     assert all(r.caught and r.refused == 0 for r in records), lines
 
@@ -144,7 +146,7 @@ def test_same_throws_give_the_same_moves(make_world):
     traces = []
     for _ in range(2):
         world = make_world(seed=5)
-        record = run_throw(make_strategy("model", log=lambda line: None), InProcessArm(world), 300)
+        record = run_throw(make_strategy("model", log=lambda line: None, profile=EXACT), InProcessArm(world), 300)
         traces.append(record.trace)
     assert traces[0] == traces[1]
 
@@ -166,7 +168,7 @@ def test_falls_back_to_local_search_when_no_throw_in_its_ranges_explains_the_rea
 
 def test_probes_chosen_by_information_gain_come_first_when_asked(make_world):
     lines = []
-    strategy = ModelStrategy(ModelConfig(probes=ProbeConfig(initial=2)), log=lines.append)
+    strategy = ModelStrategy(ModelConfig(profile=EXACT, probes=ProbeConfig(initial=2)), log=lines.append)
     records = run_throws(strategy, InProcessArm(make_world(seed=29)), throws=2, max_moves=300, log=lines.append)
     strategy.close()
     assert all(r.caught for r in records), lines
@@ -203,8 +205,8 @@ def bench_tasks():
     """20 one-move model-strategy tasks on the first 4 throws of a seeded suite (what counts is the tasks)."""
     from ur10_catch.bench import worker
     from ur10_catch.bench.suite import make_suite, throw_to_list
-    from ur10_catch.config import SimConfig
-    sim = SimConfig()
+    from ur10_catch.game.sim_config import SimConfig
+    sim = SimConfig(profile=EXACT)
     throws = [throw_to_list(t) for t in make_suite(4, 3, sim)]
     yield worker, [worker.Task("model", i, throws[i % 4], 1, sim) for i in range(20)]
     worker.close_strategies()
@@ -241,8 +243,8 @@ def test_a_reused_strategy_gives_the_records_fresh_ones_give(bench_tasks):
     reused = [comparable(worker.run_task(replace(task, max_moves=30))) for task in tasks[:4]]
     fresh = []
     for task in tasks[:4]:
-        with ModelStrategy(log=lambda line: None) as strategy:
-            world = worker.fresh_world(task.sim, worker.throw_from_list(task.throw, task.sim.throw.gravity_mps2))
+        with ModelStrategy(ModelConfig(profile=task.sim.profile), log=lambda line: None) as strategy:
+            world = worker.fresh_world(task.sim, throw_from_list(task.throw, task.sim.throw.gravity_mps2))
             record = run_throw(strategy, InProcessArm(world), 30, task.index)
             record.throw = list(task.throw)
             fresh.append(comparable(record))

@@ -31,8 +31,8 @@ import pytest
 from ur10_catch.bench.options import BenchOptions
 from ur10_catch.bench.suite import make_suite, throw_to_list
 from ur10_catch.bench.worker import run_suite
-from ur10_catch.config import SimConfig
 from ur10_catch.game.profiles import profile_named
+from ur10_catch.game.sim_config import SimConfig
 
 FIXTURE = Path(__file__).parent / "data" / "bench_outcomes.json"
 SUITES = {"exact": 12, "coursework": 6}   # profile: throws (seed 2026, both strategies)

@@ -14,8 +14,9 @@ from ur10_catch.bench.recording import RecordOptions, record_throw
 from ur10_catch.bench.suite import make_suite, throw_from_list
 from ur10_catch.bench.table import text_table
 from ur10_catch.bench.worker import run_suite
-from ur10_catch.config import NoiseConfig, SimConfig
+from ur10_catch.config import NoiseConfig
 from ur10_catch.game.profiles import COURSEWORK
+from ur10_catch.game.sim_config import SimConfig
 
 WALL_TIMES = ("wall_time_s", "move_wall_time_s")
 NOISY = SimConfig(noise=NoiseConfig(distance_m=0.01, angle_deg=1.0))
@@ -118,7 +119,8 @@ def test_the_json_holds_each_cell_with_its_settings_and_records_and_the_matrix_s
     section = doc["sweep"]
     assert section["words"] == ["noise=0:0,0.01:1"] and section["axes"] == ["distance_noise", "angle_noise"]
     assert [c["settings"] for c in section["cells"]] == [
-        {"profile": "exact", "distance_noise_m": d, "angle_noise_deg": a, "max_moves": 40, "seed": 11, "throws": 2}
+        {"profile": "coursework", "distance_noise_m": d, "angle_noise_deg": a, "max_moves": 40, "seed": 11,
+         "throws": 2}
         for d, a in ((0.0, 0.0), (0.01, 1.0))]
     for cell in section["cells"]:
         assert [(r["strategy"], r["index"]) for r in cell["records"]] == [("greedy", 0), ("greedy", 1)]

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from ur10_catch.config import CatchConfig, SimConfig
+from ur10_catch.config import CatchConfig
 from ur10_catch.exceptions import MoveRefused
+from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.robot import kinematics
 from ur10_catch.robot.motion import trapezoid_time
 from ur10_catch.robot.transforms import Pose

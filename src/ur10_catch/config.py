@@ -1,4 +1,6 @@
 """Configuration records with their defaults (units in the names); ROS params fill these in the node.
+The simulation's whole configuration, which also holds a throw model (a game object), is game.sim_config's
+SimConfig: this module imports no layer folder.
 
 Sources: the throw ranges, g and the catch thresholds are the coursework's; the motion defaults are
 URScript's movej / movel defaults.
@@ -7,7 +9,7 @@ URScript's movej / movel defaults.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, fields, replace
 
 from .exceptions import ConfigError
 
@@ -103,36 +105,4 @@ class ReachConfig:
     rolls: int = 8
 
 
-def _exact_profile():
-    from .game.profiles import EXACT  # profiles build on this module's records
-    return EXACT
-
-
-@dataclass(frozen=True)
-class SimConfig:
-    """Everything the simulation needs; ``seed`` None draws a fresh seed. ``profile`` is the throw model
-    and its errors (``profiles.EXACT`` or ``profiles.COURSEWORK``), holding the throw ranges. ``seed`` also
-    seeds the sensor noise, per throw (see World)."""
-
-    seed: int | None = None
-    profile: object = field(default_factory=_exact_profile)
-    catch: CatchConfig = field(default_factory=CatchConfig)
-    noise: NoiseConfig = field(default_factory=NoiseConfig)
-    motion: MotionConfig = field(default_factory=MotionConfig)
-    reach: ReachConfig = field(default_factory=ReachConfig)
-    catch_pause_s: float = 1.0
-    start_joints_rad: tuple = (-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0)  # hand down, in front
-
-    def __post_init__(self):
-        if self.seed is not None and not (isinstance(self.seed, int) and self.seed >= 0):
-            raise ConfigError(f"seed must be None (draw one) or an integer >= 0, got {self.seed!r}")
-        if not self.catch_pause_s >= 0:
-            raise ConfigError(f"catch_pause_s must be >= 0, got {self.catch_pause_s}")
-
-    @property
-    def throw(self) -> ThrowConfig:
-        """The throw ranges (the profile's)."""
-        return self.profile.throw
-
-
-__all__ = ["ThrowConfig", "CatchConfig", "NoiseConfig", "MotionConfig", "ReachConfig", "SimConfig", "replace"]
+__all__ = ["ThrowConfig", "CatchConfig", "NoiseConfig", "MotionConfig", "ReachConfig", "replace"]

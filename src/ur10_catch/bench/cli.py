@@ -9,9 +9,10 @@ import sys
 import time
 from pathlib import Path
 
-from ..config import NoiseConfig, SimConfig
+from ..config import NoiseConfig
 from ..exceptions import ConfigError, Ur10CatchError
 from ..game.profiles import PROFILES, profile_named
+from ..game.sim_config import SimConfig
 from ..strategies import options_by_strategy, parse_options
 from . import results, sweep
 from .options import BACKENDS, BenchOptions

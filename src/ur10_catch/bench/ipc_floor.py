@@ -16,9 +16,9 @@ import statistics
 import sys
 from dataclasses import dataclass
 
-from ..config import SimConfig
 from ..game.arm import Arm, InProcessArm
 from ..game.runner import run_throw
+from ..game.sim_config import SimConfig
 from ..robot.bullet import BulletScene
 from .suite import make_suite
 from .worker import fresh_world, worker_strategy

@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import SimConfig
 from ..game.profiles import PROFILES
+from ..game.sim_config import SimConfig
 from ..game.world import World
 from ..robot import kinematics
 from ..robot.transforms import Pose

@@ -17,9 +17,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import CatchConfig, SimConfig
+from ..config import CatchConfig
 from ..game.arm import InProcessArm
 from ..game.profiles import profile_named
+from ..game.sim_config import SimConfig
 from ..strategies.model.choose import ChoiceConfig, candidate_poses
 from ..strategies.model.forward import Reading, ThrowSpace
 from ..strategies.model.posterior import Posterior

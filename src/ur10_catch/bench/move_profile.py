@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import SimConfig
 from ..game import world
 from ..game.arm import InProcessArm
+from ..game.sim_config import SimConfig
 from ..robot import kinematics
 from .speed import SpeedOptions
 from .worker import fresh_world

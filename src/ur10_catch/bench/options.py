@@ -5,13 +5,14 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-from ..config import SimConfig
+from ..game.sim_config import SimConfig
+from ..strategies import STRATEGIES
 
 BACKENDS = ("local", "ray")   # where the suite's tasks run: this machine's process pool, or a Ray cluster
 
 
 def _all_strategies() -> tuple:
-    from ..strategies import STRATEGIES
+    """Every built-in strategy, by name: the default run."""
     return tuple(STRATEGIES)
 
 

@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen before pyplot is imported)
 import numpy as np  # noqa: E402
 
-from ..config import SimConfig  # noqa: E402
+from ..game.sim_config import SimConfig  # noqa: E402
 from ..robot import kinematics  # noqa: E402
 from .results import pick_throw, throw_of  # noqa: E402
 from .suite import throw_from_list  # noqa: E402

@@ -1,6 +1,6 @@
 """The bench's tasks on Ray: chunks of tasks as Ray tasks, on a local Ray or on a cluster.
 
-Each Ray worker process runs its chunks through ``worker.run_task``, so it keeps its strategies and
+Each Ray worker process runs its chunks through ``tasks.run_task``, so it keeps its strategies and
 PyBullet scene from chunk to chunk as a local pool worker does; a record depends only on (strategy, throw),
 so the records are the local backend's (all but the measured wall times). Ray is started or joined once per
 process, by the first ``run_tasks``; later calls (other suites, a sweep's cells) reuse it.
@@ -24,6 +24,7 @@ from pathlib import Path
 
 from ..exceptions import Ur10CatchError
 from .options import BenchOptions
+from .tasks import run_task
 
 ROOT = Path(__file__).resolve().parents[1]   # the installed package: ur10_catch/bench/ray_backend.py
 SOURCES = ("**/*.py", "**/*.lark", "data/**/*")   # the code, the grammar and the URDF
@@ -129,7 +130,6 @@ def fingerprint(root: Path = ROOT) -> str:
 
 def run_chunk(tasks: list, expected: str) -> list:
     """Run ``tasks`` in this (Ray worker) process, reusing its strategies and scene: their records."""
-    from .worker import run_task
     if fingerprint() != expected:
         raise RayBackendError(f"node {socket.gethostname()} runs other ur10_catch code ({fingerprint()}) than "
                               f"the driver ({expected}): update its ur10_catch ({ROOT})")
@@ -143,7 +143,7 @@ def chunked(tasks: list, cpus: float, config: RayConfig = RayConfig()) -> list:
 
 
 def run_tasks(tasks: list, options: BenchOptions, bar=None, config: RayConfig = RayConfig()) -> list:
-    """The records of ``tasks`` (worker.Task, of one suite or many) in their order, run on Ray.
+    """The records of ``tasks`` (tasks.Task, of one suite or many) in their order, run on Ray.
 
     ``bar`` (a tqdm, or None) advances by a chunk's tasks as each chunk completes.
     """

@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
-from ..config import SimConfig
 from ..game.arm import InProcessArm
 from ..game.runner import ThrowRecord, run_throw
+from ..game.sim_config import SimConfig
 from ..game.throws import Throw
 from ..robot.bullet import BulletScene, CameraView
 from ..strategies import Strategy, make_strategy

@@ -21,10 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import SimConfig
 from ..game.arm import InProcessArm
 from ..game.feedback import errors_array
 from ..game.profiles import EXACT
+from ..game.sim_config import SimConfig
 from ..robot import kinematics
 from ..robot.bullet import BulletScene
 from ..robot.transforms import Pose, rotation_angle

@@ -14,8 +14,9 @@ from typing import Callable  # collections.abc.Callable is subscriptable only fr
 
 import numpy as np
 
-from ..config import SimConfig, replace
+from ..config import replace
 from ..exceptions import Ur10CatchError
+from ..game.sim_config import SimConfig
 from ..game.throws import Throw, ThrowSampler
 from ..game.world import World
 from ..robot.bullet import BulletScene

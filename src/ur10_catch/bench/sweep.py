@@ -24,7 +24,8 @@ from dataclasses import dataclass, field
 from ..config import NoiseConfig
 from ..game.profiles import PROFILES, profile_named
 from .options import BenchOptions
-from .table import summarise
+from .results import record_dict
+from .table import summarise, text_table
 from .worker import run_seeded, run_suite
 
 ALIASES = {"noise": ("distance_noise", "angle_noise")}
@@ -145,14 +146,12 @@ class Cell:
         return ", ".join(f"{n} {v:g}{AXES[n][1]}" if n != "profile" else f"profile {v}" for n, v in self.swept.items())
 
     def as_dict(self) -> dict:
-        from .results import record_dict
         return {"swept": dict(self.swept), "settings": settings_of(self.options), "wall_time_s": self.wall_time_s,
                 "summary": [s.as_dict() for s in self.summaries], "records": [record_dict(r) for r in self.records]}
 
 
 def run_sweep(options: BenchOptions, axes, say=print) -> list:
     """Every cell's run (a Cell each, in order), its table said as it ends; the suite drawn once per profile."""
-    from .table import text_table
     suites, cells = {}, []
     settings = cell_settings(axes)
     for k, swept in enumerate(settings, 1):

@@ -11,10 +11,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import NoiseConfig, SimConfig
+from ..config import NoiseConfig
 from ..game.arm import InProcessArm
 from ..game.profiles import profile_named
 from ..game.runner import run_throw
+from ..game.sim_config import SimConfig
 from ..strategies import make_strategy
 from .suite import make_suite
 from .worker import fresh_world, quiet

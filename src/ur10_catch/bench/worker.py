@@ -11,93 +11,22 @@ depends only on (strategy, throw), never on which worker ran it or in what order
 from __future__ import annotations
 
 import contextlib
-import json
 import multiprocessing
-import multiprocessing.util
 import time
-from dataclasses import dataclass, field
 
 from tqdm import tqdm
 
-from ..config import NoiseConfig, SimConfig, replace
-from ..game.arm import InProcessArm
-from ..game.profiles import EXACT, Profile
-from ..game.runner import ThrowRecord, run_throw
-from ..game.world import World
-from ..robot.bullet import BulletScene
-from ..strategies import Strategy, make_strategy
+from ..game.profiles import Profile
+from ..game.sim_config import DEFAULT_PROFILE
+from ..strategies import make_strategy
+from . import ray_backend
 from .options import BenchOptions
-from .suite import make_suite, throw_from_list, throw_to_list
+from .suite import make_suite, throw_to_list
+from .tasks import EXACT_READINGS, Task, close_strategies, fresh_world, quiet, run_task, start_worker, worker_strategy
 
-_SCENE: BulletScene | None = None  # one PyBullet client per process, reused by every task
-EXACT_READINGS = NoiseConfig()
-_STRATEGIES: dict = {}              # this process's strategies by (name, profile, noise, options), reused by every task
-
-
-def quiet(_line: str) -> None:
-    """A strategy log that prints nothing (the bench reports records, not the Figure 8/9 lines)."""
-
-
-@dataclass(frozen=True)
-class Task:
-    """One run: ``strategy`` (a name or module:Class, with ``options``) on throw number ``index``
-    ([x0, y0, z0, vx, vy, vz]) of the suite seeded ``seed`` (which, with the index, seeds the throw's sensor
-    noise) within ``max_moves``."""
-
-    strategy: str
-    index: int
-    throw: list
-    max_moves: int
-    sim: SimConfig
-    options: dict = field(default_factory=dict)
-    seed: int = 0
-
-
-def _scene() -> BulletScene:
-    global _SCENE
-    if _SCENE is None:
-        _SCENE = BulletScene()
-    return _SCENE
-
-
-def worker_strategy(name: str, profile: Profile = EXACT, options: dict | None = None,
-                    noise: NoiseConfig = EXACT_READINGS) -> Strategy:
-    """This process's instance of strategy ``name`` for ``profile``, sensor ``noise`` and ``options``, made on
-    its first task (a spawned worker imports a module:Class strategy here, from the parent's sys.path)."""
-    key = (name, profile, noise, json.dumps(options or {}, sort_keys=True, default=repr))
-    if key not in _STRATEGIES:
-        _STRATEGIES[key] = make_strategy(name, log=quiet, profile=profile, options=options, noise=noise)
-    return _STRATEGIES[key]
-
-
-def close_strategies() -> None:
-    """Close this process's strategy instances (a model strategy holds a physics client)."""
-    while _STRATEGIES:
-        _STRATEGIES.popitem()[1].close()
-
-
-def _start_worker() -> None:
-    """Pool initializer: close the worker's strategies as it exits (after the pool is closed and joined)."""
-    multiprocessing.util.Finalize(None, close_strategies, exitpriority=10)
-
-
-def fresh_world(sim: SimConfig, throw, scene: BulletScene | None = None, seed: int = 0, index: int = 0,
-                **world_options) -> World:
-    """A World at the start joints holding ``throw`` (a Throw), as throw ``index`` of a simulation seeded
-    ``seed`` (its sensor noise is that throw's)."""
-    return World(replace(sim, seed=seed), scene=scene or _scene(), first_throw=throw, first_index=index,
-                 **world_options)
-
-
-def run_task(task: Task) -> ThrowRecord:
-    """Run one task and return its record, named as the strategy was given, with the throw's parameters
-    filled in after the fact."""
-    world = fresh_world(task.sim, throw_from_list(task.throw, task.sim.throw.gravity_mps2), seed=task.seed,
-                        index=task.index)
-    strategy = worker_strategy(task.strategy, task.sim.profile, task.options, task.sim.noise)
-    record = run_throw(strategy, InProcessArm(world), task.max_moves, task.index)
-    record.strategy, record.throw = task.strategy, list(task.throw)
-    return record
+# The task runner's names, still importable from here (the bench's instruments take fresh_world and quiet).
+__all__ = ["EXACT_READINGS", "Task", "check_strategies", "close_strategies", "fresh_world", "quiet", "run_seeded",
+           "run_suite", "run_task", "run_tasks", "tasks_for", "worker_strategy"]
 
 
 def tasks_for(options: BenchOptions, suite: list) -> list:
@@ -107,7 +36,7 @@ def tasks_for(options: BenchOptions, suite: list) -> list:
             for i, throw in enumerate(suite) for name in options.strategies]
 
 
-def check_strategies(names, options: dict | None = None, profile: Profile = EXACT) -> None:
+def check_strategies(names, options: dict | None = None, profile: Profile = DEFAULT_PROFILE) -> None:
     """Make each strategy once (with its ``options``: name -> mapping), so that an unknown name, import path
     or option fails (ValueError) before any process starts."""
     for name in names:
@@ -131,7 +60,7 @@ def _maps(workers: int):
             close_strategies()
         return
     # spawn, not fork: each worker gets a clean PyBullet client rather than a copy of the parent's state.
-    with multiprocessing.get_context("spawn").Pool(workers, initializer=_start_worker) as pool:
+    with multiprocessing.get_context("spawn").Pool(workers, initializer=start_worker) as pool:
         yield pool.imap, pool.imap_unordered
         pool.close()   # let the workers exit (and close their strategies) rather than be terminated
         pool.join()
@@ -155,7 +84,6 @@ def run_tasks(tasks: list, options: BenchOptions, unordered=None) -> list:
     carrying its own settings; the backend's settings come from ``options``.
     """
     if options.backend == "ray":
-        from . import ray_backend
         with tqdm(**_bar(options, len(tasks))) as progress:
             return ray_backend.run_tasks(tasks, options, progress)
     if unordered is not None:

@@ -9,8 +9,8 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from ..config import SimConfig
 from ..game.profiles import profile_named
+from ..game.sim_config import SimConfig
 from ..game.world import World
 from ..robot import kinematics
 from ..robot.bullet import BulletScene, CameraView

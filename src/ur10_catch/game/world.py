@@ -18,7 +18,6 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..config import SimConfig
 from ..exceptions import MoveRefused
 from ..robot import kinematics
 from ..robot.bullet import BulletScene
@@ -28,6 +27,7 @@ from ..robot.motion_rules import HAZARD_KINDS, Hazard
 from ..robot.transforms import Pose, checked_pose
 from .feedback import Feedback, MoveResult
 from .reach import Reach
+from .sim_config import SimConfig
 from .throws import Throw, ThrowSampler
 
 

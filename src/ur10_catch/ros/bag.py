@@ -16,8 +16,8 @@ from pathlib import Path
 import rosbag
 
 from ..bench.plots import PlotOptions, errors_by_move, throw_3d
-from ..config import SimConfig
 from ..game.profiles import profile_named
+from ..game.sim_config import SimConfig
 
 FEEDBACK, THROW = "/feedback", "/debug/throw"
 NAME = "bag"   # the records' strategy: the bag does not say which controller made the moves

@@ -16,9 +16,9 @@ import sys
 import rospy
 from sensor_msgs.msg import JointState
 
-from ..config import SimConfig
 from ..exceptions import SimulationUnavailable, ThrowInterrupted
 from ..game.runner import run_throw
+from ..game.sim_config import SimConfig
 from ..strategies import make_strategy
 from . import conversions, params
 from .arm_client import RosArm

@@ -13,10 +13,11 @@ from dataclasses import dataclass, field
 
 import rospy
 
-from ..config import CatchConfig, NoiseConfig, SimConfig, ThrowConfig
+from ..config import CatchConfig, NoiseConfig, ThrowConfig
 from ..exceptions import ConfigError
 from ..game.arm import MOTIONS
 from ..game.profiles import PROFILES, Profile, profile_named
+from ..game.sim_config import SimConfig
 from ..strategies import STRATEGIES, StrategyError, options_by_strategy, parse_options, strategy_class
 from .conversions import JOINT_ORDERS
 

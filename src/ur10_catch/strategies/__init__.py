@@ -5,7 +5,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from ..config import NoiseConfig
-from ..game.profiles import EXACT, Profile
+from ..game.profiles import Profile
+from ..game.sim_config import DEFAULT_PROFILE
 from .base import Strategy
 from .greedy import GreedyConfig, GreedyStrategy
 from .loading import StrategyError, configured, constructed, options_by_strategy, parse_options, strategy_class
@@ -14,7 +15,7 @@ from .model.strategy import ModelConfig, ModelStrategy
 STRATEGIES = {"greedy": GreedyStrategy, "model": ModelStrategy}
 
 
-def make_strategy(name: str, log=print, profile: Profile = EXACT, options: Mapping | None = None,
+def make_strategy(name: str, log=print, profile: Profile = DEFAULT_PROFILE, options: Mapping | None = None,
                   noise: NoiseConfig | None = None, **keywords) -> Strategy:
     """The strategy ``name`` (built-in, or ``module:Class``) for the simulation's ``profile`` and sensor
     ``noise`` (when known; the model strategy weighs its readings by it).

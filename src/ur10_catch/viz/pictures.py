@@ -17,11 +17,11 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..config import SimConfig
 from ..exceptions import Ur10CatchError
 from ..game.arm import InProcessArm
 from ..game.profiles import COURSEWORK
 from ..game.runner import run_throw
+from ..game.sim_config import SimConfig
 from ..game.world import World
 from ..robot.bullet import BulletScene
 from ..strategies import make_strategy

@@ -20,7 +20,8 @@ import numpy as np
 from ...config import CatchConfig, NoiseConfig
 from ...game.arm import Arm
 from ...game.feedback import MoveResult
-from ...game.profiles import EXACT, Profile
+from ...game.profiles import Profile
+from ...game.sim_config import DEFAULT_PROFILE
 from ...robot.bullet import BulletScene
 from ..base import Log, Strategy, ThrowCaught
 from .aim import Aim, AimConfig, Target
@@ -45,7 +46,8 @@ class ModelConfig:
     bounds the strategy's own loop per throw; the runner's move budget (TrackedArm) may end it sooner.
     """
 
-    profile: Profile = EXACT    # the simulation's: its throw ranges bound the fit, its errors are the forward model
+    profile: Profile = DEFAULT_PROFILE   # the simulation's: its throw ranges bound the fit, its errors are the
+                                         # forward model
     noise: NoiseConfig = field(default_factory=NoiseConfig)   # the simulation's sensor noise, when known
     catch: CatchConfig = field(default_factory=CatchConfig)
     posterior: PosteriorConfig = field(default_factory=PosteriorConfig)
