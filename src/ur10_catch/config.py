@@ -13,6 +13,9 @@ from dataclasses import dataclass, fields, replace
 
 from .exceptions import ConfigError
 
+# A throw's move budget: when it is spent, the throw is a miss (the controller's, the bench's, the model's cap).
+MOVE_BUDGET = 300
+
 
 def _check_range(name: str, bounds: tuple) -> None:
     low, high = bounds
@@ -105,4 +108,4 @@ class ReachConfig:
     rolls: int = 8
 
 
-__all__ = ["ThrowConfig", "CatchConfig", "NoiseConfig", "MotionConfig", "ReachConfig", "replace"]
+__all__ = ["MOVE_BUDGET", "ThrowConfig", "CatchConfig", "NoiseConfig", "MotionConfig", "ReachConfig", "replace"]

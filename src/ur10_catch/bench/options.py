@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
+from ..config import MOVE_BUDGET
 from ..game.sim_config import SimConfig
 from ..strategies import STRATEGIES
 
@@ -30,7 +31,7 @@ class BenchOptions:
     strategies: tuple = field(default_factory=_all_strategies)
     throws: int = 200
     seed: int = 2026
-    max_moves: int = 300
+    max_moves: int = MOVE_BUDGET
     workers: int | None = None
     progress: bool = True
     sim: SimConfig = field(default_factory=SimConfig)

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
+from ..config import MOVE_BUDGET
 from ..game.arm import InProcessArm
 from ..game.runner import ThrowRecord, run_throw
 from ..game.sim_config import SimConfig
@@ -79,7 +80,7 @@ def _reveal(scene: BulletScene, throw: Throw, tool_position, caught: bool, dots:
     scene.add_marker(tool_position, radius=0.04, rgba=(0.1, 0.8, 0.2, 1.0) if caught else (0.9, 0.1, 0.1, 1.0))
 
 
-def record_throw(strategy: str, throw: Throw, path, sim: SimConfig = SimConfig(), max_moves: int = 300,
+def record_throw(strategy: str, throw: Throw, path, sim: SimConfig = SimConfig(), max_moves: int = MOVE_BUDGET,
                  index: int = 0, options: RecordOptions = RecordOptions(), seed: int = 0,
                  strategy_options: dict | None = None) -> Recording:
     """Run ``strategy`` (with ``strategy_options``) on ``throw`` (index ``index`` of the suite seeded ``seed``,

@@ -20,8 +20,9 @@ from .observation import Observer
 from .rewards import reward
 
 SEED_BOUND = 2**63   # the worlds' seeds are drawn below this from np_random
-DEFAULT_SCALE = ActionScale()
-DEFAULT_REWARD = RewardConfig()
+DEFAULTS = EnvConfig()   # the keywords' defaults are EnvConfig's (the course's profile among them)
+DEFAULT_SCALE = DEFAULTS.action
+DEFAULT_REWARD = DEFAULTS.reward
 
 
 class CatchEnv(gym.Env):
@@ -31,8 +32,9 @@ class CatchEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
-    def __init__(self, render_mode: str | None = None, profile: str = "exact", control: str = "tool",
-                 reward_type: str = "sparse", distance_noise: float = 0.0, angle_noise: float = 0.0,
+    def __init__(self, render_mode: str | None = None, profile: str = DEFAULTS.profile, control: str = DEFAULTS.control,
+                 reward_type: str = DEFAULTS.reward_type, distance_noise: float = DEFAULTS.distance_noise_m,
+                 angle_noise: float = DEFAULTS.angle_noise_deg,
                  action_scale: ActionScale = DEFAULT_SCALE, reward: RewardConfig = DEFAULT_REWARD,
                  camera: CameraView = CameraView()):
         """``distance_noise`` (m) and ``angle_noise`` (deg): standard deviations of the readings' noise."""

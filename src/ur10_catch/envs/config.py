@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from ..config import NoiseConfig
 from ..exceptions import ConfigError
 from ..game.profiles import PROFILES
+from ..game.sim_config import DEFAULT_PROFILE
 
 CONTROLS = ("tool", "joints")
 REWARD_TYPES = ("sparse", "dense")
@@ -53,7 +54,7 @@ class EnvConfig:
     """One environment: the profile (exact | coursework), the control (tool | joints), the reward
     (sparse | dense), the sensor noise (standard deviations, m and deg) and the observation's clip bounds."""
 
-    profile: str = "exact"
+    profile: str = DEFAULT_PROFILE.name
     control: str = "tool"
     reward_type: str = "sparse"
     distance_noise_m: float = 0.0

@@ -17,7 +17,7 @@ import rosbag
 
 from ..bench.plots import PlotOptions, errors_by_move, throw_3d
 from ..game.profiles import profile_named
-from ..game.sim_config import SimConfig
+from ..game.sim_config import DEFAULT_PROFILE, SimConfig
 
 FEEDBACK, THROW = "/feedback", "/debug/throw"
 NAME = "bag"   # the records' strategy: the bag does not say which controller made the moves
@@ -54,7 +54,7 @@ def _record(index: int, readings: list, throw) -> dict:
             "trace": trace}
 
 
-def write_plots(records: list, folder: Path, profile: str = "coursework") -> list:
+def write_plots(records: list, folder: Path, profile: str = DEFAULT_PROFILE.name) -> list:
     """The plots of ``records`` into ``folder``; the 3D view of the first revealed throw with moves."""
     folder, sim = Path(folder), SimConfig(profile=profile_named(profile))
     moved = [r for r in records if r["moves"]]
@@ -70,7 +70,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("bag", type=Path, help="a bag holding /feedback (and /debug/throw for the 3D view)")
     parser.add_argument("--plots", type=Path, required=True, help="folder for the PNGs")
-    parser.add_argument("--profile", default="coursework", help="the run's profile (its catch thresholds)")
+    parser.add_argument("--profile", default=DEFAULT_PROFILE.name, help="the run's profile (its catch thresholds)")
     args = parser.parse_args(argv)
     records = read_records(args.bag)
     if not any(r["moves"] for r in records):

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import rospy
 
-from ..config import CatchConfig, NoiseConfig, ThrowConfig
+from ..config import MOVE_BUDGET, CatchConfig, NoiseConfig, ThrowConfig
 from ..exceptions import ConfigError
 from ..game.arm import MOTIONS
 from ..game.profiles import PROFILES, Profile, profile_named
@@ -23,7 +23,7 @@ from .conversions import JOINT_ORDERS
 
 SEED_RANDOM = -1    # ~seed: draw one (and log it)
 HOME_SELECTIONS = ("all", "fixed")   # GreedyConfig.home_selection
-DEFAULT_PROFILE = "coursework"   # what the node mirrors when ~profile is not set (the launch files' default too)
+DEFAULT_PROFILE = SimConfig().profile.name   # ~profile unset: SimConfig's (the launch files' default too)
 
 
 def _param(name: str, default, ns: str = "~"):
@@ -84,11 +84,11 @@ def _strategy(name: str, default: str, ns: str = "~") -> str:
     return value
 
 
-def _strategy_options(name: str, strategy: str, ns: str = "~") -> dict:
+def _strategy_options(name: str, strategy: str, default: dict, ns: str = "~") -> dict:
     """The options of ``strategy`` from a YAML/JSON mapping (a string, or a mapping set with rosparam):
-    its options alone, or {strategy: its options}."""
+    its options alone, or {strategy: its options}; ``default`` when the parameter is not set."""
     try:
-        return options_by_strategy(parse_options(_param(name, "", ns), _label(name, ns)), [strategy],
+        return options_by_strategy(parse_options(_param(name, default, ns), _label(name, ns)), [strategy],
                                    _label(name, ns))[strategy]
     except StrategyError as error:
         raise ConfigError(str(error)) from None
@@ -199,7 +199,7 @@ class ControllerOptions:
 
     strategy: str = "greedy"      # a built-in name or an import path module:Class
     throws: int = 0
-    max_moves: int = 300
+    max_moves: int = MOVE_BUDGET
     home_selection: str = "all"
     motion: str = "move_j"
     wait_timeout_s: float = 30.0
@@ -228,4 +228,5 @@ def controller_options() -> ControllerOptions:
     return ControllerOptions(strategy, _integer("throws", d.throws), _integer("max_moves", d.max_moves),
                              _choice("home_selection", d.home_selection, HOME_SELECTIONS),
                              _choice("motion", d.motion, MOTIONS), _number("wait_timeout", d.wait_timeout_s),
-                             str(_param("sim_ns", d.sim_ns)), _strategy_options("strategy_options", strategy))
+                             str(_param("sim_ns", d.sim_ns)),
+                             _strategy_options("strategy_options", strategy, d.strategy_options))

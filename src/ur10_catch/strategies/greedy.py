@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..config import CatchConfig
 from ..game.arm import Arm
 from ..game.feedback import MoveResult
 from ..robot.transforms import Pose, frame_with_z, matrix_to_quat
@@ -43,6 +44,9 @@ COURSE_HOMES = tuple((pan, *COURSE_HOME_3[1:]) for pan in (0.0, np.pi, COURSE_HO
 HOMES_BY_PROFILE = {"exact": HOMES, "coursework": COURSE_HOMES}
 
 
+_CATCH = CatchConfig()   # the simulation's default thresholds: greedy's loops stop at the same ones
+
+
 @dataclass(frozen=True)
 class GreedyConfig:
     """``home_selection``: 'all' (try four homes, keep the best) or 'fixed' (home 3 only).
@@ -56,8 +60,8 @@ class GreedyConfig:
     home_selection: str = "all"
     homes: tuple = HOMES
     tiers: tuple = TABLE_1
-    distance_threshold_m: float = 0.05
-    rotation_threshold_deg: float = 5.0
+    distance_threshold_m: float = _CATCH.distance_threshold_m
+    rotation_threshold_deg: float = _CATCH.angle_threshold_deg
     rotation_step_rad: float = 0.1
     rotation_back_rad: float = -0.2
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ...config import CatchConfig, NoiseConfig
+from ...config import MOVE_BUDGET, CatchConfig, NoiseConfig
 from ...game.arm import Arm
 from ...game.feedback import MoveResult
 from ...game.profiles import Profile
@@ -61,7 +61,7 @@ class ModelConfig:
     poor_fits: int = 3
     max_attempts: int = 12
     refit_every: int = 5
-    max_moves: int = 300
+    max_moves: int = MOVE_BUDGET
 
 
 class ModelStrategy(Strategy):
