@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..backports import broadcast_shapes, cbrt
+from ..config import CatchConfig
 from ..robot.transforms import Pose
 from .throws import Throw, fall_time
 
@@ -42,6 +43,19 @@ class MoveResult:
     @property
     def caught(self) -> bool:
         return self.feedback.caught
+
+
+def caught(distance_m, angle_deg, catch: CatchConfig):
+    """The catch rule, the one place it is written: both errors (m, deg) strictly under ``catch``'s thresholds
+    at once, or the distance alone in the course's distance-only mode. NaN errors are never a catch. Floats
+    give a bool; arrays (broadcast) give a bool array, element by element (``&`` and ``|``, not ``and``/``or``,
+    so that both work)."""
+    return (distance_m < catch.distance_threshold_m) & (catch.distance_only | (angle_deg < catch.angle_threshold_deg))
+
+
+def feedback_of(distance_m: float, angle_deg: float, catch: CatchConfig) -> Feedback:
+    """Feedback of one pose's errors (m, deg) with the catch rule (``caught``) applied."""
+    return Feedback(distance_m, angle_deg, bool(caught(distance_m, angle_deg, catch)))
 
 
 def cubic_real_roots(a, b, c) -> np.ndarray:

@@ -22,7 +22,7 @@ from ..config import CatchConfig, ThrowConfig
 from ..robot.motion_rules import STRICT, URSIM, MotionRules
 from ..robot.transforms import Pose, axis_rotation, frame_with_z, quat_to_matrix
 from .error_gradients import errors_with_gradients
-from .feedback import Feedback, cubic_extreme_roots, may_pass_within
+from .feedback import Feedback, cubic_extreme_roots, feedback_of, may_pass_within
 from .feedback import errors as exact_errors
 from .feedback import errors_near as exact_errors_near
 from .throws import Throw, fall_time, launch_velocity
@@ -107,13 +107,6 @@ class Profile(ABC):
         d, a = self.errors(throw.launch_point, throw.launch_velocity, throw.gravity_mps2, pose.position,
                            self.hand(pose)[None])
         return feedback_of(float(d[0, 0]), float(a[0, 0]), catch)
-
-
-def feedback_of(distance_m: float, angle_deg: float, catch: CatchConfig) -> Feedback:
-    """Feedback with the catch rule applied: both errors strictly under their thresholds (or the distance
-    alone, in the course's distance-only mode). NaN errors are never a catch."""
-    caught = distance_m < catch.distance_threshold_m and (catch.distance_only or angle_deg < catch.angle_threshold_deg)
-    return Feedback(distance_m, angle_deg, bool(caught))
 
 
 @dataclass(frozen=True)
