@@ -55,13 +55,16 @@ class Ur10Model:
 UR10 = Ur10Model()
 
 
-def in_reach(points, model: Ur10Model = UR10) -> np.ndarray:
-    """Per point (n x 3, m, base): whether it lies within the arm's length of the shoulder point.
+def in_reach(points, model: Ur10Model = UR10, reach_m: float | None = None) -> np.ndarray:
+    """Per point (n x 3, m, base): whether it lies within ``reach_m`` (default the arm's length,
+    ``model.max_reach_m``) of the shoulder point: the one reach test (workspace.point_may_be_reached is it with
+    a tighter radius).
 
     A cheap necessary condition for tool0 to get there, which spares IK on points too far away.
     """
     shoulder = np.array([0.0, 0.0, model.d1])
-    return np.linalg.norm(np.atleast_2d(points) - shoulder, axis=1) <= model.max_reach_m
+    radius_m = model.max_reach_m if reach_m is None else reach_m
+    return np.linalg.norm(np.atleast_2d(points) - shoulder, axis=1) <= radius_m
 
 
 def _dh_matrix(theta: float, d: float, a: float, alpha: float) -> np.ndarray:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .kinematics import Ur10Model
+from .kinematics import Ur10Model, in_reach
 
 # Slack (m) for rounding and the IK's own tolerances (|c3| <= 1 + 1e-9, clipped arccos): far above either,
 # far below any distance that matters for reach.
@@ -47,6 +47,9 @@ def may_have_ik(points, tool_z, model: Ur10Model) -> np.ndarray:
 
 def point_may_be_reached(points, model: Ur10Model) -> np.ndarray:
     """Per tool0 position (n x 3, m): False where no orientation at all has an IK solution (the wrist centre
-    is d6 from tool0, so beyond ``wrist_reach_m`` + d6 of the shoulder it is out of reach)."""
-    shoulder = np.array([0.0, 0.0, model.d1])
-    return np.linalg.norm(np.atleast_2d(points) - shoulder, axis=1) <= wrist_reach_m(model) + model.d6 + MARGIN_M
+    is d6 from tool0, so beyond ``wrist_reach_m`` + d6 of the shoulder it is out of reach).
+
+    kinematics.in_reach's test with this module's tighter radius (its default, the links' summed lengths, is
+    looser: sound too, and what the move refusal and the model strategy's filters have always used, so
+    their outcomes stay as they were)."""
+    return in_reach(points, model, wrist_reach_m(model) + model.d6 + MARGIN_M)
