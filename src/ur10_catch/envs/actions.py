@@ -8,14 +8,12 @@ helpers combined into one joint move to the pose (IK nearest the current joints)
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from gymnasium import spaces
 
 from ..game.feedback import MoveResult
 from ..game.world import World
-from ..robot.transforms import Pose
+from ..robot.transforms import Pose, quat_product, rotvec_to_quat
 from .config import ActionScale
 
 ACTION_SIZE = 6
@@ -39,27 +37,10 @@ def checked_action(action) -> np.ndarray:
 
 def tool_target(pose: Pose, action: np.ndarray, scale: ActionScale) -> Pose:
     """tool0's target: ``pose`` shifted by a[0:3] * tool_step_m in base and turned by a[3:6] * tool_turn_rad
-    about its own axes (the turn's quaternion multiplied on the right; scalar math, for speed)."""
-    turn = (action[3:] * scale.tool_turn_rad).tolist()
+    about its own axes (the turn's quaternion multiplied on the right)."""
+    turn = rotvec_to_quat(action[3:] * scale.tool_turn_rad)
     return Pose(pose.position + action[:3] * scale.tool_step_m,
-                np.array(quat_product(pose.orientation.tolist(), rotvec_quat(turn))))
-
-
-def rotvec_quat(v: list) -> tuple:
-    """The unit quaternion (x, y, z, w) of rotation vector ``v`` (axis * angle, rad)."""
-    angle = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-    k = 0.5 - angle * angle / 48.0 if angle < 1e-6 else math.sin(angle / 2.0) / angle   # sin(a/2)/a
-    return v[0] * k, v[1] * k, v[2] * k, math.cos(angle / 2.0)
-
-
-def quat_product(a, b) -> tuple:
-    """The Hamilton product a b of quaternions (x, y, z, w), renormalised: b's rotation after a's, in a's frame."""
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    q = (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
-         aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
-    n = math.sqrt(sum(c * c for c in q))
-    return tuple(c / n for c in q)
+                np.array(quat_product(pose.orientation.tolist(), turn.tolist())))
 
 
 def apply(world: World, control: str, action: np.ndarray, scale: ActionScale) -> MoveResult:

@@ -184,6 +184,17 @@ def rotvec_to_quat(rotvec) -> np.ndarray:
     return q / np.linalg.norm(q)
 
 
+def quat_product(a, b) -> tuple:
+    """The Hamilton product a b of quaternions (x, y, z, w), renormalised: b's rotation after a's, in a's frame
+    (scalar math, for speed)."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    q = (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+         aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
+    n = math.sqrt(sum(c * c for c in q))
+    return tuple(c / n for c in q)
+
+
 def quat_to_rotvec(q) -> np.ndarray:
     """Rotation vector (axis * angle, rad, angle in [0, pi]) of a quaternion (x, y, z, w; normalised here)."""
     q = np.asarray(q, dtype=float).reshape(4)
