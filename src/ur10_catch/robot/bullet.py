@@ -45,16 +45,15 @@ with _c_output_discarded():
     import pybullet
 from pybullet_utils.bullet_client import BulletClient  # noqa: E402
 
-from .kinematics import JOINT_NAMES  # noqa: E402
+from .kinematics import JOINT_NAMES, ROOT_FRAME  # noqa: E402
 from .transforms import Pose  # noqa: E402
 
 # Package data, so it is there wherever the package is installed (catkin devel or install space, pip); the
 # ROS package's urdf/ur10.urdf (robot_description) is the same file.
 URDF_PATH = Path(__file__).resolve().parents[1] / "data" / "ur10.urdf"   # the package's data/
 
-# The URDF's root is base_link (REP-103); it is loaded turned pi about z, so that PyBullet's world frame is
-# base (kinematics.BASE_FRAME), the frame of every pose in this package.
-ROOT = "base_link"
+# The URDF's root is base_link (kinematics.ROOT_FRAME, REP-103); it is loaded turned pi about z, so that
+# PyBullet's world frame is base (kinematics.BASE_FRAME), the frame of every pose in this package.
 ROOT_IN_BASE = (0.0, 0.0, 1.0, 0.0)   # base_link's orientation in base, quaternion (x, y, z, w)
 
 
@@ -103,7 +102,7 @@ class BulletScene:
         with _c_output_discarded():   # the loader warns that base_link has no inertia: on purpose, for KDL
             self.robot = self._p.loadURDF(str(urdf_path), useFixedBase=True, baseOrientation=ROOT_IN_BASE,
                                           flags=pybullet.URDF_USE_SELF_COLLISION)
-        self._link_index = {ROOT: -1}
+        self._link_index = {ROOT_FRAME: -1}
         self._joint_index = {}
         for j in range(self._p.getNumJoints(self.robot)):
             info = self._p.getJointInfo(self.robot, j)
