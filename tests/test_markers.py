@@ -10,7 +10,7 @@ from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.game.world import World
 from ur10_catch.robot.transforms import Pose
 from ur10_catch.viz.gui_drawing import GuiDrawing, sphere_dots
-from ur10_catch.viz.readings import Reading, ThrowReadings, angle_colour, closest_on_flight
+from ur10_catch.viz.readings import ThrowReading, ThrowReadings, angle_colour, closest_on_flight
 
 markers = pytest.importorskip("ur10_catch.ros.markers", reason="Debian's python3-visualization-msgs is missing")
 Marker = markers.Marker
@@ -18,7 +18,7 @@ DOWN = np.array([1.0, 0.0, 0.0, 0.0])    # tool0 turned half a turn about x
 
 
 def reading(throw_id, x, distance, angle, caught=False):
-    return Reading(throw_id, Pose(np.array([x, 0.6, 0.7]), DOWN), Feedback(distance, angle, caught))
+    return ThrowReading(throw_id, Pose(np.array([x, 0.6, 0.7]), DOWN), Feedback(distance, angle, caught))
 
 
 def by_ns(array, ns):
@@ -78,7 +78,7 @@ def test_the_readings_kept_are_bounded():
 def test_the_revealed_flight_touches_the_sphere_at_its_closest_point(world):
     f, pose = world.feedback, world.pose
     state = ThrowReadings()
-    state.add(Reading(world.throws, pose, f))
+    state.add(ThrowReading(world.throws, pose, f))
     array = markers.catch_markers(state, world.profile, None, throw=world.throw)
     closest = by_ns(array, "closest")[0].pose.position
     gap = np.linalg.norm(np.array([closest.x, closest.y, closest.z]) - pose.position)
@@ -91,7 +91,7 @@ def test_the_revealed_flight_touches_the_sphere_at_its_closest_point(world):
 
 def test_no_flight_is_drawn_unless_revealed(world):
     state = ThrowReadings()
-    state.add(Reading(world.throws, world.pose, world.feedback))
+    state.add(ThrowReading(world.throws, world.pose, world.feedback))
     array = markers.catch_markers(state, world.profile, None)
     assert not by_ns(array, "flight") and not by_ns(array, "closest") and not by_ns(array, "direction")
 

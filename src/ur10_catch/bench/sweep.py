@@ -130,7 +130,7 @@ def settings_of(options: BenchOptions) -> dict:
 
 
 @dataclass
-class Cell:
+class SweepCell:
     """One cell's run: its swept settings, the options it ran with, records (by strategy, then throw)."""
 
     swept: dict
@@ -151,7 +151,7 @@ class Cell:
 
 
 def run_sweep(options: BenchOptions, axes, say=print) -> list:
-    """Every cell's run (a Cell each, in order), its table said as it ends; the suite drawn once per profile."""
+    """Every cell's run (a SweepCell each, in order), its table said as it ends; the suite drawn once per profile."""
     suites, cells = {}, []
     settings = cell_settings(axes)
     for k, swept in enumerate(settings, 1):
@@ -161,7 +161,7 @@ def run_sweep(options: BenchOptions, axes, say=print) -> list:
             suites[mine.sim.profile], records = run_seeded(mine)
         else:
             records = run_suite(mine, suites[mine.sim.profile])
-        cell = Cell(swept, mine, suites[mine.sim.profile], records, time.perf_counter() - start)
+        cell = SweepCell(swept, mine, suites[mine.sim.profile], records, time.perf_counter() - start)
         cell.summaries = summarise(records, mine.strategies)
         say(f"\ncell {k}/{len(settings)}: {cell.title}; {mine.throws} throws, seed {mine.seed}, move budget "
             f"{mine.max_moves}; {cell.wall_time_s:.1f} s")

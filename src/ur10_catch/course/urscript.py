@@ -443,7 +443,7 @@ class ScriptTarget(Protocol):
 
 
 @dataclass(frozen=True)
-class Outcome:
+class ScriptOutcome:
     """How a run ended: status "finished", "stopped" (a refusal or runtime error) or "cancelled"."""
 
     status: str
@@ -576,7 +576,7 @@ def format_value(value) -> str:
     return str(value)
 
 
-def run(program: Program | str, target: ScriptTarget, cancel: threading.Event | None = None) -> Outcome:
+def run(program: Program | str, target: ScriptTarget, cancel: threading.Event | None = None) -> ScriptOutcome:
     """Run a program (text is compiled first, raising ScriptRejected) until it ends, stops or is cancelled.
 
     ``cancel`` is checked before every statement: a set event ends the run there ("cancelled").
@@ -589,7 +589,7 @@ def run(program: Program | str, target: ScriptTarget, cancel: threading.Event | 
         try:
             interpreter.statement(statement)
         except ScriptStopped as stop:
-            return Outcome("stopped", f"program {program.label} stopped at {stop}", interpreter.moves)
+            return ScriptOutcome("stopped", f"program {program.label} stopped at {stop}", interpreter.moves)
     if interpreter.cancelled():
-        return Outcome("cancelled", f"program {program.label} cancelled", interpreter.moves)
-    return Outcome("finished", f"program {program.label} finished ({interpreter.moves} moves)", interpreter.moves)
+        return ScriptOutcome("cancelled", f"program {program.label} cancelled", interpreter.moves)
+    return ScriptOutcome("finished", f"program {program.label} finished ({interpreter.moves} moves)", interpreter.moves)

@@ -21,7 +21,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from ..game.profiles import Profile
 from ..game.throws import Throw
 from ..robot.kinematics import BASE_FRAME as FRAME
-from ..viz.readings import Reading, ThrowReadings, angle_colour, closest_on_flight
+from ..viz.readings import ThrowReading, ThrowReadings, angle_colour, closest_on_flight
 
 
 @dataclass(frozen=True)
@@ -74,7 +74,7 @@ def _revealed(header, profile: Profile, throw: Throw, tool_position, o: MarkerOp
             _arrow(header, "direction", point, direction, o, (1.0, 0.0, 1.0, 1.0))]
 
 
-def _reading_sphere(header, index: int, reading: Reading, o: MarkerOptions, latest: bool) -> Marker:
+def _reading_sphere(header, index: int, reading: ThrowReading, o: MarkerOptions, latest: bool) -> Marker:
     """A sphere of radius the distance error (m) at the tool, coloured by the angular error."""
     f = reading.feedback
     radius = float(f.distance_error_m) if np.isfinite(f.distance_error_m) else 0.0

@@ -30,7 +30,7 @@ from ..robot.bullet import BulletScene
 from ..robot.kinematics import forward
 from ..robot.transforms import Pose
 from ..viz.gui_drawing import GuiDrawing
-from ..viz.readings import Reading, ThrowReadings
+from ..viz.readings import ThrowReading, ThrowReadings
 from . import conversions, markers, params
 from .throttle import ThrottledLog
 
@@ -257,7 +257,8 @@ class ThrowSimNode:
             self._first_change_s = self._last_change_s
         self._changes.append(self._state)
         if self._drawing is not None:   # PyBullet is not thread-safe: drawn here, under the lock, by the mover
-            self._drawing.show(Reading(w.throws, w.pose, w.feedback), w.throw if self.options.reveal_throw else None)
+            shown = w.throw if self.options.reveal_throw else None
+            self._drawing.show(ThrowReading(w.throws, w.pose, w.feedback), shown)
         self._wake.set()
 
     def _publish_loop(self) -> None:
@@ -362,7 +363,7 @@ class ThrowSimNode:
             state = self._changes.popleft()
             if listened or not self._changes:
                 publisher.publish(conversions.feedback_msg(state.throw_id, state.feedback, state.pose, state.stamp))
-            self._readings.add(Reading(state.throw_id, state.pose, state.feedback))
+            self._readings.add(ThrowReading(state.throw_id, state.pose, state.feedback))
             self._drawn, self._markers_stale = state, True
 
     def _publish_markers(self, now: float) -> None:

@@ -17,7 +17,7 @@ import numpy as np
 from ..game.profiles import Profile
 from ..game.throws import Throw
 from ..robot.bullet import BulletScene
-from .readings import Reading, ThrowReadings, angle_colour, closest_on_flight
+from .readings import ThrowReading, ThrowReadings, angle_colour, closest_on_flight
 
 PATH_RGB, HAND_RGB, FLIGHT_RGB, CLOSEST_RGB, CATCH_RGB = (0.1, 0.3, 1.0), (0.1, 0.6, 1.0), (0.0, 0.0, 0.0), \
     (1.0, 0.0, 1.0), (1.0, 0.75, 0.0)
@@ -54,7 +54,7 @@ class GuiDrawing:
         self._items: deque = deque()     # per reading kept: its items' ids
         self._live = {}                  # name -> id of the items moved with every reading
 
-    def show(self, reading: Reading, throw: Throw | None = None) -> None:
+    def show(self, reading: ThrowReading, throw: Throw | None = None) -> None:
         """Draw ``reading``; ``throw``: the hidden throw, drawn only when revealed (~reveal_throw)."""
         previous = self.readings.latest
         if self.readings.add(reading):
@@ -70,7 +70,7 @@ class GuiDrawing:
         self._items.append(self._reading(reading, previous))
         self._latest(reading, throw)
 
-    def _reading(self, reading: Reading, previous: Reading | None) -> list:
+    def _reading(self, reading: ThrowReading, previous: ThrowReading | None) -> list:
         o, f, at = self.options, reading.feedback, reading.pose.position
         radius = f.distance_error_m if np.isfinite(f.distance_error_m) else 0.0
         items = [self.scene.debug_points(sphere_dots(at, radius, o.circle_dots),
@@ -79,7 +79,7 @@ class GuiDrawing:
             items.append(self.scene.debug_line(previous.pose.position, at, PATH_RGB, o.line_px))
         return items
 
-    def _latest(self, reading: Reading, throw: Throw | None) -> None:
+    def _latest(self, reading: ThrowReading, throw: Throw | None) -> None:
         """Move the hand line, the caption, and with the throw revealed the closest point and direction."""
         o, f, at = self.options, reading.feedback, np.asarray(reading.pose.position, dtype=float)
         tip = at + o.hand_length_m * self.profile.hand(reading.pose)

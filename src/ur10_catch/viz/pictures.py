@@ -26,7 +26,7 @@ from ..game.world import World
 from ..robot.bullet import BulletScene
 from ..strategies import make_strategy
 from .gui_drawing import GuiDrawing
-from .readings import Reading
+from .readings import ThrowReading
 
 
 @dataclass(frozen=True)
@@ -91,7 +91,7 @@ class DrawnArm(InProcessArm):
 
     def _draw(self):
         w = self.world
-        self.drawing.show(Reading(w.throws, w.pose, w.feedback), w.throw)
+        self.drawing.show(ThrowReading(w.throws, w.pose, w.feedback), w.throw)
 
     def move_j_pose(self, pose, speed_scale=0.0):
         result = super().move_j_pose(pose, speed_scale)

@@ -15,7 +15,7 @@ from ..robot.transforms import Pose
 
 
 @dataclass(frozen=True)
-class Reading:
+class ThrowReading:
     """One change of the simulation: throw id, the tool pose (base) and the feedback there."""
 
     throw_id: int
@@ -32,7 +32,7 @@ class ThrowReadings:
         self.readings: deque = deque(maxlen=max_readings)
         self.catch_point = None
 
-    def add(self, reading: Reading) -> bool:
+    def add(self, reading: ThrowReading) -> bool:
         """Keep ``reading``; the first caught one of a throw is its catch point (m, base). True when it
         started a new throw."""
         new = reading.throw_id != self.throw_id
@@ -45,7 +45,7 @@ class ThrowReadings:
         return new
 
     @property
-    def latest(self) -> Reading | None:
+    def latest(self) -> ThrowReading | None:
         return self.readings[-1] if self.readings else None
 
 
