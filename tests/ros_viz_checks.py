@@ -156,8 +156,8 @@ class Viz(unittest.TestCase):
                 for m in [self.topics.msgs["/feedback"][before - 1]] + got:
                     out.write("/feedback", m, m.header.stamp)
             records = bag.read_records(path)
-            self.assertEqual([r["moves"] for r in records], [len(TARGETS)])
-            self.assertEqual(records[0]["trace"][-1][0], got[-1].distance_error)
+            self.assertEqual([r.moves for r in records], [len(TARGETS)])
+            self.assertEqual(records[0].trace[-1][0], got[-1].distance_error)
             written = bag.write_plots(records, Path(tmp))
             self.assertEqual(sorted(p.name for p in written), ["errors_by_move.png", "throw_3d.png"])
 

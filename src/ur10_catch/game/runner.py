@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 
 import numpy as np
 
@@ -31,7 +31,17 @@ class ThrowRecord:
     throw: list | None = None   # [x0, y0, z0, vx, vy, vz], filled in after the fact by the bench
 
     def as_dict(self) -> dict:
+        """Its fields by name (the bench's JSON record; ``from_dict`` reads one back)."""
         return asdict(self)
+
+    @classmethod
+    def from_dict(cls, fields_by_name: dict) -> ThrowRecord:
+        """The record of an ``as_dict`` mapping (e.g. one read back from the bench's JSON): every field, no other
+        key, so that a record is always a ThrowRecord, never a dict with accessors of its own."""
+        names = {f.name for f in fields(cls)}
+        if set(fields_by_name) != names:
+            raise ValueError(f"a throw record has the fields {sorted(names)}, got {sorted(fields_by_name)}")
+        return cls(**fields_by_name)
 
 
 def run_throw(strategy: Strategy, arm: Arm, max_moves: int, index: int = 0) -> ThrowRecord:

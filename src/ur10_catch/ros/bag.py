@@ -17,6 +17,7 @@ import rosbag
 
 from ..bench.plots import PlotOptions, errors_by_move, throw_3d
 from ..game.profiles import profile_named
+from ..game.runner import ThrowRecord
 from ..game.sim_config import DEFAULT_PROFILE, SimConfig
 
 FEEDBACK, THROW = "/feedback", "/debug/throw"
@@ -41,28 +42,30 @@ def read_records(path: Path) -> list:
     return records
 
 
-def _record(index: int, readings: list, throw) -> dict:
+def _record(index: int, readings: list, throw) -> ThrowRecord:
     """The bench's record of one throw's readings: the first is the start, every later one a move."""
     moves = readings[1:]
     trace = [[m.distance_error, m.angular_error, m.tool_pose.position.x, m.tool_pose.position.y,
               m.tool_pose.position.z] for m in moves]
     last = readings[-1]
     wall = readings[-1].header.stamp.to_sec() - readings[0].header.stamp.to_sec()
-    return {"index": index, "strategy": NAME, "caught": any(m.caught for m in readings), "moves": len(moves),
-            "refused": 0, "sim_time_s": float("nan"), "wall_time_s": wall, "move_wall_time_s": float("nan"),
-            "distance_error_m": last.distance_error, "angular_error_deg": last.angular_error, "throw": throw,
-            "trace": trace}
+    return ThrowRecord(index=index, strategy=NAME, caught=any(m.caught for m in readings), moves=len(moves),
+                       refused=0, sim_time_s=float("nan"), wall_time_s=wall, move_wall_time_s=float("nan"),
+                       distance_error_m=last.distance_error, angular_error_deg=last.angular_error, throw=throw,
+                       trace=trace)
 
 
 def write_plots(records: list, folder: Path, profile: str = DEFAULT_PROFILE.name) -> list:
-    """The plots of ``records`` into ``folder``; the 3D view of the first revealed throw with moves."""
+    """The plots of ``records`` (ThrowRecords) into ``folder``; the 3D view of the first revealed throw with
+    moves. The plots draw the bench's JSON records: each record's ``as_dict``."""
     folder, sim = Path(folder), SimConfig(profile=profile_named(profile))
-    moved = [r for r in records if r["moves"]]
-    options = replace(PlotOptions(), error_throws=tuple(r["index"] for r in moved))
-    written = [errors_by_move(moved, [NAME], folder / "errors_by_move.png", sim, options)]
-    shown = next((r for r in moved if r["throw"] is not None), None)
+    moved = [r for r in records if r.moves]
+    options = replace(PlotOptions(), error_throws=tuple(r.index for r in moved))
+    drawn = [r.as_dict() for r in moved]
+    written = [errors_by_move(drawn, [NAME], folder / "errors_by_move.png", sim, options)]
+    shown = next((r for r in moved if r.throw is not None), None)
     if shown is not None:
-        written.append(throw_3d(moved, [NAME], shown["index"], folder / "throw_3d.png", sim, options))
+        written.append(throw_3d(drawn, [NAME], shown.index, folder / "throw_3d.png", sim, options))
     return written
 
 
@@ -73,13 +76,13 @@ def main(argv=None) -> int:
     parser.add_argument("--profile", default=DEFAULT_PROFILE.name, help="the run's profile (its catch thresholds)")
     args = parser.parse_args(argv)
     records = read_records(args.bag)
-    if not any(r["moves"] for r in records):
+    if not any(r.moves for r in records):
         parser.error(f"{args.bag}: no moves on {FEEDBACK}")
     for path in write_plots(records, args.plots, args.profile):
         print(path)
-    caught = sum(r["caught"] for r in records)
-    print(f"{len(records)} throws ({caught} caught), {sum(r['moves'] for r in records)} moves")
-    if not any(r["throw"] is not None for r in records):
+    caught = sum(r.caught for r in records)
+    print(f"{len(records)} throws ({caught} caught), {sum(r.moves for r in records)} moves")
+    if not any(r.throw is not None for r in records):
         print(f"no {THROW} in the bag (run with reveal_throw:=true): no 3D view")
     return 0
 
