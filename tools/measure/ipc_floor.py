@@ -18,9 +18,10 @@ from dataclasses import dataclass
 
 from ur10_catch.bench.suite import make_suite
 from ur10_catch.bench.worker import fresh_world, worker_strategy
-from ur10_catch.config import SimConfig
 from ur10_catch.game.arm import Arm, InProcessArm
+from ur10_catch.game.profiles import EXACT
 from ur10_catch.game.runner import run_throw
+from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.robot.bullet import BulletScene
 
 ARM_CALLS = ("move_j_pose", "move_l", "move_joints", "feedback", "tool_pose", "joints", "new_throw", "next_throw")
@@ -110,7 +111,7 @@ class Child:
 def measure(options: IpcOptions = IpcOptions(), sim: SimConfig | None = None, suite: list | None = None) -> dict:
     """{"in_process", "pipe", "overhead"}: ms per move, medians over interleaved rounds; on ``suite`` (Throws)
     under ``sim`` if given (the bench's own), else ``options.throws`` drawn with ``options.seed``."""
-    sim = sim or SimConfig()
+    sim = sim or SimConfig(profile=EXACT)   # the floor as measured before coursework became the default
     suite = suite if suite is not None else make_suite(options.throws, options.seed, sim)
     local, piped = [], []
     with Child(sim, suite, options.seed) as conn:

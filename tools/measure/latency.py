@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ur10_catch.config import SimConfig
 from ur10_catch.game.profiles import PROFILES
+from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.game.world import World
 from ur10_catch.robot import kinematics
 from ur10_catch.robot.transforms import Pose
@@ -96,7 +96,7 @@ def time_throws(profile_name: str, options: LatencyOptions) -> tuple:
 
 def time_moves(service: str, options: LatencyOptions) -> tuple:
     """Call times (s) per target kind of ``service`` (move_l | move_j_pose) on one world, and each outcome."""
-    world = World(SimConfig(seed=options.seed))
+    world = World(SimConfig(seed=options.seed, profile=PROFILES["exact"]))   # the moves as measured before
     try:
         times, outcomes = {kind: [] for kind in TARGET_KINDS}, []
         for kind, pose in move_targets(options):

@@ -19,9 +19,11 @@ import numpy as np
 
 from ur10_catch.bench.suite import make_suite
 from ur10_catch.bench.worker import fresh_world
-from ur10_catch.config import CatchConfig, SimConfig
+from ur10_catch.config import CatchConfig
 from ur10_catch.game.arm import InProcessArm
+from ur10_catch.game.feedback import caught as catch_rule
 from ur10_catch.game.profiles import profile_named
+from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.strategies.model.choose import ChoiceConfig, candidate_poses
 from ur10_catch.strategies.model.forward import Reading, ThrowSpace
 from ur10_catch.strategies.model.posterior import Posterior
@@ -46,12 +48,7 @@ def best_pose(posterior: Posterior, catch: CatchConfig, choice: ChoiceConfig) ->
 
 def caught(space: ThrowSpace, thetas, points, hands, catch: CatchConfig) -> np.ndarray:
     """Whether each throw (M x 6) is caught at each pose (N): M x N, both errors under their thresholds."""
-    return is_catch(*space.predict(thetas, points, hands), catch)
-
-
-def is_catch(distance_m, angle_deg, catch: CatchConfig) -> np.ndarray:
-    """Where the errors (m, deg) make a catch: profiles.feedback_of's rule, on arrays."""
-    return (distance_m < catch.distance_threshold_m) & (catch.distance_only | (angle_deg < catch.angle_threshold_deg))
+    return catch_rule(*space.predict(thetas, points, hands), catch)
 
 
 def look_ahead(posterior: Posterior, candidates: int, samples: int, rng: np.random.Generator,
@@ -64,7 +61,7 @@ def look_ahead(posterior: Posterior, candidates: int, samples: int, rng: np.rand
     points, hands = points[:candidates], hands[:candidates]
     thetas = posterior.thetas()[rng.choice(len(posterior.weights), 2 * samples, p=posterior.weights)]
     d, a = space.predict(thetas, points, hands)
-    first = is_catch(d, a, catch)                                                     # 2S x K
+    first = catch_rule(d, a, catch)                                                   # 2S x K
     within = first.copy()
     for m, k in zip(*np.nonzero(~first)):
         after = posterior.given(start + [Reading(points[k], hands[k], float(d[m, k]), float(a[m, k]))])

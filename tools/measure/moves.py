@@ -22,10 +22,10 @@ from pathlib import Path
 import numpy as np
 
 from ur10_catch.bench.worker import fresh_world
-from ur10_catch.config import SimConfig
 from ur10_catch.game.arm import InProcessArm
 from ur10_catch.game.feedback import errors_array
 from ur10_catch.game.profiles import EXACT
+from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.robot import kinematics
 from ur10_catch.robot.bullet import BulletScene
 from ur10_catch.robot.transforms import Pose, rotation_angle
@@ -102,7 +102,7 @@ def error_pairs_rate(rng, options: SpeedOptions) -> float:
     return _rate(pairs, lambda: [errors_array(p0, v0, 9.81, points, hands) for _ in range(options.error_calls)])
 
 
-def measure_speed(options: SpeedOptions = SpeedOptions(), sim: SimConfig = SimConfig()) -> SpeedFigures:
+def measure_speed(options: SpeedOptions = SpeedOptions(), sim: SimConfig = SimConfig(profile=EXACT)) -> SpeedFigures:
     """Run every loop once and return the figures."""
     rng = np.random.default_rng(options.seed)
     ik_rate, ik_success, ik_error_m, ik_error_deg = ik_figures(rng, options.ik_solves)

@@ -23,6 +23,8 @@ from ur10_catch.bench.options import BenchOptions
 from ur10_catch.bench.suite import throw_to_list
 from ur10_catch.bench.table import markdown_table
 from ur10_catch.bench.worker import run_seeded
+from ur10_catch.game.profiles import EXACT
+from ur10_catch.game.sim_config import SimConfig
 
 WALL_TIMES = ("wall_time_s", "move_wall_time_s")
 
@@ -61,7 +63,7 @@ def measure(throws: list, workers: list, strategies: tuple | None = None) -> lis
     for n in throws:
         first = None
         for w in workers:
-            options = BenchOptions(throws=n, workers=w, progress=False,
+            options = BenchOptions(throws=n, workers=w, progress=False, sim=SimConfig(profile=EXACT),
                                    **({"strategies": strategies} if strategies else {}))
             timing, cpu_before = {}, cpu_s()
             found = outcomes(*run_seeded(options, timing))

@@ -13,10 +13,11 @@ import numpy as np
 
 from ur10_catch.bench.suite import make_suite
 from ur10_catch.bench.worker import fresh_world, quiet
-from ur10_catch.config import NoiseConfig, SimConfig
+from ur10_catch.config import NoiseConfig
 from ur10_catch.game.arm import InProcessArm
 from ur10_catch.game.profiles import profile_named
 from ur10_catch.game.runner import run_throw
+from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.strategies import make_strategy
 
 NOISY = NoiseConfig(distance_m=0.005, angle_deg=0.5)

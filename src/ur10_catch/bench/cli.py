@@ -9,13 +9,15 @@ import sys
 import time
 from pathlib import Path
 
-from ..config import NoiseConfig, SimConfig
+from ..config import NoiseConfig
 from ..exceptions import ConfigError, Ur10CatchError
 from ..game.profiles import PROFILES, profile_named
+from ..game.sim_config import SimConfig
 from ..strategies import options_by_strategy, parse_options
 from . import results, sweep
 from .options import BACKENDS, BenchOptions
-from .ros_bench import RosOptions
+from .report import write_report
+from .ros_bench import RosOptions, compare, failures, ros_cells
 from .suite import throw_from_list
 from .table import markdown_table, summarise, text_table
 from .worker import check_strategies, run_seeded
@@ -175,7 +177,6 @@ def _other_suites(args, options: BenchOptions) -> list:
 
 def _over_ros(args, options: BenchOptions, suite: list) -> tuple:
     """(the JSON ros section, its table cells, failed rows) of the --ros comparison, printed."""
-    from .ros_bench import RosOptions, compare, failures, ros_cells
     section = compare(options, RosOptions(throws=args.ros_throws, timeout_s=args.ros_timeout,
                                           rounds=args.ros_rounds, setup_bash=args.ros_setup), suite)
     cells = ros_cells(section)
@@ -203,7 +204,6 @@ def run(args, command: str) -> int:
         _say(f"records: {results.write(args.json, doc)}")
     images, recording = _pictures(args, options, doc, summaries)
     if args.report:
-        from .report import write_report
         table = markdown_table([], ros_text) if ros_text else None
         _say(f"report: {write_report(args.report, doc, summaries, images, table, recording)}")
     return 1 if failed else 0

@@ -5,13 +5,15 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-from ..config import SimConfig
+from ..config import MOVE_BUDGET
+from ..game.sim_config import SimConfig
+from ..strategies import STRATEGIES
 
 BACKENDS = ("local", "ray")   # where the suite's tasks run: this machine's process pool, or a Ray cluster
 
 
 def _all_strategies() -> tuple:
-    from ..strategies import STRATEGIES
+    """Every built-in strategy, by name: the default run."""
     return tuple(STRATEGIES)
 
 
@@ -29,7 +31,7 @@ class BenchOptions:
     strategies: tuple = field(default_factory=_all_strategies)
     throws: int = 200
     seed: int = 2026
-    max_moves: int = 300
+    max_moves: int = MOVE_BUDGET
     workers: int | None = None
     progress: bool = True
     sim: SimConfig = field(default_factory=SimConfig)

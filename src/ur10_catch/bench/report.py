@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import os
 import platform
+from dataclasses import fields
 from pathlib import Path
 
 from . import results
-from .table import markdown_table
+from .sweep import matrix
+from .table import StrategySummary, markdown_table
 
 
 def cpu_model() -> str:
@@ -60,16 +62,12 @@ def _noise_words(suite: dict) -> str:
 
 def _summaries(dicts: list) -> list:
     """StrategySummary objects back from the JSON's summary dicts."""
-    from dataclasses import fields
-
-    from .table import StrategySummary
     names = [f.name for f in fields(StrategySummary)]
     return [StrategySummary(**{k: s[k] for k in names}) for s in dicts]
 
 
 def _sweep_lines(doc: dict, folder: Path, images: dict) -> list:
     """The --sweep section: the summary matrix, the plot against noise, then a table per cell."""
-    from .sweep import matrix
     section = doc.get("sweep")
     if not section:
         return []

@@ -24,7 +24,8 @@ from dataclasses import dataclass, field
 from ..config import NoiseConfig
 from ..game.profiles import PROFILES, profile_named
 from .options import BenchOptions
-from .table import summarise
+from .results import record_dict
+from .table import summarise, text_table
 from .worker import run_seeded, run_suite
 
 ALIASES = {"noise": ("distance_noise", "angle_noise")}
@@ -129,7 +130,7 @@ def settings_of(options: BenchOptions) -> dict:
 
 
 @dataclass
-class Cell:
+class SweepCell:
     """One cell's run: its swept settings, the options it ran with, records (by strategy, then throw)."""
 
     swept: dict
@@ -145,14 +146,12 @@ class Cell:
         return ", ".join(f"{n} {v:g}{AXES[n][1]}" if n != "profile" else f"profile {v}" for n, v in self.swept.items())
 
     def as_dict(self) -> dict:
-        from .results import record_dict
         return {"swept": dict(self.swept), "settings": settings_of(self.options), "wall_time_s": self.wall_time_s,
                 "summary": [s.as_dict() for s in self.summaries], "records": [record_dict(r) for r in self.records]}
 
 
 def run_sweep(options: BenchOptions, axes, say=print) -> list:
-    """Every cell's run (a Cell each, in order), its table said as it ends; the suite drawn once per profile."""
-    from .table import text_table
+    """Every cell's run (a SweepCell each, in order), its table said as it ends; the suite drawn once per profile."""
     suites, cells = {}, []
     settings = cell_settings(axes)
     for k, swept in enumerate(settings, 1):
@@ -162,7 +161,7 @@ def run_sweep(options: BenchOptions, axes, say=print) -> list:
             suites[mine.sim.profile], records = run_seeded(mine)
         else:
             records = run_suite(mine, suites[mine.sim.profile])
-        cell = Cell(swept, mine, suites[mine.sim.profile], records, time.perf_counter() - start)
+        cell = SweepCell(swept, mine, suites[mine.sim.profile], records, time.perf_counter() - start)
         cell.summaries = summarise(records, mine.strategies)
         say(f"\ncell {k}/{len(settings)}: {cell.title}; {mine.throws} throws, seed {mine.seed}, move budget "
             f"{mine.max_moves}; {cell.wall_time_s:.1f} s")

@@ -18,16 +18,16 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..config import SimConfig
 from ..exceptions import Ur10CatchError
 from ..game.arm import InProcessArm
 from ..game.profiles import COURSEWORK
 from ..game.runner import run_throw
+from ..game.sim_config import SimConfig
 from ..game.world import World
 from ..robot.bullet import BulletScene
 from ..strategies import make_strategy
 from .gui_drawing import GuiDrawing
-from .readings import Reading
+from .readings import ThrowReading
 
 
 @dataclass(frozen=True)
@@ -92,7 +92,7 @@ class DrawnArm(InProcessArm):
 
     def _draw(self):
         w = self.world
-        self.drawing.show(Reading(w.throws, w.pose, w.feedback), w.throw)
+        self.drawing.show(ThrowReading(w.throws, w.pose, w.feedback), w.throw)
 
     def move_j_pose(self, pose, speed_scale=0.0):
         result = super().move_j_pose(pose, speed_scale)
