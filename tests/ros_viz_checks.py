@@ -25,7 +25,7 @@ from ur10_catch.srv import MovePose
 from visualization_msgs.msg import MarkerArray
 
 from ur10_catch.ros import bag
-from ur10_catch.viz.pictures import no_x_server, screenshot, xvfb
+from ur10_catch.viz.screen import no_x_server, screenshot, xvfb
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from listeners import descendants, open_listeners, ss_missing  # noqa: E402

@@ -25,6 +25,7 @@ FORBIDDEN = {
     "game": ("strategies", "bench", "envs", "course", "viz"),
     "strategies": ("bench", "envs", "course"),
     "course": ("strategies", "bench"),
+    "viz": ("strategies", "bench", "envs", "course"),
 }
 LAYERS = ("robot", "game", "strategies", "bench", "envs", "course", "viz", "ros", "data")
 TOP_LEVEL = ("config", "exceptions", "backports")

@@ -21,7 +21,9 @@ from ur10_catch.game.profiles import COURSEWORK
 from ur10_catch.game.runner import run_throw
 from ur10_catch.ros.arm_client import RosArm
 from ur10_catch.strategies import make_strategy
-from ur10_catch.viz.pictures import PictureOptions, screenshot, xvfb
+from ur10_catch.viz.screen import screenshot, xvfb
+
+from .pictures import PictureOptions
 
 
 def rviz_picture(path: Path, options: PictureOptions | None = None, ros: RosOptions | None = None) -> Path:
