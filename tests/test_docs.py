@@ -238,3 +238,50 @@ def test_only_the_ros_layer_imports_rospy():
             if any(n == "rospy" or n.startswith("rospy.") for n in names):
                 offenders.append(tool.module_name(path))
     assert not offenders, f"rospy imported outside ros/: {offenders}"
+
+
+# ---- each documented command line answers --help and knows its flags -------------------------------------
+
+# A command: `python -m ur10_catch.X` or `python tools/X.py` (with the tool's subcommand, if it takes one),
+# then its words up to a shell operator or the end.
+COMMAND = re.compile(r"python3?\s+(-m\s+ur10_catch(?:\.\w+)*|tools/[\w-]+\.py)((?:\s+[^\s|&;<>`]+)*)")
+SUBCOMMAND_TOOLS = {"tools/speed.py"}
+
+
+def documented_commands() -> dict:
+    """{(program, subcommand or ''): the --flags written after it anywhere in the README and docs/}."""
+    found: dict = {}
+    for page in pages():
+        for line in code_of(page.read_text()):
+            for program, words in COMMAND.findall(line):
+                program, words = re.sub(r"\s+", " ", program), words.split()
+                sub = words[0] if program in SUBCOMMAND_TOOLS and words and not words[0].startswith("-") else ""
+                words = [w.strip("[]") for w in words]                         # [--optional] in a synopsis
+                flags = {w.split("=")[0] for w in words if re.fullmatch(r"--[a-z][\w-]*(=.*)?", w)}
+                found.setdefault((program, sub), set()).update(flags)
+    return found
+
+
+COMMANDS = documented_commands()
+
+
+def test_the_command_finder_sees_the_docs_commands():
+    assert ("-m ur10_catch.bench", "") in COMMANDS and "--sweep" in COMMANDS[("-m ur10_catch.bench", "")]
+    assert ("tools/speed.py", "moves") in COMMANDS and ("tools/targets.py", "") in COMMANDS
+
+
+@pytest.mark.parametrize("program, sub", sorted(COMMANDS), ids=[" ".join(filter(None, k)) for k in sorted(COMMANDS)])
+def test_every_documented_command_answers_help_with_its_flags(program, sub):
+    """Run as the docs show it, with --help: it must start (imports, argument parser) and list every flag
+    the docs pass it. A ROS adapter that needs the workspace's messages is checked by the rostests instead."""
+    import os
+    import subprocess
+    import sys
+    argv = [sys.executable, *program.split(), *([sub] if sub else []), "--help"]
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(SRC), os.environ.get("PYTHONPATH", "")]))
+    done = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)
+    if done.returncode != 0 and re.search(r"No module named '(ur10_catch\.(msg|srv)|rospy|roslaunch)", done.stderr):
+        pytest.skip(f"{program} needs a sourced ROS workspace for --help")
+    assert done.returncode == 0, done.stderr[-2000:]
+    unknown = sorted(f for f in COMMANDS[(program, sub)] if f not in done.stdout)
+    assert not unknown, f"{program} {sub}: the docs pass flags its --help does not list: {unknown}"
