@@ -5,6 +5,7 @@ defaults are checked against the dataclasses here; ros/params.py reads its defau
 from __future__ import annotations
 
 import ast
+import inspect
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -14,7 +15,10 @@ from ur10_catch.bench.options import BenchOptions
 from ur10_catch.config import MOVE_BUDGET, CatchConfig, NoiseConfig
 from ur10_catch.envs.config import EnvConfig
 from ur10_catch.game.profiles import COURSEWORK
+from ur10_catch.game.reach import Reach
 from ur10_catch.game.sim_config import SimConfig
+from ur10_catch.strategies.model.aim import Aim
+from ur10_catch.strategies.model.forward import Reading, ThrowSpace
 from ur10_catch.strategies.model.strategy import ModelConfig
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -147,15 +151,25 @@ def test_params_read_their_defaults_from_the_dataclasses():
 
 
 def test_params_default_profile_is_sim_configs_not_a_second_literal():
-    assigned = [n.value for n in ast.walk(params_source()) if isinstance(n, ast.Assign)
+    source = PARAMS.read_text()
+    assigned = [n.value for n in ast.walk(ast.parse(source)) if isinstance(n, ast.Assign)
                 and any(isinstance(t, ast.Name) and t.id == "DEFAULT_PROFILE" for t in n.targets)]
-    assert len(assigned) == 1 and ast.unparse(assigned[0]) == "SimConfig().profile.name"
+    assert len(assigned) == 1
+    assert ast.get_source_segment(source, assigned[0]) == "SimConfig().profile.name"   # ast.unparse: 3.9 on
 
 
 def test_every_way_to_run_defaults_to_the_course_profile():
     assert SimConfig().profile is COURSEWORK
     assert EnvConfig().profile == COURSEWORK.name
     assert BenchOptions().sim.profile is COURSEWORK
+    assert ModelConfig().profile is COURSEWORK
+
+
+def test_the_profile_taking_parts_default_to_the_course_profile_too():
+    """Reach, Aim and the model's throw space and readings take the same default as SimConfig (one source:
+    profiles.DEFAULT_PROFILE), so a part built without a profile never measures another model than the World."""
+    for made in (Reach.__init__, Aim.__init__, ThrowSpace.__init__, Reading.of):
+        assert inspect.signature(made).parameters["profile"].default is COURSEWORK, made
 
 
 def test_the_move_budget_is_one_number():

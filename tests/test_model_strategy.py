@@ -33,7 +33,7 @@ def pose_at(position, hand) -> Pose:
 def reading(throw: Throw, position, hand) -> Reading:
     """The exact reading the simulation would give with tool0 at ``position``, hand along ``hand``."""
     pose = pose_at(position, hand)
-    return Reading.of(pose, EXACT.measure(throw, pose, CATCH))
+    return Reading.of(pose, EXACT.measure(throw, pose, CATCH), EXACT)
 
 
 def known_throw(x0, y0, z0, speed, down_deg, lateral_deg) -> Throw:
@@ -41,7 +41,7 @@ def known_throw(x0, y0, z0, speed, down_deg, lateral_deg) -> Throw:
 
 
 def test_forward_model_matches_feedback_measure(rng):
-    space = ThrowSpace()
+    space = ThrowSpace(EXACT)
     theta = space.params(space.sample(rng, 60))
     # Tool positions from behind the launch box (closest point: the launch) to below the floor (the landing).
     positions = rng.uniform([-1.0, -0.5, -0.3], [1.0, 1.8, 2.2], size=(30, 3))
@@ -77,7 +77,7 @@ def test_fit_recovers_a_known_throw_from_its_exact_readings(params):
     for q in behind:
         assert closest_time(throw, q) == 0.0
     readings += [reading(throw, q, h) for q, h in zip(behind, [(0.0, 0.0, -1.0), (1.0, 1.0, 0.0)])]
-    fit = TrajectoryFit(ThrowSpace(), FitConfig())
+    fit = TrajectoryFit(ThrowSpace(EXACT), FitConfig())
     for r in readings:
         fit.add(r)
     solution = fit.fit()
@@ -88,7 +88,7 @@ def test_fit_recovers_a_known_throw_from_its_exact_readings(params):
 
 def test_fit_of_readings_from_two_different_throws_is_poor():
     a, b = known_throw(0.0, 0.4, 1.4, 0.5, 10.0, 0.0), known_throw(0.15, 0.65, 1.65, 1.3, 40.0, 12.0)
-    fit = TrajectoryFit(ThrowSpace(), FitConfig())
+    fit = TrajectoryFit(ThrowSpace(EXACT), FitConfig())
     for throw in (a, b):
         for s in (0.4, 0.7, 0.9):
             fit.add(reading(throw, throw.position(s * throw.flight_time_s) + [0.05, 0.0, 0.0], (0.0, 0.5, -1.0)))
@@ -98,7 +98,7 @@ def test_fit_of_readings_from_two_different_throws_is_poor():
 def test_catch_target_puts_the_hand_on_the_flight_along_it(scene):
     throw = known_throw(0.05, 0.5, 1.5, 0.8, 15.0, -5.0)
     q_now = np.array((-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.3))
-    target = Aim(scene).catch_target(throw, q_now)
+    target = Aim(scene, profile=EXACT).catch_target(throw, q_now)
     assert target is not None
     T = kinematics.forward(target.joints)
     assert np.linalg.norm(T[:3, 3] - throw.position(target.t_s)) < 1e-6
@@ -279,7 +279,7 @@ def test_noisy_fit_recovers_a_known_throw_within_its_sigma_bounds():
     # parameter stays within 4 of its linearised standard deviations (plus a hair for the model's curvature).
     rng = np.random.default_rng(7)
     throw = known_throw(0.05, 0.45, 1.5, 1.0, 20.0, 5.0)
-    fit = TrajectoryFit(ThrowSpace(), FitConfig().for_noise(NOISY))
+    fit = TrajectoryFit(ThrowSpace(EXACT), FitConfig().for_noise(NOISY))
     T = throw.flight_time_s
     for s in np.linspace(-0.1, 0.9, 8):
         for offset in ((0.06, 0.0, 0.0), (0.0, 0.0, 0.08), (-0.05, 0.05, 0.0)):
@@ -299,9 +299,9 @@ def test_first_move_is_the_posterior_best_reachable_candidate(scene):
     throw = known_throw(0.05, 0.5, 1.5, 0.8, 15.0, -5.0)
     q_now = np.array((-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0))
     start = reading(throw, kinematics.forward(q_now)[:3, 3], kinematics.forward(q_now)[:3, 2])
-    posterior = Posterior(ThrowSpace(), PosteriorConfig(prior_particles=20000))
+    posterior = Posterior(ThrowSpace(EXACT), PosteriorConfig(prior_particles=20000))
     posterior.add(start)
-    aim, config = Aim(scene), ChoiceConfig()
+    aim, config = Aim(scene, profile=EXACT), ChoiceConfig()
     choice = choose_catch(posterior, aim, q_now, CATCH, config)
     assert choice.target is not None and choice.score > 0.0
     times, points, hands = candidate_poses(posterior, config)
@@ -314,7 +314,7 @@ def test_first_move_is_the_posterior_best_reachable_candidate(scene):
 def test_two_attempt_scores_lie_between_the_first_attempts_score_and_one():
     throw = known_throw(0.05, 0.5, 1.5, 0.8, 15.0, -5.0)
     q_now = np.array((-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0))
-    posterior = Posterior(ThrowSpace(), PosteriorConfig(prior_particles=20000))
+    posterior = Posterior(ThrowSpace(EXACT), PosteriorConfig(prior_particles=20000))
     posterior.add(reading(throw, kinematics.forward(q_now)[:3, 3], kinematics.forward(q_now)[:3, 2]))
     config = ChoiceConfig(lookahead=4)
     _, points, hands = candidate_poses(posterior, config)

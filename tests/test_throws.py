@@ -89,7 +89,7 @@ def assert_catch_option_is_real(scene, throw: Throw, option) -> None:
 
 def test_every_throw_the_world_hands_out_is_catchable(make_world, scene):
     world = make_world(seed=21)
-    checker = Reach(scene)
+    checker = Reach(scene, profile=EXACT)   # make_world's profile
     for _ in range(15):
         throw = world.throw
         options = checker.options(throw, first_only=True)
@@ -100,7 +100,7 @@ def test_every_throw_the_world_hands_out_is_catchable(make_world, scene):
 
 def test_all_catch_options_of_a_throw_are_real(make_world, scene):
     world = make_world(seed=22)
-    checker = Reach(scene, config=ReachConfig(samples_along_flight=8, rolls=4))
+    checker = Reach(scene, config=ReachConfig(samples_along_flight=8, rolls=4), profile=EXACT)
     options = checker.options(world.throw)
     assert len(options) > 5
     for option in options:
@@ -109,7 +109,7 @@ def test_all_catch_options_of_a_throw_are_real(make_world, scene):
 
 def test_sampler_draws_again_until_catchable(scene):
     # With launch points out to 3 m, many draws are out of reach: the sampler must skip them all.
-    reach = Reach(scene, config=ReachConfig(samples_along_flight=12, rolls=4))
+    reach = Reach(scene, config=ReachConfig(samples_along_flight=12, rolls=4), profile=EXACT)
     asked = []
 
     def is_catchable(throw):

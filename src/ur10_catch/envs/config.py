@@ -7,8 +7,7 @@ from dataclasses import dataclass, field
 
 from ..config import NoiseConfig
 from ..exceptions import ConfigError
-from ..game.profiles import PROFILES
-from ..game.sim_config import DEFAULT_PROFILE
+from ..game.profiles import DEFAULT_PROFILE, PROFILES
 
 CONTROLS = ("tool", "joints")
 REWARD_TYPES = ("sparse", "dense")

@@ -403,6 +403,7 @@ def _broadcast_launch(launch_points, velocities, count: int) -> tuple:
 EXACT = ExactProfile()
 COURSEWORK = CourseworkProfile()
 PROFILES = {p.name: p for p in (EXACT, COURSEWORK)}
+DEFAULT_PROFILE = COURSEWORK   # the course's throw model and errors: the default of every way to run
 
 
 def profile_named(name: str, throw: ThrowConfig | None = None) -> Profile:

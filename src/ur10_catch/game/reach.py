@@ -16,7 +16,7 @@ from ..robot import kinematics, workspace
 from ..robot.bullet import BulletScene
 from ..robot.kinematics import Ur10Model
 from ..robot.transforms import Pose
-from .profiles import EXACT, Profile
+from .profiles import DEFAULT_PROFILE, Profile
 from .throws import Throw
 
 
@@ -66,7 +66,7 @@ class Reach:
     alone, CatchConfig's defaults."""
 
     def __init__(self, scene: BulletScene, model: Ur10Model = kinematics.UR10,
-                 config: ReachConfig = ReachConfig(), profile: Profile = EXACT,
+                 config: ReachConfig = ReachConfig(), profile: Profile = DEFAULT_PROFILE,
                  catch: Callable[[], CatchConfig] = CatchConfig):
         self.scene = scene
         self.model = model

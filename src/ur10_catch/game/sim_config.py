@@ -11,9 +11,7 @@ from dataclasses import dataclass, field
 
 from ..config import CatchConfig, MotionConfig, NoiseConfig, ReachConfig, ThrowConfig
 from ..exceptions import ConfigError
-from .profiles import COURSEWORK, Profile
-
-DEFAULT_PROFILE = COURSEWORK   # the course's throw model and errors: the default of every way to run
+from .profiles import DEFAULT_PROFILE, Profile
 
 
 @dataclass(frozen=True)
@@ -43,4 +41,4 @@ class SimConfig:
         return self.profile.throw
 
 
-__all__ = ["DEFAULT_PROFILE", "SimConfig"]
+__all__ = ["SimConfig"]

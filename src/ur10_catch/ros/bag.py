@@ -16,9 +16,9 @@ from pathlib import Path
 import rosbag
 
 from ..bench.plots import PlotOptions, errors_by_move, throw_3d
-from ..game.profiles import profile_named
+from ..game.profiles import DEFAULT_PROFILE, profile_named
 from ..game.runner import ThrowRecord
-from ..game.sim_config import DEFAULT_PROFILE, SimConfig
+from ..game.sim_config import SimConfig
 
 FEEDBACK, THROW = "/feedback", "/debug/throw"
 NAME = "bag"   # the records' strategy: the bag does not say which controller made the moves

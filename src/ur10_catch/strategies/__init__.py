@@ -5,8 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from ..config import NoiseConfig
-from ..game.profiles import Profile
-from ..game.sim_config import DEFAULT_PROFILE
+from ..game.profiles import DEFAULT_PROFILE, Profile
 from .base import Strategy
 from .greedy import GreedyConfig, GreedyStrategy
 from .loading import StrategyError, configured, constructed, options_by_strategy, parse_options, strategy_class

@@ -13,7 +13,7 @@ from itertools import islice
 import numpy as np
 
 from ...config import MotionConfig
-from ...game.profiles import EXACT, Profile
+from ...game.profiles import DEFAULT_PROFILE, Profile
 from ...game.reach import at_least, manipulabilities, manipulability
 from ...game.throws import Throw
 from ...robot import kinematics
@@ -76,7 +76,7 @@ class Aim:
     """
 
     def __init__(self, scene: BulletScene, model: Ur10Model = kinematics.UR10, config: AimConfig = AimConfig(),
-                 profile: Profile = EXACT, rolls: int = 8):
+                 profile: Profile = DEFAULT_PROFILE, rolls: int = 8):
         self.scene = scene
         self.model = model
         self.config = config

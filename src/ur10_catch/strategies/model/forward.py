@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...game.feedback import Feedback
-from ...game.profiles import EXACT, Profile
+from ...game.profiles import DEFAULT_PROFILE, Profile
 from ...game.throws import Throw
 from ...robot.transforms import Pose
 
@@ -31,7 +31,7 @@ class Reading:
     angle_deg: float
 
     @staticmethod
-    def of(pose: Pose, feedback: Feedback, profile: Profile = EXACT) -> Reading:
+    def of(pose: Pose, feedback: Feedback, profile: Profile = DEFAULT_PROFILE) -> Reading:
         return Reading(np.array(pose.position, dtype=float), np.array(profile.hand(pose), dtype=float),
                        float(feedback.distance_error_m), float(feedback.angular_error_deg))
 
@@ -45,7 +45,7 @@ class ThrowSpace:
     """The box of throw parameters (x0, y0, z0 m, speed m/s, down deg, lateral deg) and maps from [0, 1]^6,
     for a profile's throw model (its ranges, velocity convention and errors)."""
 
-    def __init__(self, profile: Profile = EXACT):
+    def __init__(self, profile: Profile = DEFAULT_PROFILE):
         self.profile = profile
         config = profile.throw
         self.gravity_mps2 = config.gravity_mps2

@@ -20,8 +20,7 @@ import numpy as np
 from ...config import MOVE_BUDGET, CatchConfig, NoiseConfig
 from ...game.arm import Arm
 from ...game.feedback import MoveResult
-from ...game.profiles import Profile
-from ...game.sim_config import DEFAULT_PROFILE
+from ...game.profiles import DEFAULT_PROFILE, Profile
 from ...robot.bullet import BulletScene
 from ..base import Log, Strategy, ThrowCaught
 from .aim import Aim, AimConfig, Target
