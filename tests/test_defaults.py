@@ -13,7 +13,6 @@ import pytest
 
 from ur10_catch.bench.options import BenchOptions
 from ur10_catch.config import MOVE_BUDGET, CatchConfig, NoiseConfig
-from ur10_catch.envs.config import EnvConfig
 from ur10_catch.game.profiles import COURSEWORK
 from ur10_catch.game.reach import Reach
 from ur10_catch.game.sim_config import SimConfig
@@ -160,9 +159,14 @@ def test_params_default_profile_is_sim_configs_not_a_second_literal():
 
 def test_every_way_to_run_defaults_to_the_course_profile():
     assert SimConfig().profile is COURSEWORK
-    assert EnvConfig().profile == COURSEWORK.name
     assert BenchOptions().sim.profile is COURSEWORK
     assert ModelConfig().profile is COURSEWORK
+
+
+def test_the_env_defaults_to_the_course_profile():
+    pytest.importorskip("gymnasium", reason="the env needs gymnasium (not on Debian 11's numpy, nor Noetic's)")
+    from ur10_catch.envs.config import EnvConfig  # ur10_catch.envs registers the env with gymnasium
+    assert EnvConfig().profile == COURSEWORK.name
 
 
 def test_the_profile_taking_parts_default_to_the_course_profile_too():

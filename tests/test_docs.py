@@ -246,6 +246,7 @@ def test_only_the_ros_layer_imports_rospy():
 # then its words up to a shell operator or the end.
 COMMAND = re.compile(r"python3?\s+(-m\s+ur10_catch(?:\.\w+)*|tools/[\w-]+\.py)((?:\s+[^\s|&;<>`]+)*)")
 SUBCOMMAND_TOOLS = {"tools/speed.py"}
+GENERATED = {"ur10_catch.msg", "ur10_catch.srv"}   # the workspace's messages: a sourced shell has them
 
 
 def documented_commands() -> dict:
@@ -280,8 +281,9 @@ def test_every_documented_command_answers_help_with_its_flags(program, sub):
     argv = [sys.executable, *program.split(), *([sub] if sub else []), "--help"]
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(SRC), os.environ.get("PYTHONPATH", "")]))
     done = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)
-    if done.returncode != 0 and re.search(r"No module named '(ur10_catch\.(msg|srv)|rospy|roslaunch)", done.stderr):
-        pytest.skip(f"{program} needs a sourced ROS workspace for --help")
+    missing = re.search(r"No module named '([\w.]+)'", done.stderr) if done.returncode != 0 else None
+    if missing and not missing.group(1).startswith("ur10_catch") or missing and missing.group(1) in GENERATED:
+        pytest.skip(f"{program} needs {missing.group(1)} (ROS, gymnasium or ray), not installed here")
     assert done.returncode == 0, done.stderr[-2000:]
     unknown = sorted(f for f in COMMANDS[(program, sub)] if f not in done.stdout)
     assert not unknown, f"{program} {sub}: the docs pass flags its --help does not list: {unknown}"

@@ -23,7 +23,8 @@ PACKAGE = ROOT / "src" / "ur10_catch"
 ROSDEP_KEYS = {
     "numpy": "python3-numpy", "scipy": "python3-scipy", "pybullet": "python3-pybullet-pip",
     "pybullet_utils": "python3-pybullet-pip", "lark": "python3-lark-parser", "yaml": "python3-yaml",
-    "tqdm": "python3-tqdm", "matplotlib": "python3-matplotlib", "PIL": "python3-pil",
+    "tqdm": "python3-tqdm", "matplotlib": "python3-matplotlib", "mpl_toolkits": "python3-matplotlib",
+    "PIL": "python3-pil",
     "rospy": "rospy", "roslaunch": "roslaunch", "rosgraph": "rospy", "rosmaster": "rospy", "rosbag": "rosbag",
     "std_msgs": "std_msgs", "std_srvs": "std_srvs", "geometry_msgs": "geometry_msgs",
     "sensor_msgs": "sensor_msgs", "visualization_msgs": "visualization_msgs", "tf2_ros": "tf2_ros",
@@ -33,8 +34,8 @@ ROSDEP_KEYS = {
 PIP_ONLY = {"gymnasium", "ray"}
 # pyproject.toml's distribution names of the same imports
 PIP_NAMES = {"numpy": "numpy", "scipy": "scipy", "pybullet": "pybullet", "pybullet_utils": "pybullet", "lark": "lark",
-             "yaml": "PyYAML", "tqdm": "tqdm", "matplotlib": "matplotlib", "PIL": "pillow", "gymnasium": "gymnasium",
-             "ray": "ray"}
+             "yaml": "PyYAML", "tqdm": "tqdm", "matplotlib": "matplotlib", "mpl_toolkits": "matplotlib",
+             "PIL": "pillow", "gymnasium": "gymnasium", "ray": "ray"}
 
 
 def third_party_imports(folder: Path, skip: Path | None = None) -> set:

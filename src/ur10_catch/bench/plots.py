@@ -10,6 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen before pyplot is imported)
 import numpy as np  # noqa: E402
+from mpl_toolkits import mplot3d  # noqa: E402, F401  (registers projection '3d': matplotlib < 3.2 does not itself)
 
 from ..game.sim_config import SimConfig  # noqa: E402
 from ..robot import kinematics  # noqa: E402
@@ -130,7 +131,8 @@ def _to_scale(ax, points: np.ndarray, pad_m: float = 0.05, least_share: float = 
     ax.set_xlim(centre[0] - extent[0] / 2, centre[0] + extent[0] / 2)
     ax.set_ylim(centre[1] - extent[1] / 2, centre[1] + extent[1] / 2)
     ax.set_zlim(centre[2] - extent[2] / 2, centre[2] + extent[2] / 2)
-    ax.set_box_aspect(extent)
+    if hasattr(ax, "set_box_aspect"):   # matplotlib >= 3.3 (Noetic's 3.1.2: the limits alone, not to scale)
+        ax.set_box_aspect(extent)
 
 
 def _noise_label(distance_m: float, angle_deg: float) -> str:
