@@ -6,7 +6,7 @@ import numpy as np
 from measure.lookahead import caught, look_ahead, mean_moves
 
 from ur10_catch.bench.suite import make_suite
-from ur10_catch.bench.worker import fresh_world
+from ur10_catch.bench.tasks import fresh_world
 from ur10_catch.game.arm import InProcessArm
 from ur10_catch.game.profiles import EXACT
 from ur10_catch.game.sim_config import SimConfig

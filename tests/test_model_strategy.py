@@ -203,7 +203,7 @@ def live_connections() -> int:
 @pytest.fixture(scope="module")
 def bench_tasks():
     """20 one-move model-strategy tasks on the first 4 throws of a seeded suite (what counts is the tasks)."""
-    from ur10_catch.bench import worker
+    from ur10_catch.bench import tasks as worker  # the per-process task runner
     from ur10_catch.bench.suite import make_suite, throw_to_list
     from ur10_catch.game.sim_config import SimConfig
     sim = SimConfig(profile=EXACT)

@@ -17,7 +17,7 @@ import sys
 from dataclasses import dataclass
 
 from ur10_catch.bench.suite import make_suite
-from ur10_catch.bench.worker import fresh_world, worker_strategy
+from ur10_catch.bench.tasks import fresh_world, worker_strategy
 from ur10_catch.game.arm import Arm, InProcessArm
 from ur10_catch.game.profiles import EXACT
 from ur10_catch.game.runner import run_throw

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ur10_catch.bench.suite import make_suite
-from ur10_catch.bench.worker import fresh_world
+from ur10_catch.bench.tasks import fresh_world
 from ur10_catch.config import CatchConfig
 from ur10_catch.game.arm import InProcessArm
 from ur10_catch.game.feedback import caught as catch_rule

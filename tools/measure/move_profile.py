@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ur10_catch.bench.worker import fresh_world
+from ur10_catch.bench.tasks import fresh_world
 from ur10_catch.game import world
 from ur10_catch.game.arm import InProcessArm
 from ur10_catch.game.sim_config import SimConfig

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ur10_catch.bench.worker import fresh_world
+from ur10_catch.bench.tasks import fresh_world
 from ur10_catch.game.arm import InProcessArm
 from ur10_catch.game.feedback import errors_array
 from ur10_catch.game.profiles import EXACT

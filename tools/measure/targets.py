@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ur10_catch.bench.suite import make_suite
-from ur10_catch.bench.worker import fresh_world, quiet
+from ur10_catch.bench.tasks import fresh_world, quiet
 from ur10_catch.config import NoiseConfig
 from ur10_catch.game.arm import InProcessArm
 from ur10_catch.game.profiles import profile_named

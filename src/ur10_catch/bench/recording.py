@@ -21,7 +21,7 @@ from ..game.sim_config import SimConfig
 from ..game.throws import Throw
 from ..robot.bullet import BulletScene, CameraView
 from ..strategies import Strategy, make_strategy
-from .worker import fresh_world, quiet
+from .tasks import fresh_world, quiet
 
 
 @dataclass(frozen=True)

@@ -13,9 +13,9 @@ from dataclasses import dataclass, field
 
 from ..config import NoiseConfig, replace
 from ..game.arm import InProcessArm
-from ..game.profiles import Profile
+from ..game.profiles import DEFAULT_PROFILE, Profile
 from ..game.runner import ThrowRecord, run_throw
-from ..game.sim_config import DEFAULT_PROFILE, SimConfig
+from ..game.sim_config import SimConfig
 from ..game.world import World
 from ..robot.bullet import BulletScene
 from ..strategies import Strategy, make_strategy

@@ -16,17 +16,12 @@ import time
 
 from tqdm import tqdm
 
-from ..game.profiles import Profile
-from ..game.sim_config import DEFAULT_PROFILE
+from ..game.profiles import DEFAULT_PROFILE, Profile
 from ..strategies import make_strategy
 from . import ray_backend
 from .options import BenchOptions
 from .suite import make_suite, throw_to_list
-from .tasks import EXACT_READINGS, Task, close_strategies, fresh_world, quiet, run_task, start_worker, worker_strategy
-
-# The task runner's names, still importable from here (the bench's instruments take fresh_world and quiet).
-__all__ = ["EXACT_READINGS", "Task", "check_strategies", "close_strategies", "fresh_world", "quiet", "run_seeded",
-           "run_suite", "run_task", "run_tasks", "tasks_for", "worker_strategy"]
+from .tasks import Task, close_strategies, quiet, run_task, start_worker
 
 
 def tasks_for(options: BenchOptions, suite: list) -> list:
