@@ -486,29 +486,85 @@ def test_coursework_catch_rotations_equal_catch_rotation():
 
 
 def test_aim_first_catch_equals_main_s(aims):
-    """Both bars sharing each pose's solutions and manipulabilities, the reach tests batched (4, 8, 16 ... poses): the
-    same target (or none)."""
+    """Both bars sharing each pose's solutions and manipulabilities, the poses' rolls bounded in one batch and
+    only those that may reach a bar solved: the same target (or none), with many poses passed over unsolved."""
+    from ur10_catch.game.reach import MANIPULABILITY_BOUND
     rng = np.random.default_rng(23)
-    found = 0
-    for trial in range(60):
+    found, passed_over = 0, 0
+    for trial in range(200):
         aim = aims[trial % 2]
         points, hands, times = catch_poses(rng, 50)
-        points[:rng.choice([0, 20, 35])] *= 3.0             # out of reach: the later batches of reach tests
+        points[:rng.choice([0, 20, 35])] *= 3.0             # out of reach: nothing to solve
         q_now = rng.uniform(LOWER, UPPER) * 0.3
         got, want = aim.first_catch(points, hands, times, q_now), ref.aim_first_catch(aim, points, hands, times, q_now)
         assert (got is None) == (want is None)
         if got is not None:
             found += 1
             assert np.array_equal(got.joints, want.joints) and np.array_equal(got.position, want.position)
-    assert found > 20
+        bounds = aim._roll_bounds(points[:40], hands[:40]).max(axis=1)
+        passed_over += int(np.sum(bounds < aim.config.min_manipulability - MANIPULABILITY_BOUND))
+    assert found > 80 and passed_over > 1000
 
 
-def test_reach_batches_cover_the_tried_poses_in_order_growing_to_reach_batch():
-    from ur10_catch.strategies.model.aim import FIRST_REACH_BATCH, REACH_BATCH, reach_batch
-    bounds = sorted({reach_batch(i) for i in range(100)})
-    assert bounds[0][0] == 0 and all(a[1] == b[0] for a, b in zip(bounds, bounds[1:])) and bounds[-1][1] >= 100
-    assert [stop - start for start, stop in bounds[:4]] == [FIRST_REACH_BATCH, 8, REACH_BATCH, REACH_BATCH]
-    assert all(start <= i < stop for i in range(100) for start, stop in [reach_batch(i)])
+def test_batched_ik_finds_inverse_all_s_solutions_outside_its_doubtful_poses(cases):
+    """batched_ik.inverse_batch against kinematics.inverse_all on random, singular and limit poses: the same
+    solutions (angles modulo 2 pi) where it is not in doubt, and in doubt only near the edges it names."""
+    from ur10_catch.robot import batched_ik
+    targets = np.array(cases[0])
+    Q, doubtful = batched_ik.inverse_batch(targets, kinematics.UR10)
+    assert Q.shape == (len(targets), batched_ik.SOLUTIONS, 6) and doubtful.shape == (len(targets),)
+    worst = 0.0
+    for T, rows, doubt in zip(targets, Q, doubtful):
+        if doubt:
+            continue
+        want, got = kinematics.inverse_all(T, q_ref=np.zeros(6)), rows[~np.isnan(rows[:, 0])]
+        assert len(got) == len(want), T
+        for w in want:
+            worst = max(worst, float(np.min(np.max(np.abs(np.angle(np.exp(1j * (got - w)))), axis=1))))
+        assert all(reaches(q, T) for q in got)
+    assert worst < 1e-11, worst
+    assert 0 < doubtful.sum() < 0.3 * len(targets)          # the special joints' singular poses, not most
+    assert len(targets) - doubtful.sum() > 1500
+
+
+def test_best_manipulabilities_bound_the_scalar_ik_s_solutions():
+    """The greatest manipulability among a pose's IK solutions, in one batch: within MANIPULABILITY_BOUND of the
+    scalar IK's and manipulability's where not in doubt (+inf there), -inf only where it has none; over random
+    poses, catch poses along coursework hands and poses at the shoulder's cylinder and the arm's stretch."""
+    from ur10_catch.game.reach import MANIPULABILITY_BOUND, best_manipulabilities, manipulability
+    rng = np.random.default_rng(28)
+    targets = poses(rng, 3000)
+    for T in targets[:600]:                          # poses at the edges: the shoulder's cylinder, full stretch
+        p5 = T[:3, 3] - kinematics.UR10.d6 * T[:3, 2]
+        scale = rng.choice([kinematics.UR10.d4 / max(np.hypot(p5[0], p5[1]), 1e-9), 1.0 + 1e-9, 1.0 - 1e-7])
+        T[:2, 3] = p5[:2] * scale + kinematics.UR10.d6 * T[:2, 2]
+    bound = best_manipulabilities(np.array(targets), kinematics.UR10)
+    worst = 0.0
+    for T, b in zip(targets, bound):
+        solutions = kinematics.inverse_all(T, q_ref=np.zeros(6))
+        best = max((manipulability(q, kinematics.UR10) for q in solutions), default=-np.inf)
+        if np.isinf(b) and b > 0:
+            continue
+        assert (b == -np.inf) == (best == -np.inf), T
+        if best > -np.inf:
+            worst = max(worst, abs(b - best))
+    assert worst < 1e-12 < MANIPULABILITY_BOUND, worst
+    assert np.sum(np.isfinite(bound)) > 1000 and np.sum(bound == -np.inf) > 300 and np.sum(bound == np.inf) > 50
+    assert best_manipulabilities(np.zeros((0, 4, 4)), kinematics.UR10).shape == (0,)
+
+
+def test_catch_rotations_in_one_batch_equal_them_to_rounding():
+    from ur10_catch.game.profiles import COURSEWORK, EXACT
+    from ur10_catch.robot.transforms import frame_with_z, frames_with_z
+    rng = np.random.default_rng(29)
+    rolls = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
+    hands = np.vstack([unit_hands(rng, 1000), [[0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.9, 0.0, 0.1]]])
+    for profile in (EXACT, COURSEWORK):
+        got = profile.catch_rotations_many(hands, rolls)
+        want = np.array([profile.catch_rotations(h, rolls) for h in hands])
+        assert got.shape == (len(hands), 8, 3, 3) and np.max(np.abs(got - want)) < 1e-15
+    frames = frames_with_z(hands * 2.0)
+    assert np.max(np.abs(frames - np.array([frame_with_z(h) for h in hands]))) < 1e-15
 
 
 def test_batched_manipulabilities_within_their_rounding_bound():
@@ -519,7 +575,7 @@ def test_batched_manipulabilities_within_their_rounding_bound():
     q = np.vstack([rng.uniform(LOWER, UPPER, (3000, 6)), special_joints(rng, 3000)])
     batched = manipulabilities(q, kinematics.UR10)
     scalar = np.array([manipulability(x, kinematics.UR10) for x in q])
-    assert batched.shape == (6000,) and np.max(np.abs(batched - scalar)) < 1e-13 < MANIPULABILITY_ROUNDING
+    assert batched.shape == (6000,) and np.max(np.abs(batched - scalar)) < 1e-12 < MANIPULABILITY_ROUNDING
     assert np.sum(scalar < 0.005) > 100                     # badly conditioned ones among them
     for x, m in zip(q[:500], scalar[:500]):
         for bar in (0.1, 0.005, m, np.nextafter(m, 1.0), np.nextafter(m, -1.0)):

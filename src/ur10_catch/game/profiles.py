@@ -20,7 +20,7 @@ import numpy as np
 
 from ..config import CatchConfig, ThrowConfig
 from ..robot.motion_rules import STRICT, URSIM, MotionRules
-from ..robot.transforms import Pose, axis_rotation, frame_with_z, quat_to_matrix
+from ..robot.transforms import Pose, axis_rotation, frame_with_z, frames_with_z, quat_to_matrix
 from .error_gradients import errors_with_gradients
 from .feedback import Feedback, cubic_extreme_roots, feedback_of, may_pass_within
 from .feedback import errors as exact_errors
@@ -89,6 +89,11 @@ class Profile(ABC):
     def catch_rotations(self, direction, rolls) -> np.ndarray:
         """catch_rotation(direction, roll) for each of ``rolls`` (rad): rolls x 3 x 3."""
         return np.array([self.catch_rotation(direction, roll) for roll in rolls]).reshape(-1, 3, 3)
+
+    def catch_rotations_many(self, directions, rolls) -> np.ndarray:
+        """catch_rotations of each of n directions: n x rolls x 3 x 3, equal to them at least to rounding (for
+        bounds over many poses; a pose a move is sent to takes catch_rotations)."""
+        return np.array([self.catch_rotations(d, rolls) for d in directions]).reshape(-1, len(rolls), 3, 3)
 
     def hand(self, pose: Pose) -> np.ndarray:
         """The hand vector (unit, base) of one tool pose."""
@@ -365,6 +370,14 @@ class CourseworkProfile(Profile):
         matmul (which multiplies each pair as the 2-D one does): the same matrices."""
         frame = frame_with_z(-np.asarray(direction, dtype=float))
         return np.matmul(frame, _about_z(tuple(map(float, rolls)))).transpose(0, 2, 1)
+
+    def catch_rotations_many(self, directions, rolls) -> np.ndarray:
+        """As the base's, every direction's frame in one batch (transforms.frames_with_z: to rounding), each
+        roll written out: the frame's x and y turned about its z, as rows."""
+        frames = frames_with_z(-np.asarray(directions, dtype=float))                # n x 3 x 3 (columns x y z)
+        x, y, z = (frames[:, None, :, k] for k in range(3))                         # n x 1 x 3 each
+        c, s = np.cos(rolls)[None, :, None], np.sin(rolls)[None, :, None]            # 1 x rolls x 1
+        return np.stack([x * c + y * s, y * c - x * s, np.broadcast_to(z, (len(frames), len(c[0]), 3))], axis=2)
 
 
 @lru_cache(maxsize=64)

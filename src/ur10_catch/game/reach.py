@@ -12,7 +12,7 @@ from typing import Callable
 import numpy as np
 
 from ..config import CatchConfig, ReachConfig
-from ..robot import kinematics, workspace
+from ..robot import batched_ik, kinematics, workspace
 from ..robot.bullet import BulletScene
 from ..robot.kinematics import Ur10Model
 from ..robot.transforms import Pose
@@ -36,16 +36,13 @@ def manipulability(q, model: Ur10Model) -> float:
 
 
 def manipulabilities(Q, model: Ur10Model) -> np.ndarray:
-    """manipulability (m^3) of n joint vectors Q (n x 6, rad) in one batch: equal to it to rounding (see
-    kinematics.position_jacobians), so a decision against a bar should take ``manipulability`` itself
+    """manipulability (m^3) of n joint vectors Q (n x 6, rad) in one batch (kinematics.position_manipulabilities,
+    a closed form): equal to it to rounding, so a decision against a bar should take ``manipulability`` itself
     within MANIPULABILITY_ROUNDING of it (``at_least``)."""
-    if len(Q) == 0:
-        return np.zeros(0)
-    J = kinematics.position_jacobians(Q, model)
-    return np.sqrt(np.maximum(np.linalg.det(J @ J.transpose(0, 2, 1)), 0.0))
+    return kinematics.position_manipulabilities(Q, model)
 
 
-# Bounds |manipulabilities - manipulability| (m^3) with a wide margin: measured below 1e-13 over the
+# Bounds |manipulabilities - manipulability| (m^3) with a wide margin: measured below 2e-13 over the
 # joint space, singular and limit configurations included (tests/test_fast_paths.py).
 MANIPULABILITY_ROUNDING = 1e-9
 
@@ -57,6 +54,25 @@ def at_least(q, batched: float, bar: float, model: Ur10Model) -> bool:
     if abs(batched - bar) > MANIPULABILITY_ROUNDING:
         return batched >= bar
     return manipulability(q, model) >= bar
+
+
+def best_manipulabilities(Ts, model: Ur10Model) -> np.ndarray:
+    """Per tool0 transform (n x 4 x 4, base): the greatest manipulability (m^3) among its IK solutions, to
+    within MANIPULABILITY_BOUND of the scalar IK's and manipulability's; -inf where it has none, +inf where
+    only the scalar IK can tell (batched_ik's doubtful poses). Joint limits are ignored: an upper bound for
+    the solutions within them. In one batch, for pruning many poses: a pose whose bound is below a bar by
+    more than MANIPULABILITY_BOUND has no solution at the bar (tests/test_fast_paths.py)."""
+    b = batched_ik.branches(Ts, model)
+    m = kinematics.manipulabilities_at(b.t2, b.t2 + b.t3, b.phi4, b.t5, model)        # elbow x wrist x pan x n
+    best = np.where(b.ok, m, -np.inf).reshape(batched_ik.SOLUTIONS, -1).max(axis=0)
+    return np.where(b.doubtful, np.inf, best)
+
+
+# Bounds |best_manipulabilities - the scalar IK's greatest manipulability| (m^3) outside the doubtful poses,
+# with a wide margin: measured below 1e-14 over random, singular and limit poses (tests/test_fast_paths.py),
+# where the batch's joints are within 1e-13 rad of the scalar IK's and manipulability changes by at most a
+# few m^3 a rad.
+MANIPULABILITY_BOUND = 1e-7
 
 
 class Reach:

@@ -99,22 +99,38 @@ def position_jacobian(q, model: Ur10Model = UR10) -> np.ndarray:
     return (z[:, [1, 2, 0]] * arm[:, [2, 0, 1]] - z[:, [2, 0, 1]] * arm[:, [1, 2, 0]]).T   # z x arm
 
 
-def position_jacobians(Q, model: Ur10Model = UR10) -> np.ndarray:
-    """position_jacobian of n joint vectors Q (n x 6, rad) at once: n x 3 x 6 (m/rad). The same formula in
-    batched numpy, so equal to the scalar one to rounding (about 1e-15 m/rad), not bit for bit."""
+def position_manipulabilities(Q, model: Ur10Model = UR10) -> np.ndarray:
+    """Yoshikawa's sqrt(det(J J^T)) (m^3) of position_jacobian at n joint vectors Q (n x 6, rad), in closed
+    form: equal to it to rounding (about 1e-15 m^3), not bit for bit, at a tenth of the cost of the chain.
+
+    In frame 1 (turned with the shoulder pan, which leaves the determinant alone) the shoulder-lift, elbow and
+    wrist-1 axes are all z, the shoulder pan's is y through the origin, wrist 2's lies in the x-y plane at
+    angle theta = q2 + q3 + q4, and wrist 3's passes through tool0 (a zero column). With o2, o3 the elbow's and
+    wrist 1's points and p tool0's, the columns are y x p, z x p, z x (p - o2), z x (p - o3) and wrist 2's."""
     Q = np.asarray(Q, dtype=float).reshape(-1, 6)
-    d, a, ca, sa = _dh_columns(model)
-    c, s = np.cos(Q), np.sin(Q)                                                      # n x 6
-    A = np.zeros(Q.shape + (4, 4))
-    A[..., 0, 0], A[..., 0, 1], A[..., 0, 2], A[..., 0, 3] = c, -s * ca, s * sa, a * c
-    A[..., 1, 0], A[..., 1, 1], A[..., 1, 2], A[..., 1, 3] = s, c * ca, -c * sa, a * s
-    A[..., 2, 1], A[..., 2, 2], A[..., 2, 3], A[..., 3, 3] = sa, ca, d, 1.0
-    frames = [np.broadcast_to(np.eye(4), (len(Q), 4, 4))]
-    for i in range(6):
-        frames.append(frames[-1] @ A[:, i])
-    F = np.stack(frames[:6], axis=1)                                                 # n x 6 x 4 x 4
-    z, arm = F[..., :3, 2], frames[6][:, None, :3, 3] - F[..., :3, 3]                # n x 6 x 3 each
-    return np.cross(z, arm).transpose(0, 2, 1)                                       # z x arm
+    return manipulabilities_at(Q[:, 1], Q[:, 1] + Q[:, 2], Q[:, 1] + Q[:, 2] + Q[:, 3], Q[:, 4], model)
+
+
+def manipulabilities_at(q2, q23, theta, q5, model: Ur10Model = UR10) -> np.ndarray:
+    """position_manipulabilities from the angles it depends on (rad, arrays that broadcast): shoulder lift q2,
+    q2 + elbow, theta = q2 + elbow + wrist 1 and wrist 2 q5."""
+    a2, a3, d4, d5, d6 = model.a2, model.a3, model.d4, model.d5, model.d6
+    ct, st, c5, s5 = np.cos(theta), np.sin(theta), np.cos(q5), np.sin(q5)
+    o2x, o2y = a2 * np.cos(q2), a2 * np.sin(q2)
+    o3x, o3y = o2x + a3 * np.cos(q23), o2y + a3 * np.sin(q23)
+    wx, wy = d5 * st - d6 * s5 * ct, -d5 * ct - d6 * s5 * st             # p - o3 in the x-y plane
+    px, py, pz = o3x + wx, o3y + wy, d4 + d6 * c5
+    ux, uy = px - o2x, py - o2y                                           # p - o2
+    ex, ey, ez = -d6 * c5 * ct, -d6 * c5 * st, -d6 * s5                   # wrist 2's column
+    # J J^T of the columns (pz, 0, -px), (-py, px, 0), (-uy, ux, 0), (-wy, wx, 0), (ex, ey, ez)
+    m00 = pz * pz + py * py + uy * uy + wy * wy + ex * ex
+    m11 = px * px + ux * ux + wx * wx + ey * ey
+    m22 = px * px + ez * ez
+    m01 = ex * ey - (py * px + uy * ux + wy * wx)
+    m02 = ex * ez - pz * px
+    m12 = ey * ez
+    det = m00 * (m11 * m22 - m12 * m12) - m01 * (m01 * m22 - m12 * m02) + m02 * (m01 * m12 - m11 * m02)
+    return np.sqrt(np.maximum(det, 0.0))
 
 
 def _dh_matrices(q, model: Ur10Model) -> np.ndarray:

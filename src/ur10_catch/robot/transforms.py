@@ -167,6 +167,20 @@ def frame_with_z(z_axis, roll_rad: float = 0.0) -> np.ndarray:
     return R @ axis_rotation(2, roll_rad)
 
 
+def frames_with_z(z_axes) -> np.ndarray:
+    """frame_with_z (no roll) of each of n axes (n x 3) in one batch: n x 3 x 3, equal to it to rounding (its
+    cross products in numpy's array arithmetic), for bounds over many poses, not for a pose a move is sent to."""
+    z = np.asarray(z_axes, dtype=float).reshape(-1, 3)
+    z = z / np.linalg.norm(z, axis=1, keepdims=True)
+    zx, zy, zz = z[:, 0], z[:, 1], z[:, 2]
+    along_x = np.abs(zx) < 0.9                                   # helper x (else y), as frame_with_z picks it
+    x = np.stack([np.where(along_x, 0.0, zz), np.where(along_x, -zz, 0.0), np.where(along_x, zy, -zx)], axis=1)
+    x /= np.sqrt(np.sum(x * x, axis=1, keepdims=True))
+    xx, xy, xz = x[:, 0], x[:, 1], x[:, 2]
+    y = np.stack([zy * xz - zz * xy, zz * xx - zx * xz, zx * xy - zy * xx], axis=1)   # z x x
+    return np.stack([x, y, z], axis=2)
+
+
 def _cross(a, b) -> tuple:
     """a x b of two 3-sequences of floats: np.cross's operations in scalar math, without its array overhead."""
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])

@@ -14,7 +14,7 @@ import numpy as np
 
 from ...config import MotionConfig
 from ...game.profiles import DEFAULT_PROFILE, Profile
-from ...game.reach import at_least, manipulabilities, manipulability
+from ...game.reach import MANIPULABILITY_BOUND, at_least, best_manipulabilities, manipulabilities, manipulability
 from ...game.throws import Throw
 from ...robot import kinematics
 from ...robot.bullet import BulletScene
@@ -40,21 +40,6 @@ class AimConfig:
     check_step_rad: float = MotionConfig().check_step_rad   # joint step of the path check, as the simulation's
     max_checked: int = 12            # candidates collision-checked before giving up
     max_tried: int = 40              # catch poses (in a given order) tried for IK before giving up
-
-
-# Catch poses whose rolls' reach tests (kinematics.may_solve) are batched: FIRST_REACH_BATCH, then twice as
-# many each time up to REACH_BATCH. first_catch tries 2 or 3 poses on average on the exact profile (one roll
-# each) and 17 on coursework (eight rolls, 40 at most), so a first batch of 16 was mostly waste on exact.
-FIRST_REACH_BATCH = 4
-REACH_BATCH = 16
-
-
-def reach_batch(i: int) -> tuple:
-    """(start, stop) of the batch of tried poses whose reach tests include pose ``i``'s."""
-    start, size = 0, FIRST_REACH_BATCH
-    while i >= start + size:
-        start, size = start + size, min(2 * size, REACH_BATCH)
-    return start, start + size
 
 
 @dataclass(frozen=True)
@@ -140,34 +125,37 @@ class Aim:
     def first_catch(self, positions, hands, times, q_now) -> Target | None:
         """The first of these catch poses (in the order given: best first) that the arm reaches, well
         conditioned and collision-free; each pose's cheapest IK solution first. Checks a few; with none
-        well conditioned, the first one reached at the fallback conditioning."""
+        well conditioned, the first one reached at the fallback conditioning.
+
+        The tried poses' rolls are bounded first, in one batch (_roll_bounds): only the rolls that may reach
+        the bar are solved, and a pose with none is passed over, as its solutions would add no candidate
+        there. That spares most of the search's IK on coursework, where most poses tried are reached only
+        badly conditioned; the candidates left keep their order (by travel, stably), so the same one wins."""
         c = self.config
-        seen: dict = {}       # pose index: its candidates and their manipulabilities (both bars ask); -1 - k:
-        #                       the batch from pose k's roll transforms and where each may be solved (reach_batch)
-        target = self._first_catch(positions, hands, times, q_now, c.min_manipulability, seen)
+        tried = list(zip(positions, hands, times))[:c.max_tried]
+        bounds = self._roll_bounds([p for p, _, _ in tried], [h for _, h, _ in tried])
+        seen: dict = {}       # pose index: the rolls solved, their candidates and manipulabilities (both bars ask)
+        target = self._first_catch(tried, bounds, q_now, c.min_manipulability, seen)
         if target is None and c.fallback_manipulability < c.min_manipulability:
-            target = self._first_catch(positions, hands, times, q_now, c.fallback_manipulability, seen)
+            target = self._first_catch(tried, bounds, q_now, c.fallback_manipulability, seen)
         return target
 
-    def _first_catch(self, positions, hands, times, q_now, min_manipulability: float, seen: dict) -> Target | None:
-        """first_catch at one conditioning bar (m^3); ``seen`` keeps each pose's IK solutions and their
-        manipulabilities (in one batch, decided as the scalar's: reach.at_least) for the next bar."""
+    def _first_catch(self, tried: list, bounds: np.ndarray, q_now, min_manipulability: float,
+                     seen: dict) -> Target | None:
+        """first_catch at one conditioning bar (m^3) over the (position, hand, time) poses ``tried`` and their
+        rolls' ``bounds``; ``seen`` keeps each pose's solutions and manipulabilities (in one batch, decided as
+        the scalar's: reach.at_least) for the next bar, which solves the rolls still missing."""
         q_now = np.asarray(q_now, dtype=float)
         checked = 0
-        tried = list(zip(positions, hands, times))[:self.config.max_tried]
         for i, (position, hand, t) in enumerate(tried):
-            if i not in seen:
-                start, stop = reach_batch(i)
-                if -1 - start not in seen:    # the next poses' rolls' reach tests in one batch (pose by pose cost more)
-                    batch = tried[start:stop]
-                    Ts = self._transforms([p for p, _, _ in batch], [h for _, h, _ in batch])
-                    may = self._may_solve(Ts)
-                    seen[-1 - start] = (Ts, may)
-                Ts, may = seen[-1 - start]
-                solutions = self._solved(Ts[i - start], may[i - start], q_now)
-                seen[i] = ([Target(position, hand, q, float(t)) for q in solutions],
+            rolls = bounds[i] >= min_manipulability - MANIPULABILITY_BOUND
+            if not rolls.any():
+                continue
+            if i not in seen or np.any(rolls & ~seen[i][0]):
+                solutions = self._solved(self._transforms([position], [hand])[0], rolls, q_now)
+                seen[i] = (rolls, [Target(position, hand, q, float(t)) for q in solutions],
                            manipulabilities(np.reshape(solutions, (-1, 6)), self.model))
-            candidates, rated = seen[i]
+            _, candidates, rated = seen[i]
             good = list(islice((c for c, m in zip(candidates, rated)
                                 if at_least(c.joints, m, min_manipulability, self.model)), 2))
             for target in good:
@@ -177,6 +165,17 @@ class Aim:
             if checked >= self.config.max_checked:
                 break
         return None
+
+    def _roll_bounds(self, positions, hands) -> np.ndarray:
+        """Per pose and roll (n x rolls): reach.best_manipulabilities of its transform (-inf: no IK solution,
+        +inf: in doubt), all in one batch. With one roll a pose (a hand along tool0's +z) all +inf: there the
+        batch cost more than the IK it would spare."""
+        if len(self._rolls) == 1 or not len(positions):
+            return np.full((len(positions), len(self._rolls)), np.inf)
+        rows = np.empty((len(positions), len(self._rolls), 3, 4))                    # the transforms' top rows
+        rows[..., :3] = self.profile.catch_rotations_many(hands, self._rolls)
+        rows[..., 3] = np.reshape(positions, (-1, 1, 3))
+        return best_manipulabilities(rows.reshape(-1, 3, 4), self.model).reshape(len(positions), -1)
 
     def _first_good(self, candidates: list, q_now: np.ndarray, conditioned: bool) -> Target | None:
         """The cheapest candidate that is well conditioned (if asked) and collision-free, checking a few."""
