@@ -15,10 +15,11 @@ import numpy as np
 
 from .kinematics import REACH_ROUNDING_M, Ur10Model
 
-# Within these of an edge the batch's answer may differ from the scalar IK's by more than rounding in the
-# last bits (a solution found by one and not the other, or moved by up to about 1e-9 rad): the shoulder's
-# cylinder (m, |wrist centre from the base axis| - d4), a straight or folded elbow (|cos(elbow)| - 1), and
-# wrist 2 near 0 or pi (|sin(wrist 2)|; the scalar IK's family search begins at 1e-6).
+# Within these of an edge, rounding may decide whether a solution exists (the batch and the scalar IK may
+# disagree there), or the scalar IK works differently (its family search): the shoulder's cylinder (m,
+# |wrist centre from the base axis| - d4), a straight or folded elbow (|cos(elbow)| - 1), and wrist 2 near 0
+# or pi (|sin(wrist 2)|; the family search begins at 1e-6). Outside them the batch's joints are within 1e-13
+# rad of the scalar IK's (tests/test_fast_paths.py).
 DOUBT_SHOULDER_M = 1e-6
 DOUBT_ELBOW_COS = 1e-6
 DOUBT_WRIST_SIN = 1e-4
