@@ -51,6 +51,18 @@ def poses(rng, n: int) -> list:
     return out
 
 
+def edge_poses(rng, n: int, at_edges: int, inside: float) -> list:
+    """poses(rng, n), the first ``at_edges`` of them moved to an edge of reach: the wrist centre onto the
+    shoulder's cylinder (radius d4 about the base axis), or its distance from that axis scaled by 1 + 1e-9 or
+    1 - ``inside`` (poses at full stretch stay about there)."""
+    targets = poses(rng, n)
+    for T in targets[:at_edges]:
+        p5 = T[:3, 3] - kinematics.UR10.d6 * T[:3, 2]
+        scale = rng.choice([kinematics.UR10.d4 / max(np.hypot(p5[0], p5[1]), 1e-9), 1.0 + 1e-9, 1.0 - inside])
+        T[:2, 3] = p5[:2] * scale + kinematics.UR10.d6 * T[:2, 2]
+    return targets
+
+
 # Within this |sin| of the wrist singularity (wrist 2 at 0 or pi: wrist 3 is rounding over sin(wrist 2), the
 # family search resolves 1e-7 rad) or of a straight or folded elbow (an ulp in cos(elbow) near +-1 is
 # sqrt(1e-16) rad of elbow) the solutions are ill-conditioned: an ulp in the transform moves them by more than
@@ -529,15 +541,11 @@ def test_batched_ik_finds_inverse_all_s_solutions_outside_its_doubtful_poses(cas
 
 def test_best_manipulabilities_bound_the_scalar_ik_s_solutions():
     """The greatest manipulability among a pose's IK solutions, in one batch: within MANIPULABILITY_BOUND of the
-    scalar IK's and manipulability's where not in doubt (+inf there), -inf only where it has none; over random
-    poses, catch poses along coursework hands and poses at the shoulder's cylinder and the arm's stretch."""
+    scalar IK's and manipulability's where not in doubt (+inf there), -inf only where it has none; over random,
+    singular and limit poses and poses at the shoulder's cylinder and the arm's stretch."""
     from ur10_catch.game.reach import MANIPULABILITY_BOUND, best_manipulabilities, manipulability
     rng = np.random.default_rng(28)
-    targets = poses(rng, 3000)
-    for T in targets[:600]:                          # poses at the edges: the shoulder's cylinder, full stretch
-        p5 = T[:3, 3] - kinematics.UR10.d6 * T[:3, 2]
-        scale = rng.choice([kinematics.UR10.d4 / max(np.hypot(p5[0], p5[1]), 1e-9), 1.0 + 1e-9, 1.0 - 1e-7])
-        T[:2, 3] = p5[:2] * scale + kinematics.UR10.d6 * T[:2, 2]
+    targets = edge_poses(rng, 3000, 600, 1e-7)
     bound = best_manipulabilities(np.array(targets), kinematics.UR10)
     worst = 0.0
     for T, b in zip(targets, bound):
@@ -633,11 +641,7 @@ def test_may_solve_is_false_only_where_inverse_all_finds_nothing():
     transforms in and out of reach, near the shoulder's cylinder and the arm's full stretch, and the wrist
     singularity; and they prune most of the unreachable ones."""
     rng = np.random.default_rng(27)
-    targets = poses(rng, 3000)
-    for T in targets[:1000]:                         # poses at the edges: the shoulder's cylinder, full stretch
-        p5 = T[:3, 3] - kinematics.UR10.d6 * T[:3, 2]
-        scale = rng.choice([kinematics.UR10.d4 / max(np.hypot(p5[0], p5[1]), 1e-9), 1.0 + 1e-9, 1.0 - 1e-9])
-        T[:2, 3] = p5[:2] * scale + kinematics.UR10.d6 * T[:2, 2]
+    targets = edge_poses(rng, 3000, 1000, 1e-9)
     may = kinematics.may_solve(np.array(targets))
     found = np.array([len(kinematics.inverse_all(T, q_ref=np.zeros(6))) for T in targets])
     assert not np.any(~may & (found > 0)), np.flatnonzero(~may & (found > 0))[:5]
