@@ -101,7 +101,8 @@ def position_jacobian(q, model: Ur10Model = UR10) -> np.ndarray:
 
 def position_manipulabilities(Q, model: Ur10Model = UR10) -> np.ndarray:
     """Yoshikawa's sqrt(det(J J^T)) (m^3) of position_jacobian at n joint vectors Q (n x 6, rad), in closed
-    form: equal to it to rounding (about 1e-15 m^3), not bit for bit, at a tenth of the cost of the chain.
+    form: equal to it to rounding (within 2e-13 m^3 near singularities, 1e-15 elsewhere), not bit for bit, at
+    a fifth to a tenth of the cost of the DH chain.
 
     In frame 1 (turned with the shoulder pan, which leaves the determinant alone) the shoulder-lift, elbow and
     wrist-1 axes are all z, the shoulder pan's is y through the origin, wrist 2's lies in the x-y plane at

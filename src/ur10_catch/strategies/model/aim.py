@@ -83,7 +83,8 @@ class Aim:
         return Ts
 
     def _solved(self, Ts, may, q_now) -> list:
-        """solutions() of one pose's roll transforms Ts (rolls x 4 x 4): IK where kinematics.may_solve ``may``."""
+        """solutions() of one pose's roll transforms Ts (rolls x 4 x 4), from the rolls where ``may`` (rolls,):
+        kinematics.may_solve's, or first_catch's bounds."""
         if not np.any(may):
             return []
         q_now = np.asarray(q_now, dtype=float)
