@@ -83,14 +83,21 @@ def pybullet_picture(path: Path, options: PictureOptions = PictureOptions()) -> 
             scene.close()
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("out", type=Path, help="the PNG to write, e.g. docs/img/pybullet.png")
+def picture_main(argv, take, prog: str, description: str, example: str) -> int:
+    """A picture tool's command line: the PNG to write, the throw's seed and the moves shown, then
+    ``take(out, options)``, whose path it prints."""
+    parser = argparse.ArgumentParser(prog=prog, description=description)
+    parser.add_argument("out", type=Path, help=f"the PNG to write, e.g. {example}")
     parser.add_argument("--seed", type=int, default=PictureOptions.seed)
     parser.add_argument("--moves", type=int, default=PictureOptions.moves)
     args = parser.parse_args(argv)
-    print(pybullet_picture(args.out, PictureOptions(seed=args.seed, moves=args.moves)))
+    print(take(args.out, PictureOptions(seed=args.seed, moves=args.moves)))
     return 0
+
+
+def main(argv=None) -> int:
+    return picture_main(argv, pybullet_picture, "python tools/pybullet_picture.py", __doc__.splitlines()[0],
+                        "docs/img/pybullet.png")
 
 
 if __name__ == "__main__":

@@ -8,7 +8,6 @@ stopped in a ``finally``.
 
 from __future__ import annotations
 
-import argparse
 import os
 import tempfile
 import time
@@ -23,7 +22,7 @@ from ur10_catch.ros.arm_client import RosArm
 from ur10_catch.strategies import make_strategy
 from ur10_catch.viz.screen import screenshot, xvfb
 
-from .pictures import PictureOptions
+from .pictures import PictureOptions, picture_main
 
 
 def rviz_picture(path: Path, options: PictureOptions | None = None, ros: RosOptions | None = None) -> Path:
@@ -59,13 +58,8 @@ def _work_on_a_throw(env: dict, options: PictureOptions) -> None:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python tools/rviz_picture.py", description=__doc__.splitlines()[0])
-    parser.add_argument("out", type=Path, help="the PNG to write, e.g. docs/img/rviz.png")
-    parser.add_argument("--seed", type=int, default=PictureOptions.seed)
-    parser.add_argument("--moves", type=int, default=PictureOptions.moves)
-    args = parser.parse_args(argv)
-    print(rviz_picture(args.out, PictureOptions(seed=args.seed, moves=args.moves)))
-    return 0
+    return picture_main(argv, rviz_picture, "python tools/rviz_picture.py", __doc__.splitlines()[0],
+                        "docs/img/rviz.png")
 
 
 if __name__ == "__main__":
