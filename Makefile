@@ -30,6 +30,8 @@ APT_PACKAGES := ros-core ros-environment catkin cmake gcc g++ python3-dev python
 	python3-rosbag python3-visualization-msgs python3-yaml rviz $(RVIZ_SVG) xvfb x11-apps imagemagick \
 	$(DIST_PYTHON)
 APT_PACKAGES += python3-tk python3-pil.imagetk
+# The grader (docs/grading.md): each submission in a bubblewrap sandbox on a libfaketime clock.
+APT_PACKAGES += bubblewrap faketime x11-utils
 # The ROS environment for a command: the workspace overlay (whose env hook adds the venv), and the master,
 # roslaunch and every node on loopback only, whatever the shell's environment says (README: "Network").
 # Opened deliberately from the command line only: make demo ROS_IP=192.168.1.10 ROS_MASTER_URI=http://...

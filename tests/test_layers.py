@@ -21,13 +21,16 @@ ROS_MODULES = {"rospy", "roslaunch", "rostest", "rosgraph", "rosmaster", "rosbag
 
 # What each layer folder must not import (the layers above it).
 FORBIDDEN = {
-    "robot": ("game", "strategies", "bench", "envs", "course", "viz"),
-    "game": ("strategies", "bench", "envs", "course", "viz"),
-    "strategies": ("bench", "envs", "course"),
-    "course": ("strategies", "bench"),
-    "viz": ("strategies", "bench", "envs", "course"),
+    "robot": ("game", "strategies", "bench", "envs", "course", "viz", "grade"),
+    "game": ("strategies", "bench", "envs", "course", "viz", "grade"),
+    "strategies": ("bench", "envs", "course", "grade"),
+    "course": ("strategies", "bench", "grade"),
+    "viz": ("strategies", "bench", "envs", "course", "grade"),
+    "bench": ("grade",),
+    "envs": ("grade",),
+    "ros": ("grade",),     # the grader is above ros/: it starts ROS graphs, nothing ROS starts it
 }
-LAYERS = ("robot", "game", "strategies", "bench", "envs", "course", "viz", "ros", "data")
+LAYERS = ("robot", "game", "strategies", "bench", "envs", "course", "viz", "ros", "grade", "data")
 TOP_LEVEL = ("config", "exceptions", "backports")
 
 # Third-party modules an import inside a function may load: optional or heavy, loaded by the one use.
@@ -48,6 +51,7 @@ LAZY_THIRD_PARTY.update({m: "ROS only, inside ros/" for m in ROS_MODULES})
 LAZY_OWN = {
     ("bench/cli.py", "bench/plots.py"): "the plots need matplotlib: loaded by --plots only",
     ("bench/cli.py", "bench/recording.py"): "the recording needs PIL: loaded by --record only",
+    ("grade/backends.py", "bench/ray_backend.py"): "the grader's Ray backend: loaded by --backend ray only",
 }
 
 

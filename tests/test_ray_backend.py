@@ -41,7 +41,8 @@ def ray_session():
     closed port is not joined (it would hang), so the bench without --address always starts its own."""
     with pytest.MonkeyPatch.context() as env:
         env.setenv("RAY_ADDRESS", f"127.0.0.1:{free_port()}")
-        ray = ray_backend.start(dataclasses.replace(SHORT, backend="ray"))
+        options = dataclasses.replace(SHORT, backend="ray")
+        ray = ray_backend.start_ray(options.address, options.worker_count)
     yield ray
     ray.shutdown()
 

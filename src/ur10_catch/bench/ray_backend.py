@@ -6,7 +6,7 @@ so the records are the local backend's (all but the measured wall times). Ray is
 process, by the first ``run_tasks``; later calls (other suites, a sweep's cells) reuse it.
 
 On a cluster every node runs this repository's code from its own checkout (``make setup``; ray started from
-``build/venv/bin/ray``): the URDF lives outside the package, and pybullet must be installed there anyway.
+``build/venv/bin/ray``), with pybullet installed there.
 A chunk refuses to run on a node whose code differs from the driver's (a fingerprint of the sources).
 """
 
@@ -97,24 +97,25 @@ def _join(ray, address: str, config: RayConfig, **settings) -> None:
         raise RayBackendError(f"could not join the Ray cluster at {address}: {outcome['error']}") from None
 
 
-def start(options: BenchOptions, config: RayConfig = RayConfig()):
-    """The ray module, initialised once per process (the first call decides how): joined to
-    ``options.address`` or a local Ray of ``worker_count`` CPUs. An address is checked on every call."""
+def start_ray(address: str | None, cpus: int, config: RayConfig = RayConfig()):
+    """The ray module, initialised once per process (the first call decides how): joined to ``address``
+    (HOST:PORT of a cluster's head) or a local Ray of ``cpus`` CPUs. An address is checked on every call.
+    The bench and the grader both start theirs here."""
     ray = import_ray()
-    if options.address:
-        check_reachable(options.address, config.connect_timeout_s)
+    if address:
+        check_reachable(address, config.connect_timeout_s)
     if ray.is_initialized():
         return ray
     os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")   # no usage report: it would try the network
     quiet = dict(logging_level=logging.ERROR, log_to_driver=False, include_dashboard=False)
-    if options.address:
+    if address:
         del quiet["include_dashboard"]   # the cluster's, not ours
-        _join(ray, options.address, config, **quiet)
+        _join(ray, address, config, **quiet)
     else:
         # A private Ray, never a cluster this machine happens to run: "local" skips the one `ray start`
         # left in /tmp/ray, and RAY_ADDRESS (which would override even "local") is for --address to say.
         os.environ.pop("RAY_ADDRESS", None)
-        ray.init(address="local", num_cpus=options.worker_count, object_store_memory=config.object_store_mb * 2**20,
+        ray.init(address="local", num_cpus=cpus, object_store_memory=config.object_store_mb * 2**20,
                  **quiet)
     return ray
 
@@ -147,7 +148,7 @@ def run_tasks(tasks: list, options: BenchOptions, bar=None, config: RayConfig = 
 
     ``bar`` (a tqdm, or None) advances by a chunk's tasks as each chunk completes.
     """
-    ray = start(options, config)
+    ray = start_ray(options.address, options.worker_count, config)
     remote = ray.remote(num_cpus=1)(run_chunk)
     chunks = chunked(tasks, ray.cluster_resources().get("CPU", 1), config)
     expected = fingerprint()

@@ -8,6 +8,7 @@ line naming the parameter, which the scripts turn into a refusal at start-up (``
 from __future__ import annotations
 
 import math
+import os
 import secrets
 from dataclasses import dataclass, field
 
@@ -15,6 +16,7 @@ import rospy
 
 from ..config import MOVE_BUDGET, CatchConfig, NoiseConfig, ThrowConfig
 from ..exceptions import ConfigError
+from ..game import ledger
 from ..game.arm import MOTIONS
 from ..game.profiles import PROFILES, Profile, profile_named
 from ..game.sim_config import SimConfig
@@ -163,7 +165,18 @@ def catch_pause_s(ns: str = "~") -> float:
 
 
 def seed() -> int:
-    """~seed, or a freshly drawn one for -1; logged either way, so that a random run can be replayed."""
+    """~seed, or a freshly drawn one for -1; logged either way, so that a random run can be replayed.
+
+    Under the grader the seed is hidden from the program graded: the file named by ledger.SEED_FILE_ENV holds
+    it, is removed once read, and ~seed is deleted; nothing says its value.
+    """
+    hidden = os.environ.get(ledger.SEED_FILE_ENV)
+    if hidden:
+        value = ledger.take_seed(hidden)
+        if rospy.has_param("~seed"):
+            rospy.delete_param("~seed")
+        rospy.loginfo("seed: the grader's, hidden")
+        return value
     value = _integer("seed", SEED_RANDOM)
     if value < SEED_RANDOM:
         raise ConfigError(f"{_label('seed', '~')} must be -1 (random) or a seed >= 0, got {value}")

@@ -23,6 +23,7 @@ from ur10_catch.srv import MoveJoints, MoveJointsResponse, MovePose, MovePoseRes
 
 from ..course.script_runner import ProgramRunner
 from ..exceptions import MoveRefused
+from ..game import ledger
 from ..game.feedback import Feedback, MoveResult
 from ..game.throws import Throw
 from ..game.world import World
@@ -128,6 +129,7 @@ class ThrowSimNode:
         self._refusals = ThrottledLog(rospy.loginfo, REFUSAL_LOG_PERIOD_S)   # refused moves, on rosout
         self._hazards = ThrottledLog(rospy.logwarn, REFUSAL_LOG_PERIOD_S)    # moves a real UR10 would stop
         self._hazard_moves = 0
+        self._ledger = ledger.writer_from_env()      # the grader's record of the run, or None
         with self._lock:
             self._changed()           # the state exists before any request can come in
         rospy.Service("move_j_pose", MovePose, lambda req: self._move_pose(req, self.world.move_j_pose))
@@ -138,8 +140,10 @@ class ThrowSimNode:
         rospy.Service("~set_distance_only", SetBool, self._set_distance_only)
         self._scripts = ProgramRunner.for_world(self.world, self._lock, self.options.real_time, report=_rosout,
                                                 serve=self._serve)
-        rospy.Subscriber(SCRIPT_TOPIC, String, lambda msg: self._scripts.submit(msg.data), queue_size=10)
+        rospy.Subscriber(SCRIPT_TOPIC, String, self._script, queue_size=10)
         threading.Thread(target=self._publish_loop, name="state_publisher", daemon=True).start()
+        if self._ledger is not None:
+            self._ledger.note(self.world, "ready", force=True)
         rospy.loginfo("throw_sim ready: profile %s (motion rules %s), throw %d, distance error %.3f m, angular "
                       "error %.1f deg", self.world.profile.name, self.world.motion.name, self.world.throws,
                       self.world.feedback.distance_error_m,
@@ -160,11 +164,22 @@ class ThrowSimNode:
             pubs["throw"] = latched("debug/throw", Float64MultiArray)
         return pubs
 
+    def _count(self, kind: str) -> None:
+        """One request of ``kind`` (service_moves, scripts, queries) in the grader's ledger, if there is one."""
+        if self._ledger is not None:
+            self._ledger.command(kind, self.world)
+
+    def _script(self, msg: String) -> None:
+        self._count("scripts")
+        self._scripts.submit(msg.data)
+
     def _move_pose(self, request, move) -> MovePoseResponse:
+        self._count("service_moves")
         result = self._serve(lambda: move(conversions.pose_from_msg(request.target), request.speed_scale))
         return conversions.fill_response(MovePoseResponse(), result)
 
     def _move_joints(self, request) -> MoveJointsResponse:
+        self._count("service_moves")
         result = self._serve(lambda: self.world.move_joints(request.positions, request.speed_scale))
         return conversions.fill_response(MoveJointsResponse(), result)
 
@@ -220,6 +235,7 @@ class ThrowSimNode:
         """The course's service: the errors at the pose asked about, the staff node's catch rule and
         re-throw; a pose that is not one gets NaN errors and ball_caught False, and a log line."""
         p, q = request.Message.position, request.Message.orientation
+        self._count("queries")
         with self._lock:
             try:
                 f = self.world.evaluate_pose((p.x, p.y, p.z), (q.x, q.y, q.z, q.w))
@@ -256,6 +272,8 @@ class ThrowSimNode:
         if self._first_change_s is None:     # the first change the next round will carry
             self._first_change_s = self._last_change_s
         self._changes.append(self._state)
+        if self._ledger is not None:
+            self._ledger.note(w)
         if self._drawing is not None:   # PyBullet is not thread-safe: drawn here, under the lock, by the mover
             shown = w.throw if self.options.reveal_throw else None
             self._drawing.show(ThrowReading(w.throws, w.pose, w.feedback), shown)
@@ -379,4 +397,7 @@ class ThrowSimNode:
     def spin(self) -> None:
         rospy.spin()
         self._scripts.close()
+        if self._ledger is not None:
+            self._ledger.note(self.world, "end", force=True)
+            self._ledger.close()
         self.world.scene.close()

@@ -1,0 +1,58 @@
+"""The sandbox of one submission's run: bubblewrap (Debian's ``bubblewrap``) around its whole graph.
+
+Inside: the file system read-only, but for a private /tmp, a private /home (the program's home is a tmpfs of
+its disk bound there) and the run's own folder; the grader's output folder and the class's submissions
+hidden under empty tmpfs; private network (loopback only), process, IPC and host-name namespaces; the whole
+tree killed when the sandbox's first process ends (``--die-with-parent``, and the PID namespace ending with
+its init). The supervisor keeps the capabilities it needs to mount the program's tmpfs, hand it its uid and
+end its processes; the program runs under an unprivileged uid of its own with none.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+from ..exceptions import Ur10CatchError
+
+WORK = "/run/grading"      # the run's folder inside the sandbox (on its private /run)
+PROGRAM_HOME = "/home/student"
+UID_BASE = 200000          # the program's uid is UID_BASE + the worker's slot: no two parallel runs share one
+SUPERVISOR_CAPS = ("CAP_SETUID", "CAP_SETGID", "CAP_SYS_ADMIN", "CAP_CHOWN", "CAP_FOWNER", "CAP_KILL",
+                   "CAP_DAC_OVERRIDE", "CAP_SYS_RESOURCE")
+
+
+class SandboxUnavailable(Ur10CatchError):
+    """bubblewrap cannot run here; the message says why and what to do."""
+
+
+def check() -> None:
+    """Refuse, with the reason, where the sandbox cannot be made: not root, no bwrap, or bwrap failing."""
+    if os.geteuid() != 0:
+        raise SandboxUnavailable("the sandbox needs root (it gives each program a uid of its own): run the "
+                                 "grader with sudo, or pass --no-sandbox to run programs unconfined")
+    if shutil.which("bwrap") is None:
+        raise SandboxUnavailable("the sandbox needs bubblewrap: apt-get install bubblewrap (make setup does), "
+                                 "or pass --no-sandbox")
+    trial = subprocess.run(["bwrap", "--ro-bind", "/", "/", "--dev", "/dev", "--proc", "/proc", "--unshare-net",
+                            "--unshare-pid", "--die-with-parent", "true"], capture_output=True, text=True)
+    if trial.returncode != 0:
+        raise SandboxUnavailable(f"bubblewrap cannot make a sandbox here: {trial.stderr.strip()} "
+                                 "(or pass --no-sandbox)")
+
+
+def command(run_dir: Path, hidden, inner: list) -> list:
+    """The bwrap command line that runs ``inner`` in the sandbox of the run in ``run_dir`` (seen at WORK),
+    with each folder of ``hidden`` (the grader's output, the class's submissions) covered by an empty tmpfs."""
+    words = ["bwrap", "--ro-bind", "/", "/", "--dev", "/dev", "--proc", "/proc", "--tmpfs", "/tmp",
+             "--tmpfs", "/home", "--tmpfs", "/run"]
+    for folder in sorted({str(Path(h).resolve()) for h in hidden}):
+        words += ["--tmpfs", folder]
+    words += ["--bind", str(run_dir), WORK, "--chdir", WORK,
+              "--unshare-net", "--unshare-pid", "--unshare-ipc", "--unshare-uts", "--hostname", "ursim",
+              "--die-with-parent", "--new-session", "--cap-drop", "ALL"]
+    for cap in SUPERVISOR_CAPS:
+        words += ["--cap-add", cap]
+    return [*words, "--", *inner]
