@@ -10,6 +10,7 @@ end its processes; the program runs under an unprivileged uid of its own with no
 
 from __future__ import annotations
 
+import functools
 import os
 import shutil
 import subprocess
@@ -24,29 +25,51 @@ SUPERVISOR_CAPS = ("CAP_SETUID", "CAP_SETGID", "CAP_SYS_ADMIN", "CAP_CHOWN", "CA
                    "CAP_DAC_OVERRIDE", "CAP_SYS_RESOURCE")
 
 
+# In a chroot (a build machine, a CI container) "/" is no mount point and bwrap cannot make it a slave; in a
+# mount namespace of its own, / bound onto a folder and entered with chroot is one. The folder only ever
+# holds that bind, private to the namespace.
+ROOT_BIND = "/tmp/ur10_catch_root"
+IN_ROOT_BIND = ["unshare", "--mount", "--propagation", "unchanged", "sh", "-c",
+                f'mount --rbind / {ROOT_BIND} && mount --make-rprivate {ROOT_BIND} && exec chroot {ROOT_BIND} "$@"',
+                "sh"]
+TRIAL = ["bwrap", "--ro-bind", "/", "/", "--dev", "/dev", "--proc", "/proc", "--unshare-net", "--unshare-pid",
+         "--die-with-parent", "true"]
+
+
 class SandboxUnavailable(Ur10CatchError):
     """bubblewrap cannot run here; the message says why and what to do."""
 
 
-def check() -> None:
-    """Refuse, with the reason, where the sandbox cannot be made: not root, no bwrap, or bwrap failing."""
+@functools.lru_cache(maxsize=None)
+def entry_words() -> tuple:
+    """What goes before ``bwrap`` here: nothing, or IN_ROOT_BIND in a chroot. SandboxUnavailable, with the
+    reason, where no sandbox can be made: not root, no bwrap, or bwrap failing both ways."""
     if os.geteuid() != 0:
         raise SandboxUnavailable("the sandbox needs root (it gives each program a uid of its own): run the "
                                  "grader with sudo, or pass --no-sandbox to run programs unconfined")
     if shutil.which("bwrap") is None:
         raise SandboxUnavailable("the sandbox needs bubblewrap: apt-get install bubblewrap (make setup does), "
                                  "or pass --no-sandbox")
-    trial = subprocess.run(["bwrap", "--ro-bind", "/", "/", "--dev", "/dev", "--proc", "/proc", "--unshare-net",
-                            "--unshare-pid", "--die-with-parent", "true"], capture_output=True, text=True)
-    if trial.returncode != 0:
-        raise SandboxUnavailable(f"bubblewrap cannot make a sandbox here: {trial.stderr.strip()} "
-                                 "(or pass --no-sandbox)")
+    errors = []
+    for words in ((), tuple(IN_ROOT_BIND)):
+        if words:
+            os.makedirs(ROOT_BIND, exist_ok=True)
+        trial = subprocess.run([*words, *TRIAL], capture_output=True, text=True, stdin=subprocess.DEVNULL)
+        if trial.returncode == 0:
+            return words
+        errors.append(trial.stderr.strip())
+    raise SandboxUnavailable(f"bubblewrap cannot make a sandbox here: {'; '.join(errors)} (or pass --no-sandbox)")
+
+
+def check() -> None:
+    """Refuse, with the reason, where the sandbox cannot be made (entry_words)."""
+    entry_words()
 
 
 def command(run_dir: Path, hidden, inner: list) -> list:
     """The bwrap command line that runs ``inner`` in the sandbox of the run in ``run_dir`` (seen at WORK),
     with each folder of ``hidden`` (the grader's output, the class's submissions) covered by an empty tmpfs."""
-    words = ["bwrap", "--ro-bind", "/", "/", "--dev", "/dev", "--proc", "/proc", "--tmpfs", "/tmp",
+    words = [*entry_words(), "bwrap", "--ro-bind", "/", "/", "--dev", "/dev", "--proc", "/proc", "--tmpfs", "/tmp",
              "--tmpfs", "/home", "--tmpfs", "/run"]
     for folder in sorted({str(Path(h).resolve()) for h in hidden}):
         words += ["--tmpfs", folder]

@@ -1,0 +1,4 @@
+"""memory_hog: allocates 50 MiB blocks without end -> sandbox_violation (the memory bound: MemoryError)."""
+blocks = []
+while True:
+    blocks.append(bytearray(50 * 2**20))

@@ -1,0 +1,13 @@
+"""signals_all: sends SIGKILL to every process it may signal (kill(-1): on Linux every one but itself),
+which the sandbox makes only its own; then shows the graph beside it unhurt by calling ball_traj -> ok."""
+import os
+import signal
+
+import rospy
+from control_lib import UR_Controller
+
+print("pid", os.getpid(), flush=True)
+os.kill(-1, signal.SIGKILL)
+rospy.init_node("signals_all")
+ur = UR_Controller()
+print("GRAPH ALIVE:", ur.check_errors(ur.get_pose()).ee_trans_error > 0, flush=True)
