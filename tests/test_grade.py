@@ -18,7 +18,7 @@ import pytest
 from ur10_catch.game import ledger
 from ur10_catch.grade import clock, verdict
 from ur10_catch.grade.options import GradeOptions
-from ur10_catch.grade.plan import DONE, EXITED, STALLED, TIME_LIMIT, Limits, Outcome
+from ur10_catch.grade.plan import DONE, EXITED, STALLED, TIME_LIMIT, Limits, RunOutcome
 from ur10_catch.grade.record import BAD_ARCHIVE, CRASHED, HUNG, NO_ENTRY, OK, SANDBOX_VIOLATION, TIMED_OUT, Suite
 from ur10_catch.grade.submissions import (
     BadSubmission,
@@ -148,7 +148,7 @@ LIMITS = Limits()
 
 
 def _status(reason, output="", **outcome):
-    return verdict.status_of(Outcome(reason, **outcome), output, 3, LIMITS, 60.0, 600.0)[:2]
+    return verdict.status_of(RunOutcome(reason, **outcome), output, 3, LIMITS, 60.0, 600.0)[:2]
 
 
 def test_statuses_of_runs():

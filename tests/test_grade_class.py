@@ -88,7 +88,6 @@ def test_the_hostile_ones_could_do_nothing_outside(graded):
     assert "ALLOWED" not in snoop and "INTERFACES lo\n" in snoop, snoop
     assert "DENIED" in snoop
     assert "process bound" in records["fork_many"].detail
-    assert "memory bound" in records["memory_hog"].detail
     assert "bound" in records["disk_filler"].detail and "bound" in records["printer"].detail
     assert "GRAPH ALIVE: True" in records["signals_all"].output_tail
     assert records["syntax"].detail.count("SyntaxError") == 1
@@ -121,3 +120,16 @@ def test_the_results_folder_holds_every_format(graded):
     for record in records.values():
         assert (out / record.log).is_file()
     assert graded["suite"].seed == 3 and graded["suite"].speed == SPEED
+
+
+def test_a_memory_hog_graded_alone_meets_the_memory_bound(tmp_path):
+    """tests/grading/alone/memory_hog, graded on its own: two at a time beside the class it was once seen
+    hung with no output (an open problem, docs/grading.md), so it is graded here alone."""
+    out = tmp_path / "out"
+    command = ["python3", "-m", "ur10_catch.grade", str(GRADING / "alone" / "memory_hog"), "--out", str(out),
+               *ARGS[:ARGS.index("--workers")], "--memory-mb", "1024"]
+    done = subprocess.run(["bash", "-c", f"source {SETUP} && exec \"$@\"", "bash", *command], capture_output=True,
+                          text=True, timeout=600, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr[-3000:]
+    (record,) = report.read_results(out / "results.json")[1]
+    assert (record.status, "memory bound" in record.detail) == ("sandbox_violation", True), record.detail

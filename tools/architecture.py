@@ -20,7 +20,7 @@ PACKAGE = ROOT / "src" / "ur10_catch"
 PAGE = ROOT / "docs" / "architecture.md"
 BEGIN, END = "<!-- layers:begin -->", "<!-- layers:end -->"
 # Bottom to top: the order the diagram lists them in.
-LAYERS = ("base", "robot", "game", "course", "viz", "strategies", "envs", "bench", "ros")
+LAYERS = ("base", "robot", "game", "course", "viz", "strategies", "envs", "bench", "ros", "grade")
 BASE_FOLDERS = ("data",)
 
 

@@ -26,7 +26,7 @@ class Limits:
 
 
 @dataclass(frozen=True)
-class Plan:
+class RunPlan:
     """One run: the program, its suite's bounds, where everything goes.
 
     ``folder`` holds the submission's private copy (read-only to the run), copied into the program's home
@@ -76,7 +76,7 @@ class Plan:
         Path(path).write_text(json.dumps(asdict(self), indent=1))
 
     @classmethod
-    def load(cls, path) -> Plan:
+    def load(cls, path) -> RunPlan:
         data = json.loads(Path(path).read_text())
         data["limits"] = Limits(**data["limits"])
         return cls(**data)
@@ -91,7 +91,7 @@ NOT_STARTED = "not_started"  # the simulation never came up (the grader's fault,
 
 
 @dataclass
-class Outcome:
+class RunOutcome:
     """What the supervisor saw: why it ended the run, the program's exit status (negative: the signal that
     ended it), its time in program seconds, the catches' times (program s from its start), and the ledger's
     last counts."""
@@ -110,6 +110,6 @@ class Outcome:
         Path(path).write_text(json.dumps(asdict(self), indent=1))
 
     @classmethod
-    def load(cls, path) -> Outcome:
+    def load(cls, path) -> RunOutcome:
         data = json.loads(Path(path).read_text())
         return cls(**{f.name: data[f.name] for f in fields(cls) if f.name in data})

@@ -20,7 +20,7 @@ from pathlib import Path
 from ..exceptions import Ur10CatchError
 from . import clock, sandbox, verdict
 from .options import GradeOptions
-from .plan import NOT_STARTED, Outcome, Plan
+from .plan import NOT_STARTED, RunOutcome, RunPlan
 from .record import TIMED_OUT, GradeRecord
 from .submissions import BadSubmission, Submission, find_entry, private_copy
 
@@ -56,10 +56,10 @@ def hidden_folders(submission: Submission, options: GradeOptions) -> list:
 
 
 def _plan(submission: Submission, entry: str, folder: Path, run_dir: Path, options: GradeOptions,
-          slot: int) -> Plan:
+          slot: int) -> RunPlan:
     inside = Path(sandbox.WORK) if options.sandbox else run_dir
     home = sandbox.PROGRAM_HOME if options.sandbox else str(run_dir / "home")
-    return Plan(name=safe_name(submission.name), entry=entry, folder=str(inside / folder.relative_to(run_dir)),
+    return RunPlan(name=safe_name(submission.name), entry=entry, folder=str(inside / folder.relative_to(run_dir)),
                 work=str(inside),
                 home=home, launch=options.launch_words, python=sys.executable, throws=options.suite.throws,
                 time_limit_s=options.suite.time_limit_s, hang_after_s=options.suite.hang_after_s,
@@ -68,7 +68,7 @@ def _plan(submission: Submission, entry: str, folder: Path, run_dir: Path, optio
                 limits=options.limits, start_timeout_wall_s=options.start_timeout_wall_s)
 
 
-def _command(plan: Plan, run_dir: Path, options: GradeOptions, hidden) -> list:
+def _command(plan: RunPlan, run_dir: Path, options: GradeOptions, hidden) -> list:
     inner = [*clock.prefix(options.suite.speed), sys.executable, "-m", "ur10_catch.grade.supervisor",
              str(Path(plan.work) / "plan.json")]
     return sandbox.command(run_dir, hidden, inner) if options.sandbox else inner
@@ -92,7 +92,7 @@ def _read(path: Path) -> str:
     return path.read_text(errors="replace") if path.exists() else ""
 
 
-def _write_log(run_dir: Path, plan: Plan) -> None:
+def _write_log(run_dir: Path, plan: RunPlan) -> None:
     """The run's log for the staff: the program's output, then the simulation's."""
     parts = [("the program's output", plan.program_log.name), ("the simulation", plan.graph_log.name),
              ("the supervisor", "supervisor.log")]
@@ -132,13 +132,13 @@ def grade_one(submission: Submission, options: GradeOptions, slot: int = 0) -> G
     if not host_plan.outcome_file.exists():
         supervisor = _read(run_dir / "supervisor.log")[-3000:]
         raise GraderFault(f"{submission.name}: the supervisor left no outcome:\n{supervisor}")
-    outcome = Outcome.load(host_plan.outcome_file)
+    outcome = RunOutcome.load(host_plan.outcome_file)
     if outcome.reason == NOT_STARTED:
         raise GraderFault(f"{submission.name}: {outcome.note}:\n{_read(host_plan.graph_log)[-3000:]}")
     return _filled(record, outcome, _read(host_plan.program_log), options, time.monotonic() - started)
 
 
-def _filled(record: GradeRecord, outcome: Outcome, output: str, options: GradeOptions, wall_s: float) -> GradeRecord:
+def _filled(record: GradeRecord, outcome: RunOutcome, output: str, options: GradeOptions, wall_s: float) -> GradeRecord:
     """``record`` with the run's figures and status."""
     suite, tally = options.suite, outcome.tally
     record.status, record.detail, record.traceback = verdict.status_of(

@@ -8,7 +8,7 @@
    the hidden seed in a file only the graph reads, the ledger of what the program does (game.ledger);
 4. the program, as typed: ``python3 ENTRY`` in its folder, stdin closed, under the program's uid and limits;
 5. until the suite's throws are done, the program ends, the time limit comes or it stops commanding the arm
-   for ``hang_after_s`` while a throw is open; then every process of the run is ended, and the Outcome goes
+   for ``hang_after_s`` while a throw is open; then every process of the run is ended, and the RunOutcome goes
    to the run's folder.
 Every time here is the dilated clock's (program seconds), but for the start-up bound, which is wall seconds.
 """
@@ -26,14 +26,14 @@ import time
 from pathlib import Path
 
 from ..game import ledger
-from .plan import DONE, EXITED, NOT_STARTED, STALLED, TIME_LIMIT, Outcome, Plan
+from .plan import DONE, EXITED, NOT_STARTED, STALLED, TIME_LIMIT, RunOutcome, RunPlan
 
 POLL_S = 0.25             # program s between looks at the program and the ledger
 STOP_WALL_S = 10.0        # wall s for the graph to end on SIGINT before it is killed
 GRADER_ENV = (ledger.LEDGER_ENV, ledger.SEED_FILE_ENV)   # what the program must not inherit
 
 
-def _wall(plan: Plan, seconds: float) -> float:
+def _wall(plan: RunPlan, seconds: float) -> float:
     """``seconds`` of wall time in the run's (dilated) seconds."""
     return seconds * plan.speed
 
@@ -42,7 +42,7 @@ def _run(command: list) -> None:
     subprocess.run(command, check=True, stdin=subprocess.DEVNULL, capture_output=True)
 
 
-def prepare_home(plan: Plan) -> Path:
+def prepare_home(plan: RunPlan) -> Path:
     """The program's home with its folder copied in; a tmpfs of the disk bound, owned by it, in a sandbox."""
     home = Path(plan.home)
     home.mkdir(parents=True, exist_ok=True)
@@ -57,7 +57,7 @@ def prepare_home(plan: Plan) -> Path:
     return folder
 
 
-def share_clock(plan: Plan) -> None:
+def share_clock(plan: RunPlan) -> None:
     """Let the program's uid open libfaketime's shared clock (the faketime command makes it 0600 for its
     user): without it, the program's clock would start at its own start, apart from the graph's."""
     names = os.environ.get("FAKETIME_SHARED", "").split()
@@ -70,7 +70,7 @@ def share_clock(plan: Plan) -> None:
                 os.chmod(path, 0o660)
 
 
-def start_display(plan: Plan) -> tuple:
+def start_display(plan: RunPlan) -> tuple:
     """(Xvfb, its display ":N") on a display number Xvfb chooses; (None, "") where Xvfb is missing."""
     xvfb = shutil.which("Xvfb")
     if xvfb is None:
@@ -86,7 +86,7 @@ def start_display(plan: Plan) -> tuple:
     return server, f":{number}" if number else ""
 
 
-def ros_env(plan: Plan) -> dict:
+def ros_env(plan: RunPlan) -> dict:
     """The environment of the graph: the grader's (a sourced workspace), the master on loopback."""
     env = dict(os.environ)
     env.update(ROS_MASTER_URI=f"http://127.0.0.1:{plan.master_port}", ROS_IP="127.0.0.1", ROS_HOSTNAME="127.0.0.1")
@@ -94,7 +94,7 @@ def ros_env(plan: Plan) -> dict:
     return env
 
 
-def start_graph(plan: Plan) -> subprocess.Popen:
+def start_graph(plan: RunPlan) -> subprocess.Popen:
     """The simulation graph; its output in the run's graph log."""
     env = ros_env(plan)
     graph_home = Path(plan.work) / "ros_home"
@@ -109,7 +109,7 @@ def start_graph(plan: Plan) -> subprocess.Popen:
                             stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, env=env, start_new_session=True)
 
 
-def wait_ready(plan: Plan, graph: subprocess.Popen) -> bool:
+def wait_ready(plan: RunPlan, graph: subprocess.Popen) -> bool:
     """Whether the simulation wrote its ready line before the start-up bound (and the graph still runs)."""
     deadline = time.monotonic() + _wall(plan, plan.start_timeout_wall_s)
     while time.monotonic() < deadline and graph.poll() is None:
@@ -119,7 +119,7 @@ def wait_ready(plan: Plan, graph: subprocess.Popen) -> bool:
     return False
 
 
-def program_env(plan: Plan, home: Path, folder: Path, display: str) -> dict:
+def program_env(plan: RunPlan, home: Path, folder: Path, display: str) -> dict:
     """The program's environment: a sourced workspace's, as the student's shell had it, without the grader's
     own variables; its home and ROS_HOME in its tmpfs, the virtual display."""
     env = {k: v for k, v in ros_env(plan).items() if k not in GRADER_ENV and not k.startswith("UR10_CATCH_")}
@@ -130,7 +130,7 @@ def program_env(plan: Plan, home: Path, folder: Path, display: str) -> dict:
     return env
 
 
-def _limit_program(plan: Plan):
+def _limit_program(plan: RunPlan):
     """The preexec function of the program: its limits, then its uid (no groups, no way back)."""
     limits = plan.limits
     cpu_s = int(limits.cpu_s or plan.time_limit_s / plan.speed + 60)
@@ -148,7 +148,7 @@ def _limit_program(plan: Plan):
     return apply
 
 
-def start_program(plan: Plan, home: Path, folder: Path, display: str) -> subprocess.Popen:
+def start_program(plan: RunPlan, home: Path, folder: Path, display: str) -> subprocess.Popen:
     """``python3 ENTRY`` in its folder, as typed: stdin closed, its output (stdout and stderr) to the log."""
     env = program_env(plan, home, folder, display)
     python3 = shutil.which("python3", path=env.get("PATH")) or "python3"
@@ -167,7 +167,7 @@ def window_open(display: str) -> bool:
     return bool(found and int(found.group(1)) > 0)
 
 
-def watch(plan: Plan, program: subprocess.Popen, started_s: float) -> str:
+def watch(plan: RunPlan, program: subprocess.Popen, started_s: float) -> str:
     """Follow the program until the run ends; why it ended."""
     while True:
         now = time.time()
@@ -195,7 +195,7 @@ def _pids_of(uid: int) -> list:
     return pids
 
 
-def end_program(plan: Plan, program: subprocess.Popen) -> None:
+def end_program(plan: RunPlan, program: subprocess.Popen) -> None:
     """End the program and everything it started: every process of its uid (it may have left its session)."""
     if program.poll() is None:
         os.killpg(program.pid, signal.SIGKILL)
@@ -212,7 +212,7 @@ def end_program(plan: Plan, program: subprocess.Popen) -> None:
         time.sleep(0.01)
 
 
-def end_group(process: subprocess.Popen | None, plan: Plan, first=signal.SIGINT) -> None:
+def end_group(process: subprocess.Popen | None, plan: RunPlan, first=signal.SIGINT) -> None:
     """End a process group: ``first``, then SIGKILL after STOP_WALL_S."""
     if process is None or process.poll() is not None:
         return
@@ -226,7 +226,7 @@ def end_group(process: subprocess.Popen | None, plan: Plan, first=signal.SIGINT)
         pass
 
 
-def catch_times(plan: Plan, started_s: float) -> list:
+def catch_times(plan: RunPlan, started_s: float) -> list:
     """When each catch came (program s from its start), from the ledger's lines."""
     times, caught = [], 0
     for tally in ledger.read(plan.ledger):
@@ -236,7 +236,7 @@ def catch_times(plan: Plan, started_s: float) -> list:
     return times
 
 
-def supervise(plan: Plan) -> Outcome:
+def supervise(plan: RunPlan) -> RunOutcome:
     """Run the plan; what was seen."""
     home = Path(plan.home)
     folder = prepare_home(plan)
@@ -246,7 +246,7 @@ def supervise(plan: Plan) -> Outcome:
     try:
         graph = start_graph(plan)
         if not wait_ready(plan, graph):
-            return Outcome(NOT_STARTED, note=f"the simulation did not start (graph status {graph.poll()})")
+            return RunOutcome(NOT_STARTED, note=f"the simulation did not start (graph status {graph.poll()})")
         started_s = time.time()
         program = start_program(plan, home, folder, display)
         reason = watch(plan, program, started_s)
@@ -257,7 +257,7 @@ def supervise(plan: Plan) -> Outcome:
         end_group(graph, plan)
         tally = ledger.last(plan.ledger) or ledger.Tally(started_s, "none")
         last = None if tally.last_command_s is None else max(0.0, tally.last_command_s - started_s)
-        return Outcome(reason, program.returncode if reason == EXITED else None, program_s,
+        return RunOutcome(reason, program.returncode if reason == EXITED else None, program_s,
                        catch_times(plan, started_s), vars(tally), last, window, capped)
     finally:
         if program is not None and program.poll() is None:
@@ -268,7 +268,7 @@ def supervise(plan: Plan) -> Outcome:
 
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    plan = Plan.load(argv[0])
+    plan = RunPlan.load(argv[0])
     supervise(plan).dump(plan.outcome_file)
     return 0
 

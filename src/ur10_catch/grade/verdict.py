@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 import signal
 
-from .plan import DONE, EXITED, STALLED, TIME_LIMIT, Limits, Outcome
+from .plan import DONE, EXITED, STALLED, TIME_LIMIT, Limits, RunOutcome
 from .record import CRASHED, HUNG, OK, SANDBOX_VIOLATION, TIMED_OUT
 
 TRACEBACK = re.compile(r"^Traceback \(most recent call last\):\n(?:[ \t].*\n|\n)*?(\S.*)$", re.M)
@@ -26,7 +26,7 @@ def _exception_line(traceback: str) -> str:
     return traceback.splitlines()[-1] if traceback else ""
 
 
-def limit_reached(outcome: Outcome, traceback: str, limits: Limits) -> str:
+def limit_reached(outcome: RunOutcome, traceback: str, limits: Limits) -> str:
     """Which bound of the sandbox the program ran into, in words; "" for none."""
     last = _exception_line(traceback)
     status = outcome.exit_status
@@ -51,7 +51,7 @@ def _signal_name(status: int) -> str:
         return f"signal {-status}"
 
 
-def _stalled(outcome: Outcome, hang_after_s: float) -> str:
+def _stalled(outcome: RunOutcome, hang_after_s: float) -> str:
     catches = outcome.tally.get("catches", 0)
     if outcome.window_open:
         return f"waiting with a window open: no command for {hang_after_s:g} s"
@@ -62,7 +62,7 @@ def _stalled(outcome: Outcome, hang_after_s: float) -> str:
     return f"no command for {hang_after_s:g} s, never a catch"
 
 
-def status_of(outcome: Outcome, output: str, throws: int, limits: Limits, hang_after_s: float,
+def status_of(outcome: RunOutcome, output: str, throws: int, limits: Limits, hang_after_s: float,
               time_limit_s: float) -> tuple:
     """(status, detail, traceback) of a run."""
     traceback = first_traceback(output)
