@@ -123,11 +123,12 @@ def test_the_results_folder_holds_every_format(graded):
 
 
 def test_a_memory_hog_graded_alone_meets_the_memory_bound(tmp_path):
-    """tests/grading/alone/memory_hog, graded on its own: two at a time beside the class it was once seen
-    hung with no output (an open problem, docs/grading.md), so it is graded here alone."""
+    """tests/grading/alone/memory_hog, graded on its own with a smaller bound and a longer hang bound: filling
+    1 GiB is CPU work, which the dilated clock does not speed up, so on a loaded machine it took longer than
+    the class's 40 s hang bound at x10 (docs/grading.md, "The clock")."""
     out = tmp_path / "out"
     command = ["python3", "-m", "ur10_catch.grade", str(GRADING / "alone" / "memory_hog"), "--out", str(out),
-               *ARGS[:ARGS.index("--workers")], "--memory-mb", "1024"]
+               *ARGS[:ARGS.index("--hang-after")], "--hang-after", "600", "--memory-mb", "256"]
     done = subprocess.run(["bash", "-c", f"source {SETUP} && exec \"$@\"", "bash", *command], capture_output=True,
                           text=True, timeout=600, cwd=tmp_path)
     assert done.returncode == 0, done.stderr[-3000:]
