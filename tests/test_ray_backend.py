@@ -113,12 +113,11 @@ def test_an_address_without_the_ray_backend_is_bad_usage(capsys):
 
 JOIN_A_SILENT_PORT = textwrap.dedent("""
     import socket
-    from ur10_catch.bench.options import BenchOptions
-    from ur10_catch.bench.ray_backend import RayBackendError, RayConfig, start
+    from ur10_catch.bench.ray_backend import RayBackendError, RayConfig, start_ray
     server = socket.create_server(("127.0.0.1", 0))   # accepts, and never speaks Ray
     address = "127.0.0.1:%d" % server.getsockname()[1]
     try:
-        start(BenchOptions(backend="ray", address=address), RayConfig(init_timeout_s=2.0))
+        start_ray(address, 1, RayConfig(init_timeout_s=2.0))
     except RayBackendError as error:
         print("refused:", error)
 """)
