@@ -134,3 +134,22 @@ def test_a_memory_hog_graded_alone_meets_the_memory_bound(tmp_path):
     assert done.returncode == 0, done.stderr[-3000:]
     (record,) = report.read_results(out / "results.json")[1]
     assert (record.status, "memory bound" in record.detail) == ("sandbox_violation", True), record.detail
+
+
+def test_on_ray_the_records_and_logs_come_back(tmp_path):
+    """--backend ray (a local Ray here): each submission travels to its task as files and is graded there; the
+    record and the log come back to --out."""
+    pytest.importorskip("ray")
+    klass = tmp_path / "class"
+    for name in ("exits_at_once", "other_entry", "no_entry_empty"):
+        shutil.copytree(GRADING / "class" / name, klass / name)
+    out = tmp_path / "out"
+    command = ["python3", "-m", "ur10_catch.grade", str(klass), "--out", str(out), "--manifest",
+               str(GRADING / "manifest.csv"), "--backend", "ray", *ARGS[:ARGS.index("--workers")], "--workers", "1"]
+    done = subprocess.run(["bash", "-c", f"source {SETUP} && exec \"$@\"", "bash", *command], capture_output=True,
+                          text=True, timeout=600, cwd=tmp_path, env=dict(os.environ, RAY_ADDRESS=""))
+    assert done.returncode == 0, done.stderr[-3000:]
+    records = {r.submission: r for r in report.read_results(out / "results.json")[1]}
+    assert {n: r.status for n, r in records.items()} == {"exits_at_once": "ok", "other_entry": "ok",
+                                                          "no_entry_empty": "no_entry"}
+    assert "HELLO FROM MAIN" in (out / records["other_entry"].log).read_text()
