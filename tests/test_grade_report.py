@@ -12,6 +12,7 @@ import pytest
 
 from ur10_catch.grade import report
 from ur10_catch.grade.record import CRASHED, NO_ENTRY, OK, GradeRecord, Suite
+from ur10_catch.grade.submissions import file_name
 
 NASTY = "<script>alert(1)</script>&\"'"
 SUITE = Suite(seed=7, throws=3, profile="coursework", speed=4.0, time_limit_s=300.0)
@@ -148,9 +149,9 @@ def test_a_name_with_slashes_stays_inside_the_gradescope_folder(written):
     for p in folder.parent.rglob("*.json"):
         if p.name != "results.json":
             assert p.resolve().parent == folder
-    assert report.file_name("../evil name") == ".._evil_name"
-    assert report.file_name("..") == "_.." and report.file_name("") == "_"
-    assert "/" not in report.file_name("a/b\\c") and report.file_name("ok-1.2_x") == "ok-1.2_x"
+    assert file_name("../evil name") == ".._evil_name"
+    assert file_name("..") == "_.." and file_name("") == "_"
+    assert "/" not in file_name("a/b\\c") and file_name("ok-1.2_x") == "ok-1.2_x"
 
 
 def test_names_that_map_to_one_file_get_distinct_files(tmp_path):

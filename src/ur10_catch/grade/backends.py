@@ -19,8 +19,8 @@ from typing import Callable
 
 from .options import GradeOptions
 from .record import GradeRecord
-from .run import LOG, GraderFault, grade_one, safe_name
-from .submissions import Submission
+from .run import LOG, GraderFault, grade_one
+from .submissions import Submission, file_name
 
 
 def run_local(submissions: list, options: GradeOptions, done: Callable) -> list:
@@ -87,7 +87,7 @@ def run_ray(submissions: list, options: GradeOptions, done: Callable) -> list:
         submission = pending.pop(ready)
         result, log = ray.get(ready)
         if isinstance(result, GradeRecord):
-            path = options.out / "runs" / safe_name(submission.name) / LOG
+            path = options.out / "runs" / file_name(submission.name) / LOG
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_text(log)
             result.log = str(path.relative_to(options.out))

@@ -23,6 +23,7 @@ from pathlib import Path
 from urllib.parse import quote
 
 from .record import BAD_ARCHIVE, CRASHED, HUNG, NO_ENTRY, OK, SANDBOX_VIOLATION, STATUSES, TIMED_OUT, GradeRecord, Suite
+from .submissions import file_name
 
 # The files write_all writes, by the kind its returned dict names them with (gradescope: the folder).
 FILES = {
@@ -58,7 +59,6 @@ STATUS_COLOURS = {
 
 # Characters XML 1.0 cannot hold at all (not even escaped): a student's ANSI colours (ESC), NULs, ...
 _NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
-_NOT_IN_FILE_NAME = re.compile(r"[^A-Za-z0-9._-]")
 
 
 # ---------------------------------------------------------------------------------------------------------- helpers
@@ -103,13 +103,6 @@ def excerpt(text: str, lines: int = EXCERPT_LINES) -> str:
 def xml_text(text: str) -> str:
     """``text`` without the characters XML cannot hold (ElementTree would write them, and no parser reads that)."""
     return _NOT_XML.sub("", text)
-
-
-def file_name(submission: str) -> str:
-    """A submission name as a file name: characters outside [A-Za-z0-9._-] become '_' (so no '/' takes it out of
-    its folder), and a name of dots only (or none) gets a leading '_' (no '.', '..' or hidden-file surprises)."""
-    name = _NOT_IN_FILE_NAME.sub("_", submission)
-    return name if name.strip(".") else "_" + name
 
 
 def _unique_file_names(records: list) -> dict:

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import re
 import shlex
 import shutil
 import signal
@@ -22,7 +21,7 @@ from . import clock, sandbox, verdict
 from .options import GradeOptions
 from .plan import NOT_STARTED, RunOutcome, RunPlan
 from .record import TIMED_OUT, GradeRecord
-from .submissions import BadSubmission, Submission, find_entry, private_copy
+from .submissions import BadSubmission, Submission, file_name, find_entry, private_copy
 
 LOG = "log.txt"
 
@@ -30,12 +29,6 @@ LOG = "log.txt"
 class GraderFault(Ur10CatchError):
     """The grader could not run a submission (the simulation did not start, the supervisor failed): ours,
     never the submission's; the message holds the run's own log."""
-
-
-def safe_name(name: str) -> str:
-    """``name`` as a file name: characters outside [A-Za-z0-9._-] become _."""
-    cleaned = re.sub(r"[^A-Za-z0-9._-]", "_", name)
-    return cleaned if cleaned.strip(".") else "_" + cleaned
 
 
 def replay_command(folder: Path, entry: str, options: GradeOptions) -> str:
@@ -59,7 +52,7 @@ def _plan(submission: Submission, entry: str, folder: Path, run_dir: Path, optio
           slot: int) -> RunPlan:
     inside = Path(sandbox.WORK) if options.sandbox else run_dir
     home = sandbox.PROGRAM_HOME if options.sandbox else str(run_dir / "home")
-    return RunPlan(name=safe_name(submission.name), entry=entry, folder=str(inside / folder.relative_to(run_dir)),
+    return RunPlan(name=file_name(submission.name), entry=entry, folder=str(inside / folder.relative_to(run_dir)),
                 work=str(inside),
                 home=home, launch=options.launch_words, python=sys.executable, throws=options.suite.throws,
                 time_limit_s=options.suite.time_limit_s, hang_after_s=options.suite.hang_after_s,
@@ -104,7 +97,7 @@ def _write_log(run_dir: Path, plan: RunPlan) -> None:
 def grade_one(submission: Submission, options: GradeOptions, slot: int = 0) -> GradeRecord:
     """Grade ``submission`` in worker slot ``slot`` (its uid and, unsandboxed, its master's port)."""
     started = time.monotonic()
-    run_dir = options.out / "runs" / safe_name(submission.name)
+    run_dir = options.out / "runs" / file_name(submission.name)
     shutil.rmtree(run_dir, ignore_errors=True)
     run_dir.mkdir(parents=True, mode=0o700)
     log = str(Path("runs") / run_dir.name / LOG)

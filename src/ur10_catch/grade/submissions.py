@@ -7,6 +7,7 @@ zip's stem. A zip whose members all sit in one top folder is entered there, as m
 from __future__ import annotations
 
 import csv
+import re
 import shutil
 import stat
 import zipfile
@@ -15,6 +16,15 @@ from pathlib import Path, PurePosixPath
 
 from ..exceptions import Ur10CatchError
 from .record import BAD_ARCHIVE, NO_ENTRY
+
+NOT_IN_FILE_NAME = re.compile(r"[^A-Za-z0-9._-]")
+
+
+def file_name(submission: str) -> str:
+    """A submission's name as a file name: characters outside [A-Za-z0-9._-] become '_' (so no '/' takes it out
+    of its folder), and a name of dots only (or none) gets a leading '_' (no '.', '..' or hidden files)."""
+    name = NOT_IN_FILE_NAME.sub("_", submission)
+    return name if name.strip(".") else "_" + name
 
 
 class BadSubmission(Ur10CatchError):
