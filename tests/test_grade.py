@@ -246,3 +246,16 @@ def test_the_sandbox_command_holds_its_program_in(tmp_path):
     seen = json.loads(done.stdout)
     assert seen == {"net": ["lo"], "procs": 2, "hidden": [], "write_root": 0, "write_work": 1}, done.stderr
     assert (run / "x").exists()
+
+
+def test_without_root_the_grader_refuses_with_a_line_naming_no_sandbox(monkeypatch, tmp_path, capsys):
+    from ur10_catch.grade import cli, sandbox
+    sandbox.entry_words.cache_clear()
+    monkeypatch.setattr(os, "geteuid", lambda: 1000)
+    (tmp_path / "alice").mkdir()
+    (tmp_path / "alice" / "catch.py").write_text("")
+    status = cli.main([str(tmp_path / "alice"), "--out", str(tmp_path / "out"), "--seed", "1", "--speed", "1"])
+    assert status == cli.BAD_ARGUMENTS
+    err = capsys.readouterr().err
+    assert "the sandbox needs root" in err and "--no-sandbox" in err
+    sandbox.entry_words.cache_clear()
