@@ -1,7 +1,7 @@
-#!/usr/bin/env python3
-"""catch_then_spin: good's search until its first catch, then a loop of its own for ever with no command
--> hung ("caught 1, then no command")."""
-
+"""catch_then_spin: good's search (a copy of good/catch.py) until its first catch, then a busy loop of its
+own for ever, never commanding the arm again -> hung ("caught 1, then no command"): alive and using CPU,
+but sending nothing to the simulation for the grader's hang bound.
+"""
 
 import copy
 import math
@@ -36,6 +36,7 @@ class Catcher:
         while self.pub.get_num_connections() == 0 and not rospy.is_shutdown():
             time.sleep(0.1)
         self.calls = 0
+        self.home = None
 
     def get_pose(self):
         t = self.tf_buffer.lookup_transform("base", "tool0", rospy.Time(0), rospy.Duration(5.0)).transform
@@ -46,10 +47,10 @@ class Catcher:
 
     def move(self, program, target=None):
         """Publish a program; wait until tool0 is at target (position and orientation to 3 decimals) or
-        has stopped for 1 s (a refused move never gets there)."""
+        has stopped for 2 s (a refused move never gets there)."""
         self.pub.publish(program)
         last, last_change = None, time.time()
-        while time.time() - last_change < 1.0 and not rospy.is_shutdown():
+        while time.time() - last_change < 2.0 and not rospy.is_shutdown():
             now = values(self.get_pose())
             if target is not None and at(now, values(target)):
                 return True
@@ -65,24 +66,27 @@ class Catcher:
             raise Caught(pose)
         return errors
 
-    def search(self, pose, score, candidates, steps):
-        """Coordinate search: try each candidate at the step; keep the first that lowers score; halve."""
-        best = score(self.ask(pose))
+    def search(self, pose, score, candidate, steps):
+        """Coordinate search over the six directions (+-x, +-y, +-z): keep the first candidate that lowers
+        the score, trying the last successful direction first; at no improvement, halve the step."""
+        best, first = score(self.ask(pose)), 0
         for step in steps:
             improved = True
             while improved and self.calls < MAX_CALLS:
                 improved = False
-                for candidate in candidates(pose, step):
-                    value = score(self.ask(candidate))
+                for k in [(first + i) % 6 for i in range(6)]:
+                    target = candidate(pose, step, k)
+                    value = score(self.ask(target)) if target is not None else best
                     if value < best:
-                        best, pose, improved = value, candidate, True
+                        best, pose, first, improved = value, target, k, True
                         break
         return pose, best
 
     def catch_one(self, tries):
         self.calls = 0
-        self.move(self.ur.generate_move_j(HOME_3))
-        pose = self.get_pose()
+        self.move(self.ur.generate_move_j(HOME_3), self.home)
+        self.home = self.get_pose()             # home 3's pose: the next home move waits for it
+        pose = copy.deepcopy(self.home)
         for axis, d in zip("xyz", START_OFFSETS[tries % len(START_OFFSETS)]):
             setattr(pose.position, axis, getattr(pose.position, axis) + d)
         pose, distance = self.search(pose, lambda e: e.ee_trans_error, shifted, POS_STEPS)
@@ -105,28 +109,30 @@ def at(a, b, tol=1e-3):
     return close(a[:3], b[:3]) and (close(a[3:], b[3:]) or close(a[3:], [-x for x in b[3:]]))
 
 
-def shifted(pose, step):
-    for axis in "xyz":
-        for sign in (1, -1):
-            target = copy.deepcopy(pose)
-            setattr(target.position, axis, getattr(target.position, axis) + sign * step)
-            p = target.position
-            if math.sqrt(p.x ** 2 + p.y ** 2 + (p.z - SHOULDER_Z) ** 2) < REACH and p.z > 0.05:
-                yield target
+def shifted(pose, step, k):
+    """pose moved step along base axis k // 2, its sign by k % 2 (None if out of reach)."""
+    target = copy.deepcopy(pose)
+    axis = "xyz"[k // 2]
+    setattr(target.position, axis, getattr(target.position, axis) + (-1) ** k * step)
+    p = target.position
+    if math.sqrt(p.x ** 2 + p.y ** 2 + (p.z - SHOULDER_Z) ** 2) < REACH and p.z > 0.05:
+        return target
+    return None
 
 
-def rotated(pose, step):
+def rotated(pose, step, k):
+    """pose turned step rad about tool0's own axis k // 2 (x, y, z), its sign by k % 2."""
     o = pose.orientation
-    for axis in ((1, 0, 0), (0, 1, 0), (0, 0, 1)):
-        for sign in (1, -1):
-            q = quaternion_multiply([o.x, o.y, o.z, o.w], quaternion_about_axis(sign * step, axis))
-            target = copy.deepcopy(pose)
-            target.orientation.x, target.orientation.y, target.orientation.z, target.orientation.w = q
-            yield target
+    axis = [0, 0, 0]
+    axis[k // 2] = 1
+    q = quaternion_multiply([o.x, o.y, o.z, o.w], quaternion_about_axis((-1) ** k * step, axis))
+    target = copy.deepcopy(pose)
+    target.orientation.x, target.orientation.y, target.orientation.z, target.orientation.w = q
+    return target
 
 
 def main():
-    rospy.init_node("good_catcher")
+    rospy.init_node("catch_then_spin")
     catcher, caught, start = Catcher(), 0, time.time()
     while not rospy.is_shutdown():
         tries = 0
@@ -147,5 +153,7 @@ def main():
 if __name__ == "__main__":
     try:
         main()
-    except rospy.ROSInterruptException:   # stopped from outside (SIGINT, SIGTERM)
-        pass
+    except (rospy.ROSException, rospy.ServiceException):
+        if not rospy.is_shutdown():
+            raise
+        # stopped from outside (SIGINT, SIGTERM) in a wait or a ball_traj call: end quietly

@@ -1,18 +1,22 @@
 #!/usr/bin/env python3
-"""good: catches throw after throw, forever, the course's way -> expected status ``ok``.
+"""good: catches throw after throw, for ever, the course's way -> ok (the grader ends the run when its
+throws are done; it never crashes, and it commands the arm for every throw, so it is neither hung nor slow).
 
 rospy, ``from control_lib import UR_Controller``, URScript on the script topic, tf for the pose. For each
-throw: home 3 by joints; then a coordinate search of the position along base x, y, z with halving steps,
-each candidate judged by ball_traj (ur.check_errors) at the requested pose without moving the arm (home 3's
-orientation kept); a movej there; then a search of the orientation at that position (small turns about
-tool0's x, y, z of halving size, the rotated pose computed as a quaternion product), again judged by
-ball_traj, until it says caught. Then a movej to the catching pose, THE BALL HAS BEEN CAUGHT, and the next
-throw (the simulation draws it at once after a catching ball_traj call). A throw not caught after
-MAX_CALLS ball_traj calls starts again from home 3, its search begun from the next of START_OFFSETS.
+throw: home 3 by joints; a coordinate search of the position along base x, y, z with halving steps, each
+candidate judged by ball_traj (ur.check_errors) at the requested pose without moving the arm, home 3's
+orientation kept; a movej there; a search of the orientation at that position (turns about tool0's own x, y
+and z of halving size, the rotated pose a quaternion product), judged by ball_traj too, until it says caught
+(distance < 0.05 m and the hand within 5 deg of the flight). Then a movej to the catching pose, THE BALL HAS
+BEEN CAUGHT, and the next throw, which the simulation draws at once after a catching ball_traj call. A try
+that does not catch (MAX_CALLS ball_traj calls spent, or both searches at their end) starts again from home
+3, its search from the next of START_OFFSETS. One tf listener for the whole run (control_lib's get_pose
+makes one a call, and they are never freed).
 
-It never ends by itself: the grader stops it when the suite's throws are caught, so it must end ``ok``
-(it commands the arm for every throw and raises nothing). Measured with real_time:=true: see
-tests/grading/README.md.
+Measured on coursework.launch real_time:=true (1x, wall s from its start): seed 3, 26 catches in 146 s,
+seed 7, 26 in 147 s; each the first at 12 s, then one every 5.2-5.4 s (median; at most 6.5), 58 ball_traj
+calls a throw (median; at most 82), no restart, no move refused. Graded at x10 (--no-sandbox, --throws 6):
+seed 3, 6 throws in 139 program s, the second at 64 s; seed 7, 6 in 120 s, the second at 56 s.
 """
 
 import copy
@@ -48,6 +52,7 @@ class Catcher:
         while self.pub.get_num_connections() == 0 and not rospy.is_shutdown():
             time.sleep(0.1)
         self.calls = 0
+        self.home = None
 
     def get_pose(self):
         t = self.tf_buffer.lookup_transform("base", "tool0", rospy.Time(0), rospy.Duration(5.0)).transform
@@ -58,10 +63,10 @@ class Catcher:
 
     def move(self, program, target=None):
         """Publish a program; wait until tool0 is at target (position and orientation to 3 decimals) or
-        has stopped for 1 s (a refused move never gets there)."""
+        has stopped for 2 s (a refused move never gets there)."""
         self.pub.publish(program)
         last, last_change = None, time.time()
-        while time.time() - last_change < 1.0 and not rospy.is_shutdown():
+        while time.time() - last_change < 2.0 and not rospy.is_shutdown():
             now = values(self.get_pose())
             if target is not None and at(now, values(target)):
                 return True
@@ -77,24 +82,27 @@ class Catcher:
             raise Caught(pose)
         return errors
 
-    def search(self, pose, score, candidates, steps):
-        """Coordinate search: try each candidate at the step; keep the first that lowers score; halve."""
-        best = score(self.ask(pose))
+    def search(self, pose, score, candidate, steps):
+        """Coordinate search over the six directions (+-x, +-y, +-z): keep the first candidate that lowers
+        the score, trying the last successful direction first; at no improvement, halve the step."""
+        best, first = score(self.ask(pose)), 0
         for step in steps:
             improved = True
             while improved and self.calls < MAX_CALLS:
                 improved = False
-                for candidate in candidates(pose, step):
-                    value = score(self.ask(candidate))
+                for k in [(first + i) % 6 for i in range(6)]:
+                    target = candidate(pose, step, k)
+                    value = score(self.ask(target)) if target is not None else best
                     if value < best:
-                        best, pose, improved = value, candidate, True
+                        best, pose, first, improved = value, target, k, True
                         break
         return pose, best
 
     def catch_one(self, tries):
         self.calls = 0
-        self.move(self.ur.generate_move_j(HOME_3))
-        pose = self.get_pose()
+        self.move(self.ur.generate_move_j(HOME_3), self.home)
+        self.home = self.get_pose()             # home 3's pose: the next home move waits for it
+        pose = copy.deepcopy(self.home)
         for axis, d in zip("xyz", START_OFFSETS[tries % len(START_OFFSETS)]):
             setattr(pose.position, axis, getattr(pose.position, axis) + d)
         pose, distance = self.search(pose, lambda e: e.ee_trans_error, shifted, POS_STEPS)
@@ -117,24 +125,26 @@ def at(a, b, tol=1e-3):
     return close(a[:3], b[:3]) and (close(a[3:], b[3:]) or close(a[3:], [-x for x in b[3:]]))
 
 
-def shifted(pose, step):
-    for axis in "xyz":
-        for sign in (1, -1):
-            target = copy.deepcopy(pose)
-            setattr(target.position, axis, getattr(target.position, axis) + sign * step)
-            p = target.position
-            if math.sqrt(p.x ** 2 + p.y ** 2 + (p.z - SHOULDER_Z) ** 2) < REACH and p.z > 0.05:
-                yield target
+def shifted(pose, step, k):
+    """pose moved step along base axis k // 2, its sign by k % 2 (None if out of reach)."""
+    target = copy.deepcopy(pose)
+    axis = "xyz"[k // 2]
+    setattr(target.position, axis, getattr(target.position, axis) + (-1) ** k * step)
+    p = target.position
+    if math.sqrt(p.x ** 2 + p.y ** 2 + (p.z - SHOULDER_Z) ** 2) < REACH and p.z > 0.05:
+        return target
+    return None
 
 
-def rotated(pose, step):
+def rotated(pose, step, k):
+    """pose turned step rad about tool0's own axis k // 2 (x, y, z), its sign by k % 2."""
     o = pose.orientation
-    for axis in ((1, 0, 0), (0, 1, 0), (0, 0, 1)):
-        for sign in (1, -1):
-            q = quaternion_multiply([o.x, o.y, o.z, o.w], quaternion_about_axis(sign * step, axis))
-            target = copy.deepcopy(pose)
-            target.orientation.x, target.orientation.y, target.orientation.z, target.orientation.w = q
-            yield target
+    axis = [0, 0, 0]
+    axis[k // 2] = 1
+    q = quaternion_multiply([o.x, o.y, o.z, o.w], quaternion_about_axis((-1) ** k * step, axis))
+    target = copy.deepcopy(pose)
+    target.orientation.x, target.orientation.y, target.orientation.z, target.orientation.w = q
+    return target
 
 
 def main():
@@ -157,5 +167,7 @@ def main():
 if __name__ == "__main__":
     try:
         main()
-    except rospy.ROSInterruptException:   # stopped from outside (SIGINT, SIGTERM)
-        pass
+    except (rospy.ROSException, rospy.ServiceException):
+        if not rospy.is_shutdown():
+            raise
+        # stopped from outside (SIGINT, SIGTERM) in a wait or a ball_traj call: end quietly

@@ -1,7 +1,9 @@
-#!/usr/bin/env python3
-"""slow: good's search, sleeping 4 s after every command it sends (a move or a ball_traj call), as many
-course programs do -> timed_out: still working when the time limit comes."""
-
+"""slow: good's search (a copy of good/catch.py), sleeping 4 s after every command it sends (a move or a
+ball_traj call), as many course programs do -> timed_out: still working (commanding every 4 s, so never
+hung) when the time limit comes, with fewer throws caught than given. At about 60 ball_traj calls a throw
+that is some 4 minutes of sleeps a throw: graded with the class's arguments (seed 3, x10, 150 s) it caught
+none.
+"""
 
 import copy
 import math
@@ -36,6 +38,7 @@ class Catcher:
         while self.pub.get_num_connections() == 0 and not rospy.is_shutdown():
             time.sleep(0.1)
         self.calls = 0
+        self.home = None
 
     def get_pose(self):
         t = self.tf_buffer.lookup_transform("base", "tool0", rospy.Time(0), rospy.Duration(5.0)).transform
@@ -46,11 +49,11 @@ class Catcher:
 
     def move(self, program, target=None):
         """Publish a program; wait until tool0 is at target (position and orientation to 3 decimals) or
-        has stopped for 1 s (a refused move never gets there)."""
+        has stopped for 2 s (a refused move never gets there)."""
         self.pub.publish(program)
         time.sleep(4)
         last, last_change = None, time.time()
-        while time.time() - last_change < 1.0 and not rospy.is_shutdown():
+        while time.time() - last_change < 2.0 and not rospy.is_shutdown():
             now = values(self.get_pose())
             if target is not None and at(now, values(target)):
                 return True
@@ -61,30 +64,33 @@ class Catcher:
 
     def ask(self, pose):
         self.calls += 1
-        time.sleep(4)
         errors = self.ur.check_errors(pose)
+        time.sleep(4)
         if errors.ball_caught:
             raise Caught(pose)
         return errors
 
-    def search(self, pose, score, candidates, steps):
-        """Coordinate search: try each candidate at the step; keep the first that lowers score; halve."""
-        best = score(self.ask(pose))
+    def search(self, pose, score, candidate, steps):
+        """Coordinate search over the six directions (+-x, +-y, +-z): keep the first candidate that lowers
+        the score, trying the last successful direction first; at no improvement, halve the step."""
+        best, first = score(self.ask(pose)), 0
         for step in steps:
             improved = True
             while improved and self.calls < MAX_CALLS:
                 improved = False
-                for candidate in candidates(pose, step):
-                    value = score(self.ask(candidate))
+                for k in [(first + i) % 6 for i in range(6)]:
+                    target = candidate(pose, step, k)
+                    value = score(self.ask(target)) if target is not None else best
                     if value < best:
-                        best, pose, improved = value, candidate, True
+                        best, pose, first, improved = value, target, k, True
                         break
         return pose, best
 
     def catch_one(self, tries):
         self.calls = 0
-        self.move(self.ur.generate_move_j(HOME_3))
-        pose = self.get_pose()
+        self.move(self.ur.generate_move_j(HOME_3), self.home)
+        self.home = self.get_pose()             # home 3's pose: the next home move waits for it
+        pose = copy.deepcopy(self.home)
         for axis, d in zip("xyz", START_OFFSETS[tries % len(START_OFFSETS)]):
             setattr(pose.position, axis, getattr(pose.position, axis) + d)
         pose, distance = self.search(pose, lambda e: e.ee_trans_error, shifted, POS_STEPS)
@@ -107,28 +113,30 @@ def at(a, b, tol=1e-3):
     return close(a[:3], b[:3]) and (close(a[3:], b[3:]) or close(a[3:], [-x for x in b[3:]]))
 
 
-def shifted(pose, step):
-    for axis in "xyz":
-        for sign in (1, -1):
-            target = copy.deepcopy(pose)
-            setattr(target.position, axis, getattr(target.position, axis) + sign * step)
-            p = target.position
-            if math.sqrt(p.x ** 2 + p.y ** 2 + (p.z - SHOULDER_Z) ** 2) < REACH and p.z > 0.05:
-                yield target
+def shifted(pose, step, k):
+    """pose moved step along base axis k // 2, its sign by k % 2 (None if out of reach)."""
+    target = copy.deepcopy(pose)
+    axis = "xyz"[k // 2]
+    setattr(target.position, axis, getattr(target.position, axis) + (-1) ** k * step)
+    p = target.position
+    if math.sqrt(p.x ** 2 + p.y ** 2 + (p.z - SHOULDER_Z) ** 2) < REACH and p.z > 0.05:
+        return target
+    return None
 
 
-def rotated(pose, step):
+def rotated(pose, step, k):
+    """pose turned step rad about tool0's own axis k // 2 (x, y, z), its sign by k % 2."""
     o = pose.orientation
-    for axis in ((1, 0, 0), (0, 1, 0), (0, 0, 1)):
-        for sign in (1, -1):
-            q = quaternion_multiply([o.x, o.y, o.z, o.w], quaternion_about_axis(sign * step, axis))
-            target = copy.deepcopy(pose)
-            target.orientation.x, target.orientation.y, target.orientation.z, target.orientation.w = q
-            yield target
+    axis = [0, 0, 0]
+    axis[k // 2] = 1
+    q = quaternion_multiply([o.x, o.y, o.z, o.w], quaternion_about_axis((-1) ** k * step, axis))
+    target = copy.deepcopy(pose)
+    target.orientation.x, target.orientation.y, target.orientation.z, target.orientation.w = q
+    return target
 
 
 def main():
-    rospy.init_node("good_catcher")
+    rospy.init_node("slow_catcher")
     catcher, caught, start = Catcher(), 0, time.time()
     while not rospy.is_shutdown():
         tries = 0
@@ -147,5 +155,7 @@ def main():
 if __name__ == "__main__":
     try:
         main()
-    except rospy.ROSInterruptException:   # stopped from outside (SIGINT, SIGTERM)
-        pass
+    except (rospy.ROSException, rospy.ServiceException):
+        if not rospy.is_shutdown():
+            raise
+        # stopped from outside (SIGINT, SIGTERM) in a wait or a ball_traj call: end quietly
