@@ -9,6 +9,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import zipfile
 from pathlib import Path
 from types import SimpleNamespace
@@ -246,6 +247,27 @@ def test_the_sandbox_command_holds_its_program_in(tmp_path):
     seen = json.loads(done.stdout)
     assert seen == {"net": ["lo"], "procs": 2, "hidden": [], "write_root": 0, "write_work": 1}, done.stderr
     assert (run / "x").exists()
+
+
+@pytest.mark.skipif(shutil.which("bwrap") is None or os.geteuid() != 0, reason="needs bubblewrap and root")
+def test_the_program_reaches_the_workspace_below_a_closed_folder(monkeypatch, tmp_path):
+    """A workspace below a folder others may not enter (a chroot's "/" made by mktemp, a home of 0700): the
+    program's uid still imports from it in the sandbox, and sees nothing else of that folder."""
+    from ur10_catch.grade import sandbox
+    closed = Path(tempfile.mkdtemp(dir="/var/tmp"))       # outside /tmp, which the sandbox makes private
+    try:
+        (closed / "lib").mkdir()
+        (closed / "lib" / "probe_module.py").write_text("X = 7\n")
+        (closed / "private.txt").write_text("secret")
+        os.chmod(closed, 0o700)
+        monkeypatch.setenv("PYTHONPATH", str(closed / "lib"))
+        probe = (f"import os, probe_module; print(probe_module.X, sorted(os.listdir({str(closed)!r})))")
+        uid = str(sandbox.UID_BASE)
+        as_program = ["setpriv", f"--reuid={uid}", f"--regid={uid}", "--clear-groups", "/usr/bin/python3", "-c", probe]
+        done = subprocess.run(sandbox.command(tmp_path, [], as_program), capture_output=True, text=True, timeout=60)
+        assert done.stdout.split() == ["7", "['lib']"], done.stderr
+    finally:
+        shutil.rmtree(closed)
 
 
 def test_without_root_the_grader_refuses_with_a_line_naming_no_sandbox(monkeypatch, tmp_path, capsys):

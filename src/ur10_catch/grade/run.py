@@ -42,8 +42,7 @@ def replay_command(folder: Path, entry: str, options: GradeOptions) -> str:
 def hidden_folders(submission: Submission, options: GradeOptions) -> list:
     """The folders the sandbox covers: the results and the class's submissions, but never one holding what
     the graph runs (the workspace, the interpreter, this package)."""
-    needed = [Path(sys.prefix).resolve(), Path(__file__).resolve(), *(
-        Path(p).resolve() for p in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep) if p)]
+    needed = sandbox.needed_paths()
     wanted = [options.out.resolve(), submission.path.resolve().parent]
     return [h for h in wanted if h != Path("/") and not any(n == h or h in n.parents for n in needed)]
 

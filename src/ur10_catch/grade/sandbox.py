@@ -1,6 +1,8 @@
 """The sandbox of one submission's run: bubblewrap (Debian's ``bubblewrap``) around its whole graph.
 
-Inside: the file system read-only, but for a private /tmp, a private /home (the program's home is a tmpfs of
+Inside: the file system read-only (each entry of / bound on the sandbox's own root, so a closed "/" of a
+chroot does not lock the program out; a closed folder above what the graph runs from covered, and that
+bound again alone), but for a private /tmp, a private /home (the program's home is a tmpfs of
 its disk bound there) and the run's own folder; the grader's output folder and the class's submissions
 hidden under empty tmpfs; private network (loopback only), process, IPC and host-name namespaces; the whole
 tree killed when the sandbox's first process ends (``--die-with-parent``, and the PID namespace ending with
@@ -13,7 +15,9 @@ from __future__ import annotations
 import functools
 import os
 import shutil
+import stat
 import subprocess
+import sys
 from pathlib import Path
 
 from ..exceptions import Ur10CatchError
@@ -66,11 +70,61 @@ def check() -> None:
     entry_words()
 
 
+PRIVATE = ("/tmp", "/home", "/run")     # each an empty tmpfs of the sandbox's own
+NOT_BOUND = ("/dev", "/proc", *PRIVATE)
+
+
+def needed_paths() -> list:
+    """The folders the graph runs from, outermost only: the interpreter's prefixes, this package's folder,
+    the workspaces and paths of CMAKE_PREFIX_PATH, ROS_PACKAGE_PATH and PYTHONPATH."""
+    raw = [sys.prefix, sys.base_prefix, str(Path(__file__).resolve().parents[2])]
+    for variable in ("CMAKE_PREFIX_PATH", "ROS_PACKAGE_PATH", "PYTHONPATH"):
+        raw += os.environ.get(variable, "").split(os.pathsep)
+    found = {Path(p).resolve() for p in raw if p and Path(p).exists()} - {Path("/")}
+    return sorted(p for p in found if not any(q in p.parents for q in found))
+
+
+def _open_to_all(folder: Path) -> bool:
+    return bool(folder.stat().st_mode & stat.S_IXOTH)
+
+
+def _closed_ancestors(paths) -> list:
+    """Per needed path, the outermost folder above it (never /) that others may not enter: the program's
+    uid could not reach the path through it, so the sandbox covers it and binds the path again alone."""
+    closed = set()
+    for path in paths:
+        above = [a for a in reversed(path.parents) if a != Path("/")]
+        first = next((a for a in above if not _open_to_all(a)), None)
+        if first is not None:
+            closed.add(first)
+    return sorted(c for c in closed if not any(o in c.parents for o in closed))
+
+
+def _root_words() -> list:
+    """Each entry of the real / on the sandbox's root, read-only (symbolic links as links); the private
+    folders empty."""
+    words = []
+    for name in sorted(os.listdir("/")):
+        path = "/" + name
+        if path in NOT_BOUND:
+            continue
+        if os.path.islink(path):
+            words += ["--symlink", os.readlink(path), path]
+        else:
+            words += ["--ro-bind", path, path]
+    for path in PRIVATE:
+        words += ["--tmpfs", path]
+    return words
+
+
 def command(run_dir: Path, hidden, inner: list) -> list:
     """The bwrap command line that runs ``inner`` in the sandbox of the run in ``run_dir`` (seen at WORK),
     with each folder of ``hidden`` (the grader's output, the class's submissions) covered by an empty tmpfs."""
-    words = [*entry_words(), "bwrap", "--ro-bind", "/", "/", "--dev", "/dev", "--proc", "/proc", "--tmpfs", "/tmp",
-             "--tmpfs", "/home", "--tmpfs", "/run"]
+    needed = needed_paths()
+    words = [*entry_words(), "bwrap", *_root_words(), "--dev", "/dev", "--proc", "/proc"]
+    for folder in _closed_ancestors(needed):
+        words += ["--tmpfs", str(folder)]
+        words += [w for path in needed if folder in path.parents for w in ("--ro-bind", str(path), str(path))]
     for folder in sorted({str(Path(h).resolve()) for h in hidden}):
         words += ["--tmpfs", folder]
     words += ["--bind", str(run_dir), WORK, "--chdir", WORK,
