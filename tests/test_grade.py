@@ -110,6 +110,13 @@ def test_a_class_folder_gives_one_submission_per_folder_and_zip(tmp_path):
     assert [s.name for s in discover([tmp_path / "class" / "dave"])] == ["dave"]   # empty: graded no_entry
 
 
+def test_a_relative_results_folder_is_made_absolute(monkeypatch, tmp_path):
+    """Each run's folder is bound into its sandbox and is the supervisor's cwd: a relative one would be
+    looked for below itself."""
+    monkeypatch.chdir(tmp_path)
+    assert GradeOptions(Suite(seed=1, throws=2), Path("grades")).out == tmp_path / "grades"
+
+
 def test_the_manifest(tmp_path):
     (tmp_path / "m.csv").write_text("submission,entry\nalice,main.py\n bob , src/run.py\n")
     assert read_manifest(tmp_path / "m.csv") == {"alice": "main.py", "bob": "src/run.py"}

@@ -39,6 +39,7 @@ class GradeOptions:
     wall_margin_s: float = 180.0
 
     def __post_init__(self):
+        object.__setattr__(self, "out", Path(self.out).resolve())   # bound into sandboxes, and their cwd
         if self.suite.throws < 1:
             raise ValueError(f"--throws must be at least 1, got {self.suite.throws}")
         if not self.suite.speed >= 1:
