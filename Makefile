@@ -19,7 +19,7 @@ STRATEGY ?= greedy
 DEBIAN_CODENAME := $(shell . /etc/os-release 2>/dev/null && echo $$VERSION_CODENAME)
 RVIZ_SVG := $(if $(filter bullseye bookworm,$(DEBIAN_CODENAME)),libqt5svg5,qt6-svg-plugins)
 # The numerical stack is the distribution's own, as on the course's Noetic machines: course code run with python3
-# in a sourced shell gets Debian's numpy, which the venv below does not shadow (README: "Install").
+# in a sourced shell gets Debian's numpy, which the venv below does not shadow (README, "Install").
 DIST_PYTHON := python3-numpy python3-scipy python3-matplotlib python3-pil
 APT_PACKAGES := ros-core ros-environment catkin cmake gcc g++ python3-dev python3-venv \
 	python3-rospy python3-roslaunch python3-rostest python3-rosservice python3-rostopic \
@@ -33,7 +33,7 @@ APT_PACKAGES += python3-tk python3-pil.imagetk
 # The grader (docs/grading.md): each submission in a bubblewrap sandbox on a libfaketime clock.
 APT_PACKAGES += bubblewrap faketime x11-utils
 # The ROS environment for a command: the workspace overlay (whose env hook adds the venv), and the master,
-# roslaunch and every node on loopback only, whatever the shell's environment says (README: "Network").
+# roslaunch and every node on loopback only, whatever the shell's environment says (docs/network.md, "Loopback by default").
 # Opened deliberately from the command line only: make demo ROS_IP=192.168.1.10 ROS_MASTER_URI=http://...
 ROS_IP := 127.0.0.1
 ROS_MASTER_URI := http://127.0.0.1:11311
@@ -85,7 +85,7 @@ $(BUILD)/.ws.stamp: $(BUILD)/.venv.stamp CMakeLists.txt package.xml setup.py $(w
 	  || { tail -40 $(BUILD)/catkin_make.log; exit 1; }
 	@touch $@
 
-# The launcher is roslaunch with an exit status: the controller's (README: "Exit status").
+# The launcher is roslaunch with an exit status: the controller's (docs/ros.md, "Exit status, bad arguments, faults").
 demo: setup
 	$(ROSENV) $(PY) -m ur10_catch.ros.launcher --until catch_controller ur10_catch catch.launch required:=false \
 	  throws:=$(THROWS) seed:=$(SEED) strategy:=$(STRATEGY)

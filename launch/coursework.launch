@@ -3,7 +3,7 @@
        the staff's ball_traj node: the simulation with the course's throw and error model (profile
        coursework), robot_description and /tf (base_link, base, ..., tool0) from robot_state_publisher,
        URScript on /ur_hardware_interface/script_command and the /ball_traj service
-       (robot_control_simulation/ball_traj), and URSim's motion (README: "URSim's motion"). Then:
+       (robot_control_simulation/ball_traj), and URSim's motion (docs/course.md, "URSim's motion"). Then:
        python3 my_course_controller.py -->
   <arg name="seed" default="-1" doc="Seed of the throws; the same seed gives the same throws. -1: random."/>
   <arg name="distance_only" default="false" doc="The staff node's distance-only mode: caught on the distance alone."/>

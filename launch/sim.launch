@@ -29,7 +29,7 @@
   <param name="robot_description" textfile="$(find ur10_catch)/urdf/ur10.urdf"/>
   <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
     <!-- On loopback (make demo, the tests), a shim keeps this roscpp node's XML-RPC server off other
-         interfaces: README, "Network". Empty otherwise. -->
+         interfaces: docs/network.md, "Loopback by default". Empty otherwise. -->
     <env name="LD_PRELOAD" value="$(optenv UR10_CATCH_LOOPBACK_PRELOAD)"/>
   </node>
 
@@ -58,6 +58,6 @@
     <rosparam if="$(eval lateral_angle_range != '')" param="lateral_angle_range" subst_value="true">$(arg lateral_angle_range)</rosparam>
   </node>
   <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(find ur10_catch)/rviz/catch.rviz">
-    <env name="LD_PRELOAD" value="$(optenv UR10_CATCH_LOOPBACK_PRELOAD)"/>   <!-- roscpp: README, "Network" -->
+    <env name="LD_PRELOAD" value="$(optenv UR10_CATCH_LOOPBACK_PRELOAD)"/>   <!-- roscpp: docs/network.md, "Loopback by default" -->
   </node>
 </launch>

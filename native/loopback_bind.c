@@ -2,7 +2,7 @@
  *
  * roscpp nodes (robot_state_publisher here) bind their XML-RPC server to every interface whatever ROS_IP
  * says; loaded into them by the launch files when ROS_IP is a loopback address (the Makefile and the tests
- * set UR10_CATCH_LOOPBACK_PRELOAD), it keeps the whole system on 127.0.0.1. See README, "Network".
+ * set UR10_CATCH_LOOPBACK_PRELOAD), it keeps the whole system on 127.0.0.1. See docs/network.md, "Loopback by default".
  */
 #define _GNU_SOURCE
 #include <dlfcn.h>

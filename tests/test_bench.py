@@ -210,3 +210,13 @@ def test_the_ros_table_has_no_floor_columns():
     headings, (cells,) = ros_bench.ros_cells({"comparison": [row]})
     assert len(headings) == len(cells) and not any("boundary" in h or "floor" in h for h in headings)
     assert cells[headings.index("ROS overhead ms/move")] == "1.00"
+
+
+def test_the_recorded_command_holds_no_path_of_this_machine(tmp_path):
+    """docs/benchmarks.md prints the command that made it: a path below the working folder is written
+    relative to it; others stay as typed."""
+    from ur10_catch.bench.cli import recorded_command
+    setup = tmp_path / "build" / "ws" / "devel" / "setup.bash"
+    words = ["--ros", "--ros-setup", str(setup), f"--json={tmp_path / 'b.json'}", "--report", "/opt/x y"]
+    assert recorded_command(words, here=tmp_path) == ("python -m ur10_catch.bench --ros --ros-setup "
+                                                      "build/ws/devel/setup.bash --json=b.json --report '/opt/x y'")

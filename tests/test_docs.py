@@ -242,8 +242,8 @@ def test_only_the_ros_layer_imports_rospy():
 
 # ---- each documented command line answers --help and knows its flags -------------------------------------
 
-# A command: `python -m ur10_catch.X` or `python tools/X.py` (with the tool's subcommand, if it takes one),
-# then its words up to a shell operator or the end.
+# A command: `python -m` with a module of the package, or `python tools/X.py` (with the tool's subcommand,
+# if it takes one), then its words up to a shell operator or the end.
 COMMAND = re.compile(r"python3?\s+(-m\s+ur10_catch(?:\.\w+)*|tools/[\w-]+\.py)((?:\s+[^\s|&;<>`]+)*)")
 SUBCOMMAND_TOOLS = {"tools/speed.py"}
 GENERATED = {"ur10_catch.msg", "ur10_catch.srv"}   # the workspace's messages: a sourced shell has them

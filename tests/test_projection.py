@@ -1,5 +1,5 @@
 """The exact errors' derivatives (ur10_catch.game.error_gradients) against central differences, and the
-projection of candidate throws onto the readings (strategies.projection) as the posterior uses it."""
+projection of candidate throws onto the readings (strategies.model.projection) as the posterior uses it."""
 
 from __future__ import annotations
 

@@ -81,7 +81,7 @@ def layer_imports() -> dict:
 
 
 def _is_own_package_name(module: str) -> bool:
-    """``from .. import x`` yields the package ur10_catch itself and ur10_catch.x; only the latter counts."""
+    """``from .. import x`` yields the package itself and its module x; only the module counts."""
     return module == "ur10_catch"
 
 

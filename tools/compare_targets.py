@@ -2,7 +2,7 @@
 
 A measuring instrument, not part of the package. Each round runs every cell once in each tree, the two
 interleaved (their order swapped every round), each in a fresh process with the tree's ``src`` first on
-PYTHONPATH, running the tree's tools/targets.py (a tree from before tools/: ``-m ur10_catch.bench.targets``);
+PYTHONPATH, running the tree's tools/targets.py (a tree from before tools/: its bench's module, OLD_TARGETS);
 the table gives per cell the median over rounds of each tree's ms a throw, their ratio, and the catches and
 moves of each (the same every round: the suites are seeded). Shared, noisy machines make one run's absolute
 figures unreliable; the ratio from one interleaved run is the figure to quote.
@@ -20,12 +20,13 @@ import sys
 LINE = re.compile(r"caught\s+(?P<caught>[\d.]+)%\s+moves mean (?P<mean>[\d.]+) median (?P<median>[\d.]+) "
                   r"p95 (?P<p95>[\d.]+) max (?P<max>\d+)\s+(?P<ms>[\d.]+) ms/throw")
 NAMES = ("exact", "exact noisy", "coursework", "coursework noisy")
+OLD_TARGETS = "ur10_catch.bench.targets"   # where a tree from before tools/ kept them
 
 
 def targets_command(tree: str) -> list:
-    """How ``tree`` runs the targets: its tools/targets.py, or an old tree's module ur10_catch.bench.targets."""
+    """How ``tree`` runs the targets: its tools/targets.py, or an old tree's module OLD_TARGETS."""
     script = os.path.join(os.path.abspath(tree), "tools", "targets.py")
-    return [sys.executable, script] if os.path.isfile(script) else [sys.executable, "-m", "ur10_catch.bench.targets"]
+    return [sys.executable, script] if os.path.isfile(script) else [sys.executable, "-m", OLD_TARGETS]
 
 
 def run_cell(tree: str, cell: int, throws: int, seed: int) -> dict:

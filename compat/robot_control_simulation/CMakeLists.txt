@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.0.2)
 project(robot_control_simulation)
 
 # The course's ball_traj service type (ur10_catch serves it) and its helper library control_lib (ours, on the
-# Python path of the devel and install spaces); see ur10_catch's README, "Coming from the course".
+# Python path of the devel and install spaces); see ur10_catch's docs/course.md, "Coming from the course".
 find_package(catkin REQUIRED COMPONENTS genmsg geometry_msgs)
 catkin_python_setup()
 add_service_files(FILES ball_traj.srv)

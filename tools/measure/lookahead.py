@@ -1,8 +1,8 @@
 """How far a two-move lookahead could take the model on exact readings: ``python tools/lookahead.py``.
 
-After each throw's start reading, the ``candidates`` best-scoring first catch poses (strategies.choose's,
+After each throw's start reading, the ``candidates`` best-scoring first catch poses (strategies.model.choose's,
 reach ignored) are each judged by throws drawn from the posterior: caught there on move 1, or else by the
-best-scoring pose of the posterior after the reading that pose would give (strategies.posterior's, by
+best-scoring pose of the posterior after the reading that pose would give (strategies.model.posterior's, by
 projection), on move 2. The draws are split in two: one half ranks the candidates by P(caught within two
 moves), the other judges the candidate so chosen and the best-scoring one, so that the ranking's luck
 does not count. The figures are the posterior's own view (it thinks itself right), so they bound from

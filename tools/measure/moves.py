@@ -4,7 +4,7 @@ and the exact errors of many throws at many poses at once.
 Seeded and headless; each figure is a count divided by the wall time (perf_counter) of one loop.
 ``python tools/speed.py moves [--json FILE]``. ``--compare TREE ...`` measures checkouts side by side (each
 ``TREE/src`` on the path, in its own process, rounds interleaved, medians), so a speed-up is measured against
-the same machine load; a tree from before tools/ had this as ``ur10_catch.bench.speed``, which is run there.
+the same machine load; a tree from before tools/ had this in its bench (OLD_MODULE), which is run there.
 """
 
 from __future__ import annotations
@@ -141,8 +141,9 @@ def speed_lines(figures: SpeedFigures) -> list:
 
 
 PROG = "python tools/speed.py moves"
+OLD_MODULE = "ur10_catch.bench.speed"   # where a tree from before tools/ kept this
 # Run inside another checkout's interpreter: its measure_speed as JSON on stdout (older trees have no --json):
-# this module there (tools/measure/moves.py), or in a tree from before tools/, the package's bench.speed.
+# this module there (tools/measure/moves.py), or in a tree from before tools/, OLD_MODULE.
 _CHILD = ("import json; from {module} import measure_speed; "
           "print(json.dumps(measure_speed().as_dict()))")
 
@@ -153,7 +154,7 @@ def child_command(tree: Path) -> tuple:
     if (tree / "tools" / "measure" / "moves.py").is_file():
         path, module = [tree / "src", tree / "tools"], "measure.moves"
     else:
-        path, module = [tree / "src"], "ur10_catch.bench.speed"
+        path, module = [tree / "src"], OLD_MODULE
     return [sys.executable, "-c", _CHILD.format(module=module)], os.pathsep.join(map(str, path))
 
 

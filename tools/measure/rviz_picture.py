@@ -31,7 +31,8 @@ def rviz_picture(path: Path, options: PictureOptions | None = None, ros: RosOpti
     with xvfb(options.width, options.height, options.timeout_s) as display, tempfile.TemporaryDirectory() as tmp:
         port = free_port()
         env = ros_environment(ros.setup_bash, port, Path(tmp))
-        env["DISPLAY"] = display   # UR10_CATCH_LOOPBACK_PRELOAD, where the shell has it, goes on (README, "Network")
+        # UR10_CATCH_LOOPBACK_PRELOAD, where the shell has it, goes on (docs/network.md, "Loopback by default")
+        env["DISPLAY"] = display
         procs = Processes(env, Path(tmp), ros.stop_timeout_s)
         try:
             core = procs.start("rosmaster", ["rosmaster", "--core", "-p", str(port)])

@@ -209,6 +209,21 @@ def run(args, command: str) -> int:
     return 1 if failed else 0
 
 
+def recorded_command(argv: list, here: Path | None = None) -> str:
+    """The command line as the results and the report record it: each path below ``here`` (the working
+    folder) written relative to it, so a generated page holds no path of the machine that made it."""
+    here = (here or Path.cwd()).resolve()
+
+    def portable(word: str) -> str:
+        name, equals, value = word.rpartition("=") if word.startswith("-") and "=" in word else ("", "", word)
+        path = Path(value)
+        if path.is_absolute() and here in path.resolve().parents:
+            value = str(path.resolve().relative_to(here))
+        return shlex.quote(f"{name}{equals}{value}")
+
+    return " ".join(["python -m ur10_catch.bench", *map(portable, argv)])
+
+
 def main(argv=None) -> int:
     """Parse ``argv`` (default sys.argv[1:]), run, print; 0 on success, 1 on a bench error, 2 on bad usage.
 
@@ -216,7 +231,7 @@ def main(argv=None) -> int:
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     args = parser().parse_args(argv)
-    command = " ".join(["python -m ur10_catch.bench", *map(shlex.quote, argv)])
+    command = recorded_command(argv)
     try:
         return run(args, command)
     except UsageError as error:

@@ -125,10 +125,10 @@ def render(doc: dict, summaries: list, folder: Path, images: dict, ros_table: st
            "```", doc["command"], "```", "",
            f"Run on {doc['created']} on this machine:", "", *_machine_lines(machine()), "",
            "## Catch strategies, side by side", "",
-           f"{s['throws']} seeded throws (seed {s['seed']}, profile `{s.get('profile', 'exact')}`: see the README's "
-           f"profiles{_noise_words(s)}), the same throws for every strategy, each from the "
-           f"start joints; move budget {s['max_moves']} per throw (a refused move counts). In-process (no ROS), "
-           f"{doc['workers']} worker processes, {doc['wall_time_s']:.1f} s wall time in all.", "",
+           f"{s['throws']} seeded throws (seed {s['seed']}, profile `{s.get('profile', 'exact')}`: see "
+           f"[profiles](course.md#profiles-and-the-errors){_noise_words(s)}), the same throws for every strategy, "
+           f"each from the start joints; move budget {s['max_moves']} per throw (a refused move counts). "
+           f"In-process (no ROS), {doc['workers']} worker processes, {doc['wall_time_s']:.1f} s wall time in all.", "",
            markdown_table(summaries), "",
            *_other_suite_lines(doc),
            "Wall time per move is the strategy's thinking plus the simulation's planning, path checks and "

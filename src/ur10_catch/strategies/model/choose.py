@@ -2,7 +2,7 @@
 
 Candidates are points on a few particles' flights with the hand along the flight there (where that
 particle would be caught dead centre), within the arm's reach. Each is scored by the posterior's catch
-score (strategies.posterior: the weighted share of particles it catches, counting those caught near a
+score (strategies.model.posterior: the weighted share of particles it catches, counting those caught near a
 threshold less, so the winner is the centre of the catch region, not its edge); the best-scoring one the
 arm reaches without collision is taken. With ``lookahead`` K > 0, the K best-scoring candidates are
 ordered instead by the chance of a catch within two attempts: their own score plus, for the particles they

@@ -1,6 +1,6 @@
 """Inferring the hidden throw: bounded, robust, multi-start least squares over every reading so far.
 
-Residuals are predicted minus read distance and angle (strategies.forward), each over its sigma. The
+Residuals are predicted minus read distance and angle (strategies.model.forward), each over its sigma. The
 unknowns are the unit coordinates of the throw ranges' box, so the bounds are [0, 1]; the starts are the
 last fit and the prior particles (draws from the box) that score best on the readings.
 """

@@ -1,13 +1,13 @@
 """The throw's posterior as weighted particles: prior draws, reweighted by every reading, kept alive by moves.
 
-Particles are unit coordinates of the throw ranges' box (strategies.forward.ThrowSpace), uniform prior.
+Particles are unit coordinates of the throw ranges' box (strategies.model.forward.ThrowSpace), uniform prior.
 A reading's likelihood is Gaussian in its residuals over sigmas that combine the sensor noise with a
 kernel (the tolerance that keeps exact readings from making the posterior a set of measure zero), with a
 soft-l1 tail so one odd reading cannot wipe out every particle. A new reading is assimilated in tempered
 steps (each keeping the effective sample size up), each followed by a resampling and Metropolis moves
 (a Gaussian random walk shaped by the particles' own spread), the resample-move scheme of SMC samplers.
 With exact readings on a profile whose errors are smooth, every reading after the first (the first too, with
-projected_first) is taken instead by projection (strategies.projection): the prior draws that explain all the
+projected_first) is taken instead by projection (strategies.model.projection): the prior draws that explain all the
 readings best, moved onto the throws that explain them exactly. Weighted particles degenerate on that set
 of measure zero (their catch scores were confident beyond what they caught); the projected ones stay spread
 along it.

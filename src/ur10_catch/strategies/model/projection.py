@@ -2,7 +2,7 @@
 
 With exact readings the posterior lives on the set of throws that reproduce every reading, a manifold of
 measure zero that weighted particles only approximate (and degenerate on). Here each of K starting
-points (unit coordinates of the throw ranges' box, strategies.forward.ThrowSpace) takes damped
+points (unit coordinates of the throw ranges' box, strategies.model.forward.ThrowSpace) takes damped
 Gauss-Newton steps, all K in one batch, towards its nearest point of that set: the least change that
 explains the readings, so points spread along the set stay spread. Started from the prior draws that
 explain the readings best (a thin tube around the set, uniform in the prior), the projected points sample

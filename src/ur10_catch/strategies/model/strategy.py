@@ -1,13 +1,13 @@
 """Strategy "model": infer the hidden parabola from the readings, then put the hand on it.
 
 Each reading (a tool pose and the distance m and angle deg measured there, the start pose's included)
-constrains the throw's unknowns. The strategy keeps the throw's posterior as particles (strategies.posterior,
+constrains the throw's unknowns. The strategy keeps the throw's posterior as particles (strategies.model.posterior,
 its likelihood widths from the sensor noise) and moves to the reachable catch pose of greatest posterior
-catch probability, centred in the catch region (strategies.choose): from the start reading alone, and
+catch probability, centred in the catch region (strategies.model.choose): from the start reading alone, and
 after every failed attempt, which is itself a reading near the flight. When no particle explains the
 readings (ranges set differently from the simulation's), or attempts run out, it falls back to a
-least-squares fit (strategies.fit), probes where a reading would shrink its uncertainty most
-(strategies.probes), and a local search around the best reading (strategies.search). It sees only its
+least-squares fit (strategies.model.fit), probes where a reading would shrink its uncertainty most
+(strategies.model.probes), and a local search around the best reading (strategies.model.search). It sees only its
 own moves and their feedback.
 """
 
