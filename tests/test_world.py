@@ -12,7 +12,7 @@ from ur10_catch.config import CatchConfig
 from ur10_catch.exceptions import MoveRefused
 from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.robot import kinematics
-from ur10_catch.robot.motion import trapezoid_time
+from ur10_catch.robot.motion import MoveTiming, trapezoid_time
 from ur10_catch.robot.transforms import Pose
 
 LINKS = ("base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link", "wrist_2_link",
@@ -79,7 +79,18 @@ REFUSALS = {
     "nan speed_scale": (lambda w: w.move_joints(SOMEWHERE + 0.1, speed_scale=np.nan), "speed_scale"),
     "negative speed_scale": (lambda w: w.move_j_pose(w.pose, speed_scale=-1.0), "speed_scale"),
     "inf speed_scale move_l": (lambda w: w.move_l(w.pose, speed_scale=np.inf), "speed_scale"),
+    "huge speed_scale": (lambda w: w.move_joints(SOMEWHERE + 0.1, speed_scale=1e300), "speed_scale"),
+    "subnormal accel": (lambda w: w.move_joints(SOMEWHERE + 0.1, timing=MoveTiming(accel=1e-310)), "over the limit"),
+    "tiny speed move_l": (lambda w: w.move_l(nearby(w), timing=MoveTiming(speed=1e-300)), "over the limit"),
+    "huge duration": (lambda w: w.move_j_pose(nearby(w), timing=MoveTiming(duration_s=1e300)), "over the limit"),
+    "zero accel": (lambda w: w.move_joints(SOMEWHERE + 0.1, timing=MoveTiming(accel=0.0)), "finite and positive"),
+    "huge position": (lambda w: w.move_j_pose(Pose(np.array([1e300, 0.0, 0.5]), HAND_DOWN)), "unreachable"),
+    "huge position move_l": (lambda w: w.move_l(Pose(np.array([0.0, -1e300, 0.5]), HAND_DOWN)), "unreachable"),
 }
+
+
+def nearby(world) -> Pose:
+    return Pose(world.pose.position + [0.02, 0.0, 0.0], world.pose.orientation)
 
 
 @pytest.mark.parametrize("case", list(REFUSALS))
@@ -94,6 +105,24 @@ def test_refused_move_leaves_the_world_as_it_was(moved, case):
     assert_unchanged(before, snapshot(moved))
     np.testing.assert_array_equal(result.joints, before["joints"])
     assert result.pose.as_list() == before["pose"] and result.feedback == before["feedback"]
+
+
+@pytest.mark.parametrize("stage", ["plan", "path check", "motion rules"])
+def test_a_bug_in_our_own_rules_raises_and_is_never_a_refusal(moved, monkeypatch, stage):
+    """What the request caused is refused with its reason (above); an error of our own planning, path
+    check or motion rules is a bug: it comes out as it is, never counted as the caller's refusal."""
+    def broken(*args, **kwargs):
+        raise ValueError("a bug of ours")
+    if stage == "plan":
+        monkeypatch.setattr("ur10_catch.game.world.plan_joint_move", broken)
+    elif stage == "path check":
+        monkeypatch.setattr(moved.scene, "first_collision", broken)
+    else:
+        monkeypatch.setattr(type(moved.motion), "judge", broken)
+    refused = moved.refused
+    with pytest.raises(ValueError, match="a bug of ours"):
+        moved.move_joints(SOMEWHERE + 0.1)
+    assert moved.refused == refused
 
 
 def test_refused_world_still_moves_afterwards(moved):

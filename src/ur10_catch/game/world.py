@@ -156,6 +156,9 @@ class World:
             self.joints, self.pose, _checked(target), self.config.motion, self._move_model, speed_scale, timing))
 
     def _execute(self, plan: Callable[[], Plan]) -> MoveResult:
+        """Plan, check and run one move. What the request caused (a pose out of reach, a timing past the
+        limits, a collision) each planner and rule raises as MoveRefused with its reason, the world as it was;
+        any other error is a bug of ours and comes out as it is."""
         self.moves += 1
         try:
             chosen = plan()
@@ -164,10 +167,6 @@ class World:
         except MoveRefused as refusal:
             self.refused += 1
             return self._result(False, f"refused: {refusal.reason}", 0.0)
-        except (ArithmeticError, ValueError, MemoryError, OverflowError) as error:
-            # Planning touches nothing, so even input that trips numpy leaves the world as it was.
-            self.refused += 1
-            return self._result(False, f"refused: the request could not be planned ({error})", 0.0)
         if self.animate:
             self._play(chosen)
         self.joints = chosen.path[-1].copy()
