@@ -168,6 +168,9 @@ def test_statuses_of_runs():
                                                               "after 0 s")
     assert _status(EXITED, exit_status=-signal.SIGKILL)[1].startswith("killed by SIGKILL")
     assert _status(TIME_LIMIT)[0] == TIMED_OUT
+    # a catch between the limit and the kill is not counted, in the detail as in the record
+    late = _status(TIME_LIMIT, catch_times_s=[100.0, 600.5])
+    assert late == (TIMED_OUT, "still running at the 600 s limit, 1 caught")
     assert _status(STALLED, tally={"last_command_s": None}) == (HUNG, "never commanded the arm in 60 s")
     assert _status(STALLED, tally={"last_command_s": 5.0, "catches": 1})[1] == "caught 1, then no command for 60 s"
     assert _status(STALLED, tally={"last_command_s": 5.0})[1] == "no command for 60 s, never a catch"

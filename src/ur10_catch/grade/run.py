@@ -135,7 +135,7 @@ def _filled(record: GradeRecord, outcome: RunOutcome, output: str, options: Grad
     suite, tally = options.suite, outcome.tally
     record.status, record.detail, record.traceback = verdict.status_of(
         outcome, output, suite.throws, options.limits, suite.hang_after_s, suite.time_limit_s)
-    in_time = [t for t in outcome.catch_times_s if t <= suite.time_limit_s][:suite.throws]
+    in_time = verdict.catch_times_in_time(outcome, suite.throws, suite.time_limit_s)
     record.caught, record.catch_times_s = len(in_time), in_time
     record.scripts, record.service_moves = tally.get("scripts", 0), tally.get("service_moves", 0)
     record.moves = record.scripts + record.service_moves

@@ -62,11 +62,17 @@ def _stalled(outcome: RunOutcome, hang_after_s: float) -> str:
     return f"no command for {hang_after_s:g} s, never a catch"
 
 
+def catch_times_in_time(outcome: RunOutcome, throws: int, time_limit_s: float) -> list:
+    """The program times (s) of the catches that count: within the time limit (a catch in the moment between
+    the limit and the kill does not), at most one a throw of the suite."""
+    return [t for t in outcome.catch_times_s if t <= time_limit_s][:throws]
+
+
 def status_of(outcome: RunOutcome, output: str, throws: int, limits: Limits, hang_after_s: float,
               time_limit_s: float) -> tuple:
     """(status, detail, traceback) of a run."""
     traceback = first_traceback(output)
-    caught = len(outcome.catch_times_s)
+    caught = len(catch_times_in_time(outcome, throws, time_limit_s))
     if outcome.reason == DONE:
         return OK, f"its {throws} throws done in {outcome.program_s:.0f} s", traceback
     limit = limit_reached(outcome, traceback, limits)
