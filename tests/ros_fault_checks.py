@@ -52,10 +52,10 @@ def free_port() -> int:
 class Launch:
     """A command in its own process group with its own master port, its output in a file."""
 
-    def __init__(self, command: list, tmp: Path, name: str, port: int | None = None):
+    def __init__(self, command: list, tmp: Path, name: str, port: int | None = None, env: dict | None = None):
         self.port = port or free_port()
         env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{self.port}", ROS_IP="127.0.0.1",
-                   ROS_HOSTNAME="localhost", ROS_HOME=str(tmp / "ros_home"), PYTHONUNBUFFERED="1")
+                   ROS_HOSTNAME="localhost", ROS_HOME=str(tmp / "ros_home"), PYTHONUNBUFFERED="1", **(env or {}))
         self.log = tmp / f"{name}.log"
         with open(self.log, "w") as out:
             self.proc = subprocess.Popen(command, env=env, stdout=out, stderr=subprocess.STDOUT,
@@ -108,8 +108,8 @@ class Launch:
 def launches(tmp_path):
     started = []
 
-    def start(command: list, name: str = "launch", port: int | None = None) -> Launch:
-        launch = Launch(command, tmp_path, f"{name}{len(started)}", port)
+    def start(command: list, name: str = "launch", port: int | None = None, env: dict | None = None) -> Launch:
+        launch = Launch(command, tmp_path, f"{name}{len(started)}", port, env)
         started.append(launch)
         return launch
 
@@ -141,6 +141,71 @@ def test_the_simulation_killed_ends_the_launch_non_zero(launches):
     os.kill(launch.child("throw_sim"), signal.SIGKILL)
     assert launch.status(5.0) != 0
     assert "Traceback" not in launch.output()
+
+
+# A bug injected into the simulation node's process only: a sitecustomize on PYTHONPATH whose import hook
+# patches ur10_catch.ros.sim_node as it is first imported (roslaunch's own process never imports it).
+INJECTION = """
+import importlib.abc, importlib.machinery, sys
+
+def inject(module):
+{body}
+
+class Hook(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path, target=None):
+        if name != "ur10_catch.ros.sim_node":
+            return None
+        sys.meta_path.remove(self)
+        spec = importlib.machinery.PathFinder.find_spec(name, path)
+        execute = spec.loader.exec_module
+        def exec_module(module):
+            execute(module)
+            inject(module)
+        spec.loader.exec_module = exec_module
+        return spec
+
+sys.meta_path.insert(0, Hook())
+"""
+BROKEN_PUBLISHER = """
+    original, calls = module.ThrowSimNode._publish_joints, []
+    def broken(self, everything):
+        calls.append(1)
+        if len(calls) > 50:
+            raise RuntimeError("a bug injected into the publisher")
+        return original(self, everything)
+    module.ThrowSimNode._publish_joints = broken
+"""
+BROKEN_INTERPRETER = """
+    def broken(*args, **kwargs):
+        raise RuntimeError("a bug injected into the interpreter")
+    sys.modules["ur10_catch.course.urscript"].run = broken
+"""
+
+
+def injected(tmp_path: Path, body: str) -> dict:
+    """The environment that runs the simulation node with ``body`` applied to its module."""
+    folder = tmp_path / "inject"
+    folder.mkdir(exist_ok=True)
+    (folder / "sitecustomize.py").write_text(INJECTION.format(body=body))
+    return {"PYTHONPATH": os.pathsep.join([str(folder), os.environ.get("PYTHONPATH", "")])}
+
+
+@pytest.mark.parametrize("body, thread", [(BROKEN_PUBLISHER, "state_publisher"), (BROKEN_INTERPRETER, "urscript")])
+def test_an_error_in_a_node_thread_logs_fatal_and_ends_the_launch(launches, tmp_path, body, thread):
+    """A thread of the simulation node that fails does not die alone: FATAL with its traceback, the node
+    ends with status 1, and its required="true" ends the launch."""
+    launch = launches(["roslaunch", "ur10_catch", "sim.launch", "seed:=7"], env=injected(tmp_path, body))
+    launch.wait_for(r"throw_sim ready")
+    if thread == "urscript":
+        env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{launch.port}", ROS_IP="127.0.0.1")
+        subprocess.run(["rostopic", "pub", "-1", "/ur_hardware_interface/script_command", "std_msgs/String",
+                        "data: 'movej([0.1, -1.5, 1.5, -1.5, -1.5, 0.0])'"], env=env, capture_output=True,
+                       timeout=30)
+    launch.status(30.0)
+    out = launch.output()
+    assert re.search(rf"FATAL.*the {thread} thread failed, shutting the node down", out), out[-3000:]
+    assert f"a bug injected into the {'publisher' if thread == 'state_publisher' else 'interpreter'}" in out
+    assert "REQUIRED process [throw_sim" in out and re.search(r"process has died \[pid \d+, exit code 1,", out), out
 
 
 def test_a_simulation_started_anew_is_reconnected_to(launches):

@@ -20,11 +20,11 @@ from . import urscript
 from .urscript import Program, ScriptRejected, compile_program
 
 _log = logging.getLogger("ur10_catch.course.urscript")
-_LEVELS = {"info": logging.INFO, "warn": logging.WARNING, "error": logging.ERROR}
+_LEVELS = {"info": logging.INFO, "warn": logging.WARNING, "error": logging.ERROR, "fatal": logging.CRITICAL}
 
 
 def log_report(level: str, text: str) -> None:
-    """The default ``report``: Python logging (level "info", "warn" or "error")."""
+    """The default ``report``: Python logging (level "info", "warn", "error" or "fatal")."""
     _log.log(_LEVELS.get(level, logging.INFO), text)
 
 
@@ -106,14 +106,18 @@ class ProgramRunner:
     statements, or during a wall-clock wait) and starts when it has ended. A rejected program is reported
     and changes nothing: the running program goes on (a typo is not a stop command). Everything is
     reported through ``report(level, text)``, level "info", "warn" (a program stopped: refused move,
-    runtime error) or "error" (a rejection, a crash), from the submitting thread or the program's thread.
-    Thread-safe; ``close()`` cancels the running program and ends the runner.
+    runtime error) or "error" (a rejection), from the submitting thread or the program's thread. An error
+    out of the interpreter itself is a bug of ours, not the program's: it goes to ``on_crash(error)`` (a
+    node shuts down on it), or without one is reported at "fatal". Thread-safe; ``close()`` cancels the
+    running program and ends the runner.
     """
 
-    def __init__(self, target, report: Callable[[str, str], None] = log_report):
-        """``target``: a ``urscript.ScriptTarget`` (e.g. a WorldScriptTarget); ``report`` as above."""
+    def __init__(self, target, report: Callable[[str, str], None] = log_report,
+                 on_crash: Callable[[BaseException], None] | None = None):
+        """``target``: a ``urscript.ScriptTarget`` (e.g. a WorldScriptTarget); ``report``, ``on_crash`` as above."""
         self.target = target
         self._report = report
+        self._on_crash = on_crash
         self._lock = threading.Lock()
         self._current: _Run | None = None
         self._closed = False
@@ -122,12 +126,12 @@ class ProgramRunner:
     @classmethod
     def for_world(cls, world: World, lock=None, real_time: bool = False,
                   report: Callable[[str, str], None] = log_report,
-                  serve: Callable[[Callable[[], MoveResult]], MoveResult] | None = None) -> ProgramRunner:
+                  serve: Callable[[Callable[[], MoveResult]], MoveResult] | None = None,
+                  on_crash: Callable[[BaseException], None] | None = None) -> ProgramRunner:
         """A runner on a WorldScriptTarget (``lock`` and ``serve`` as there); ``real_time``: moves and
         sleeps also take their time on the wall clock (cut short by a cancel); textmsg goes to ``report``
-        at "info". The node's whole wiring:
-        ``ProgramRunner.for_world(world, self._lock, real_time, report, serve=self._serve)``."""
-        runner = cls(None, report)
+        at "info"; ``on_crash`` as in the class."""
+        runner = cls(None, report, on_crash)
         runner.target = WorldScriptTarget(world, lock, runner.wall_sleep if real_time else None, serve,
                                           lambda text: report("info", text))
         return runner
@@ -194,7 +198,10 @@ class ProgramRunner:
         self._report("info", f"URScript program {run.program.label} started")
         try:
             outcome = urscript.run(run.program, self.target, run.cancel)
-        except Exception as error:   # noqa: BLE001 - a crash is reported, never lost on a daemon thread
-            self._report("error", f"URScript program {run.program.label} failed: {error!r}")
+        except Exception as error:   # noqa: BLE001 - a bug of ours, never lost on a daemon thread
+            if self._on_crash is None:
+                self._report("fatal", f"URScript program {run.program.label} failed: {error!r}")
+            else:
+                self._on_crash(error)
             return
         self._report("warn" if outcome.status == "stopped" else "info", f"URScript {outcome.message}")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import sys
 import threading
 import time
 from collections import deque
@@ -33,6 +34,7 @@ from ..robot.transforms import Pose
 from ..viz.gui_drawing import GuiDrawing
 from ..viz.readings import ThrowReading, ThrowReadings
 from . import conversions, markers, params
+from .node_threads import FAULT_STATUS, NodeThreads
 from .throttle import ThrottledLog
 
 SCRIPT_TOPIC = "/ur_hardware_interface/script_command"   # the UR ROS driver's URScript topic
@@ -51,7 +53,7 @@ CHANGES_KEPT = 1000        # changes waiting for /feedback (a bound, never reach
 # Refused moves on rosout at most once a second (s), the first at once, then with the count of those left out:
 # a line on rosout costs about 1 ms (two whole moves), and a search refused often paid it on every refusal.
 REFUSAL_LOG_PERIOD_S = 1.0
-_ROSOUT = {"info": rospy.loginfo, "warn": rospy.logwarn, "error": rospy.logerr}
+_ROSOUT = {"info": rospy.loginfo, "warn": rospy.logwarn, "error": rospy.logerr, "fatal": rospy.logfatal}
 
 
 def _rosout(level: str, text: str) -> None:
@@ -130,6 +132,7 @@ class ThrowSimNode:
         self._hazards = ThrottledLog(rospy.logwarn, REFUSAL_LOG_PERIOD_S)    # moves a real UR10 would stop
         self._hazard_moves = 0
         self._ledger = ledger.writer_from_env()      # the grader's record of the run, or None
+        self._threads = NodeThreads()                # a failure in one shuts the node down
         with self._lock:
             self._changed()           # the state exists before any request can come in
         rospy.Service("move_j_pose", MovePose, lambda req: self._move_pose(req, self.world.move_j_pose))
@@ -139,9 +142,10 @@ class ThrowSimNode:
         rospy.Service("ball_traj", ball_traj, self._ball_traj)
         rospy.Service("~set_distance_only", SetBool, self._set_distance_only)
         self._scripts = ProgramRunner.for_world(self.world, self._lock, self.options.real_time, report=_rosout,
-                                                serve=self._serve)
+                                                serve=self._serve,
+                                                on_crash=lambda error: self._threads.fault("urscript", error))
         rospy.Subscriber(SCRIPT_TOPIC, String, self._script, queue_size=10)
-        threading.Thread(target=self._publish_loop, name="state_publisher", daemon=True).start()
+        self._threads.start(self._publish_loop, "state_publisher")
         if self._ledger is not None:
             self._ledger.note(self.world, "ready", force=True)
         rospy.loginfo("throw_sim ready: profile %s (motion rules %s), throw %d, distance error %.3f m, angular "
@@ -395,9 +399,12 @@ class ThrowSimNode:
         self._markers_stale, self._next_markers = False, now + MARKER_PERIOD_S
 
     def spin(self) -> None:
+        """Serve until shutdown; exits with FAULT_STATUS if one of the node's threads failed."""
         rospy.spin()
         self._scripts.close()
         if self._ledger is not None:
             self._ledger.note(self.world, "end", force=True)
             self._ledger.close()
         self.world.scene.close()
+        if self._threads.failed:
+            sys.exit(FAULT_STATUS)
