@@ -166,7 +166,7 @@ class RecordingTarget:
 
     def _moved(self, kind, target, timing):
         self.calls.append((kind, target, timing))
-        return MoveResult(True, "moved", Feedback(1.0, 90.0, False), self.pose, self.q, 0.0)
+        return MoveResult(True, Feedback(1.0, 90.0, False), self.pose, self.q, 0.0)
 
     def movej(self, q, timing):
         return self._moved("movej", q, timing)

@@ -496,9 +496,7 @@ class _Interpreter:
     def _move(self, node: Call, result: MoveResult, r) -> None:
         self.moves += 1
         if not result.success:
-            reason = result.message
-            reason = reason[len("refused: "):] if reason.startswith("refused: ") else reason  # 3.8: no removeprefix
-            raise ScriptStopped(f"{node.where}: {node.name} refused: {reason}")
+            raise ScriptStopped(f"{node.where}: {node.name} refused: {result.reason}")
         if r:
             self.target.log(f"{node.where}: {node.name} blend radius r={r} accepted, not blended")
 

@@ -27,22 +27,33 @@ class Feedback:
     caught: bool
 
 
+REFUSED_PREFIX = "refused: "   # a refused move's message: this, then its reason
+
+
 @dataclass(frozen=True)
 class MoveResult:
-    """The outcome of one move: success (False = refused, arm unmoved), why, feedback, pose, time (s), and
-    for a move executed under URSim's motion rules what a real UR10 would have hit (``warning``, else "")."""
+    """The outcome of one move: success (False = refused, arm unmoved), the feedback, pose and joints after
+    it, its time (s); for a refused move its ``reason``, for a move executed under URSim's motion rules what
+    a real UR10 would have hit (``warning``, else "")."""
 
     success: bool
-    message: str
     feedback: Feedback
     pose: Pose
     joints: np.ndarray
     duration_s: float
+    reason: str = ""
     warning: str = ""
 
     @property
     def caught(self) -> bool:
         return self.feedback.caught
+
+    @property
+    def message(self) -> str:
+        """The one-line outcome the services answer with: "refused: <reason>", "caught" or "moved"."""
+        if not self.success:
+            return f"{REFUSED_PREFIX}{self.reason}"
+        return "caught" if self.caught else "moved"
 
 
 def caught(distance_m, angle_deg, catch: CatchConfig):

@@ -166,7 +166,7 @@ class World:
             executed_with = self.motion.judge(self._check_path(chosen.path))
         except MoveRefused as refusal:
             self.refused += 1
-            return self._result(False, f"refused: {refusal.reason}", 0.0)
+            return self._result(False, 0.0, reason=refusal.reason)
         if self.animate:
             self._play(chosen)
         self.joints = chosen.path[-1].copy()
@@ -179,7 +179,7 @@ class World:
         for kind in {h.kind for h in executed_with}:
             self.would_have_hit[kind] += 1
         warning = "a real UR10 would have stopped: " + "; ".join(h.text for h in executed_with) if executed_with else ""
-        return self._result(True, "caught" if self.feedback.caught else "moved", chosen.duration_s, warning)
+        return self._result(True, chosen.duration_s, warning=warning)
 
     def _check_duration(self, duration_s: float) -> None:
         limit = self.config.motion.max_move_s
@@ -210,8 +210,9 @@ class World:
             self.scene.set_joints(q)
             self._sleep(pause)
 
-    def _result(self, success: bool, message: str, duration_s: float, warning: str = "") -> MoveResult:
-        return MoveResult(success, message, self.feedback, self.pose, self.joints.copy(), duration_s, warning)
+    def _result(self, success: bool, duration_s: float, reason: str = "", warning: str = "") -> MoveResult:
+        """The move's outcome as the world stands after it: executed, or refused for ``reason``."""
+        return MoveResult(success, self.feedback, self.pose, self.joints.copy(), duration_s, reason, warning)
 
 
 def _where(index: int, path: np.ndarray) -> str:

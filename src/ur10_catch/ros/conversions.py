@@ -11,7 +11,7 @@ from tf2_msgs.msg import TFMessage
 
 from ur10_catch.msg import Feedback as FeedbackMsg
 
-from ..game.feedback import Feedback, MoveResult
+from ..game.feedback import REFUSED_PREFIX, Feedback, MoveResult
 from ..game.throws import Throw
 from ..robot.kinematics import BASE_FRAME, JOINT_NAMES
 from ..robot.transforms import Pose
@@ -93,11 +93,14 @@ def fill_response(response, result: MoveResult):
 def result_from_response(response) -> MoveResult:
     """A core MoveResult from a MovePose or MoveJoints response (joints are not in the response)."""
     feedback = Feedback(response.distance_error, response.angular_error, response.caught)
-    message, warning = response.message, ""
+    reason, warning = "", ""
     if response.success:
-        message, _, warning = message.partition(WARNING_SEPARATOR)
-    return MoveResult(response.success, message, feedback, pose_from_msg(response.pose),
-                      np.full(len(JOINT_NAMES), np.nan), response.duration, warning)
+        warning = response.message.partition(WARNING_SEPARATOR)[2]
+    else:   # the wire holds the message alone: "refused: <reason>"
+        reason = response.message
+        reason = reason[len(REFUSED_PREFIX):] if reason.startswith(REFUSED_PREFIX) else reason
+    return MoveResult(response.success, feedback, pose_from_msg(response.pose), np.full(len(JOINT_NAMES), np.nan),
+                      response.duration, reason, warning)
 
 
 def throw_msg(throw: Throw) -> Float64MultiArray:

@@ -167,10 +167,9 @@ class GreedyStrategy(Strategy):
         return result
 
     def _report_refusal(self, result: MoveResult) -> None:
-        """One ``REFUSED: <reason>`` line; the world's message already starts with "refused: "."""
+        """One ``REFUSED: <reason>`` line."""
         if not result.success:
-            message = result.message     # str.removeprefix is Python >= 3.9
-            self.log(f"REFUSED: {message[len('refused: '):] if message.startswith('refused: ') else message}")
+            self.log(f"REFUSED: {result.reason}")
 
 
 def _go_to(arm: Arm, home) -> MoveResult:
