@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from ur10_catch.bench.suite import CHECK_CHUNK, check_chunk, make_suite, throw_to_list
-from ur10_catch.config import replace
 from ur10_catch.exceptions import Ur10CatchError
 from ur10_catch.game.profiles import profile_named
 from ur10_catch.game.sim_config import SimConfig

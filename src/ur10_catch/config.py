@@ -9,7 +9,7 @@ URScript's movej / movel defaults.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, fields
 
 from .exceptions import ConfigError
 
@@ -59,6 +59,14 @@ class CatchConfig:
                 raise ConfigError(f"{name} must be above 0, got {getattr(self, name)}")
 
 
+def standard_deviation(value, name: str) -> float:
+    """``value`` as a noise level: a finite number >= 0; ConfigError naming ``name`` otherwise. The one check of
+    a noise level, for NoiseConfig, the ROS params and the bench's sweep alike."""
+    if isinstance(value, bool) or not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+        raise ConfigError(f"{name} must be a finite standard deviation >= 0, got {value!r}")
+    return float(value)
+
+
 @dataclass(frozen=True)
 class NoiseConfig:
     """Sensor noise: zero-mean Gaussian added to every reading the controller is told (a reading may thus be
@@ -69,9 +77,7 @@ class NoiseConfig:
 
     def __post_init__(self):
         for name in ("distance_m", "angle_deg"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
-                raise ConfigError(f"noise {name} must be a finite standard deviation >= 0, got {value!r}")
+            standard_deviation(getattr(self, name), f"noise {name}")
 
     @property
     def enabled(self) -> bool:
@@ -108,4 +114,5 @@ class ReachConfig:
     rolls: int = 8
 
 
-__all__ = ["MOVE_BUDGET", "ThrowConfig", "CatchConfig", "NoiseConfig", "MotionConfig", "ReachConfig", "replace"]
+__all__ = ["MOVE_BUDGET", "ThrowConfig", "CatchConfig", "NoiseConfig", "MotionConfig", "ReachConfig",
+           "standard_deviation"]

@@ -10,11 +10,11 @@ in chunks, the parent keeping the first ``throws`` accepted in the stream's orde
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
+from dataclasses import replace
 from typing import Callable  # collections.abc.Callable is subscriptable only from Python 3.9
 
 import numpy as np
 
-from ..config import replace
 from ..exceptions import Ur10CatchError
 from ..game.sim_config import SimConfig
 from ..game.throws import Throw, ThrowSampler

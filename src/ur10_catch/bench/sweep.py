@@ -17,11 +17,11 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
-import math
 import time
 from dataclasses import dataclass, field
 
-from ..config import NoiseConfig
+from ..config import NoiseConfig, standard_deviation
+from ..exceptions import ConfigError
 from ..game.profiles import PROFILES, profile_named
 from .options import BenchOptions
 from .results import record_dict
@@ -42,10 +42,10 @@ def _profile(text: str) -> str:
 
 
 def _deviation(text: str) -> float:
-    value = float(text)
-    if not (math.isfinite(value) and value >= 0):
-        raise ValueError("not a standard deviation >= 0")
-    return value
+    try:
+        return standard_deviation(float(text), "a noise level")
+    except ConfigError as error:
+        raise ValueError(str(error)) from None
 
 
 def _budget(text: str) -> int:

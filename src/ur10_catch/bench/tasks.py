@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import json
 import multiprocessing.util
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
-from ..config import NoiseConfig, replace
+from ..config import NoiseConfig
 from ..game.arm import InProcessArm
 from ..game.profiles import DEFAULT_PROFILE, Profile
 from ..game.runner import ThrowRecord, run_throw

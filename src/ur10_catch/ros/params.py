@@ -14,17 +14,17 @@ from dataclasses import dataclass, field
 
 import rospy
 
-from ..config import MOVE_BUDGET, CatchConfig, NoiseConfig, ThrowConfig
+from ..config import MOVE_BUDGET, CatchConfig, NoiseConfig, ThrowConfig, standard_deviation
 from ..exceptions import ConfigError
 from ..game import ledger
 from ..game.arm import MOTIONS
 from ..game.profiles import PROFILES, Profile, profile_named
 from ..game.sim_config import SimConfig
 from ..strategies import STRATEGIES, StrategyError, options_by_strategy, parse_options, strategy_class
+from ..strategies.greedy import HOME_SELECTIONS
 from .conversions import JOINT_ORDERS
 
 SEED_RANDOM = -1    # ~seed: draw one (and log it)
-HOME_SELECTIONS = ("all", "fixed")   # GreedyConfig.home_selection
 DEFAULT_PROFILE = SimConfig().profile.name   # ~profile unset: SimConfig's (the launch files' default too)
 
 
@@ -49,10 +49,7 @@ def _number(name: str, default: float, ns: str = "~") -> float:
 
 def _deviation(name: str, default: float, ns: str = "~") -> float:
     """A standard deviation: a finite number >= 0 (a noise level)."""
-    value = _number(name, default, ns)
-    if value < 0:
-        raise ConfigError(f"{_label(name, ns)} must be a standard deviation >= 0, got {value}")
-    return value
+    return standard_deviation(_number(name, default, ns), _label(name, ns))
 
 
 def _integer(name: str, default: int, ns: str = "~") -> int:

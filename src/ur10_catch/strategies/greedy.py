@@ -42,6 +42,7 @@ HOME_3 = 2  # facing +Y: the report's final choice
 COURSE_HOME_3 = (1.5708, -1.5708, -2.61799, -0.802851, 4.71239, -0.031)
 COURSE_HOMES = tuple((pan, *COURSE_HOME_3[1:]) for pan in (0.0, np.pi, COURSE_HOME_3[0], -np.pi / 2))
 HOMES_BY_PROFILE = {"exact": HOMES, "coursework": COURSE_HOMES}
+HOME_SELECTIONS = ("all", "fixed")   # every home, best kept; or home 3 only
 
 
 _CATCH = CatchConfig()   # the simulation's default thresholds: greedy's loops stop at the same ones
@@ -66,8 +67,8 @@ class GreedyConfig:
     rotation_back_rad: float = -0.2
 
     def __post_init__(self):
-        if self.home_selection not in ("all", "fixed"):
-            raise ValueError(f"home_selection must be 'all' or 'fixed', got {self.home_selection!r}")
+        if self.home_selection not in HOME_SELECTIONS:
+            raise ValueError(f"home_selection must be one of {HOME_SELECTIONS}, got {self.home_selection!r}")
         if len(self.homes) != 4:
             raise ValueError(f"greedy needs four homes (facing +X, -X, +Y, -Y), got {len(self.homes)}")
 
