@@ -52,7 +52,7 @@ class RosArmChecks(unittest.TestCase):
         self.assertTrue(turned.success, turned.message)
         np.testing.assert_allclose(turned.pose.position, moved.pose.position, atol=1e-6)
         before = self.ros_arm.errors()
-        fresh = self.ros_arm.new_throw()
+        fresh = self.ros_arm.skip_throw()
         self.assertNotAlmostEqual(fresh.distance_error_m, before[0], places=6)
         self.assertEqual(self.ros_arm.errors(), (fresh.distance_error_m, fresh.angular_error_deg))
 

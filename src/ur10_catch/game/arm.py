@@ -49,11 +49,11 @@ class Arm(ABC):
         """Joint positions now (rad, shoulder_pan ... wrist_3)."""
 
     @abstractmethod
-    def new_throw(self) -> Feedback:
+    def skip_throw(self) -> Feedback:
         """Give up on the current throw and have the simulation draw another."""
 
     @abstractmethod
-    def next_throw(self) -> Feedback:
+    def wait_for_next_throw(self) -> Feedback:
         """After a catch: wait for the simulation's next throw and return its feedback."""
 
     def errors(self) -> tuple:
@@ -122,9 +122,9 @@ class InProcessArm(Arm):
     def joints(self) -> np.ndarray:
         return self.world.joints.copy()
 
-    def new_throw(self) -> Feedback:
+    def skip_throw(self) -> Feedback:
         return self.world.new_throw()
 
-    def next_throw(self) -> Feedback:
+    def wait_for_next_throw(self) -> Feedback:
         self.world.sim_time_s += self.world.config.catch_pause_s
         return self.world.new_throw()

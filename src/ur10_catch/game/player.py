@@ -89,10 +89,10 @@ class TrackedArm(Arm):
     def joints(self) -> np.ndarray:
         return self.arm.joints()
 
-    def new_throw(self) -> Feedback:
+    def skip_throw(self) -> Feedback:
         raise Ur10CatchError("a strategy does not choose the throw; the runner does")
 
-    next_throw = new_throw
+    wait_for_next_throw = skip_throw
 
 
 class Strategy(ABC):

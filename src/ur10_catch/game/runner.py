@@ -10,6 +10,7 @@ import numpy as np
 
 from ..exceptions import ShuttingDown, ThrowInterrupted
 from .arm import Arm
+from .feedback import Feedback
 from .player import Log, Strategy, ThrowOver, TrackedArm
 
 
@@ -81,15 +82,17 @@ def run_throws(strategy: Strategy, arm: Arm, throws: int, max_moves: int, log: L
 
 
 def _one_throw(strategy: Strategy, arm: Arm, max_moves: int, records: list, log: Log) -> None:
-    """Work on the current throw, record it, and move on: a caught throw is followed by the next one, a
-    missed one is given up with a new throw."""
+    """Work on the current throw, record it, and move on to the next."""
     record = run_throw(strategy, arm, max_moves, index=len(records))
     records.append(record)
-    if record.caught:
-        arm.next_throw()
-    else:
+    if not record.caught:
         log(f"MISSED: throw {record.index + 1} not caught in {record.moves} moves; asking for a new throw")
-        arm.new_throw()
+    move_on(arm, record)
+
+
+def move_on(arm: Arm, record: ThrowRecord) -> Feedback:
+    """After ``record``'s throw, the next throw: the one that follows a catch, or a new one in place of a miss."""
+    return arm.wait_for_next_throw() if record.caught else arm.skip_throw()
 
 
 def summary_line(records: list) -> str:

@@ -225,14 +225,14 @@ class RosArm(Arm):
         with self._latest.cond:
             return self._latest.values["throw_id"].data
 
-    def new_throw(self) -> Feedback:
+    def skip_throw(self) -> Feedback:
         try:
             self._call("new_throw")
         except ThrowInterrupted:   # reconnected: ask the simulation found there for a fresh throw
             self._call("new_throw")
         return self._await_next_throw()
 
-    def next_throw(self) -> Feedback:
+    def wait_for_next_throw(self) -> Feedback:
         return self._await_next_throw()
 
     def _await_next_throw(self) -> Feedback:

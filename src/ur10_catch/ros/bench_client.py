@@ -17,7 +17,7 @@ import rospy
 from sensor_msgs.msg import JointState
 
 from ..exceptions import SimulationUnavailable, ThrowInterrupted
-from ..game.runner import run_throw
+from ..game.runner import move_on, run_throw
 from ..game.sim_config import SimConfig
 from ..strategies import make_strategy
 from . import conversions, params
@@ -61,10 +61,7 @@ def run(strategy: str, throws: int, max_moves: int, timeout_s: float, options: d
             records.append({**record.as_dict(), "throw": None, "from_start": at_start})
             if i + 1 == throws:
                 break
-            if record.caught:
-                arm.next_throw()
-            else:
-                arm.new_throw()
+            move_on(arm, record)
     return records
 
 

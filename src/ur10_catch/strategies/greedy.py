@@ -68,7 +68,8 @@ class GreedyConfig:
 
     def __post_init__(self):
         if self.home_selection not in HOME_SELECTIONS:
-            raise ValueError(f"home_selection must be one of {HOME_SELECTIONS}, got {self.home_selection!r}")
+            raise ValueError(f"home_selection must be {' or '.join(map(repr, HOME_SELECTIONS))}, "
+                             f"got {self.home_selection!r}")
         if len(self.homes) != 4:
             raise ValueError(f"greedy needs four homes (facing +X, -X, +Y, -Y), got {len(self.homes)}")
 
