@@ -4,8 +4,10 @@ import a declared dependency (package.xml's rosdep keys, pyproject.toml's requir
 from __future__ import annotations
 
 import ast
+import importlib.util
 import re
 import sys
+import sysconfig
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -50,18 +52,25 @@ def third_party_imports(folder: Path, skip: Path | None = None) -> set:
                 names.update(alias.name.split(".")[0] for alias in node.names)
             elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
                 names.add(node.module.split(".")[0])
-    stdlib = set(getattr(sys, "stdlib_module_names", ())) or _stdlib_38()
-    return {n for n in names if n not in stdlib and n not in ("ur10_catch", "__future__")}
+    return {n for n in names if n not in ("ur10_catch", "__future__") and not is_stdlib(n)}
 
 
-def _stdlib_38() -> set:
-    """The standard-library names src/ uses, for Pythons before 3.10 (no sys.stdlib_module_names)."""
-    return {"abc", "argparse", "ast", "collections", "contextlib", "copy", "cProfile", "ctypes", "dataclasses",
-            "datetime", "functools", "hashlib", "importlib", "inspect", "io", "itertools", "json", "logging",
-            "math", "multiprocessing", "os", "pathlib", "platform", "pstats", "resource", "secrets", "shlex",
-            "shutil", "signal", "socket", "statistics", "subprocess", "sys", "tempfile", "threading", "time",
-            "typing", "urllib", "xmlrpc", "enum", "numbers", "random", "string", "struct", "textwrap", "types",
-            "warnings", "weakref", "heapq", "bisect", "queue", "select", "errno", "traceback", "uuid", "zlib"}
+def is_stdlib(name: str) -> bool:
+    """Whether ``name`` is a module of the standard library: sys.stdlib_module_names from Python 3.10; before,
+    a module built in or found in the interpreter's own library folder (outside site- and dist-packages)."""
+    if hasattr(sys, "stdlib_module_names"):
+        return name in sys.stdlib_module_names
+    if name in sys.builtin_module_names:
+        return True
+    spec = importlib.util.find_spec(name)
+    if spec is None or spec.origin is None:
+        return False
+    if spec.origin in ("built-in", "frozen"):
+        return True
+    origin = Path(spec.origin).resolve()
+    library = {Path(sysconfig.get_paths()[key]).resolve() for key in ("stdlib", "platstdlib")}
+    return (any(folder in origin.parents for folder in library)
+            and not {"site-packages", "dist-packages"} & set(origin.parts))
 
 
 def package_xml_keys(path: Path = ROOT / "package.xml") -> set:
