@@ -261,7 +261,7 @@ def test_strategies_close_as_context_managers():
     assert strategy.name == "model"
 
 
-# Issue 11: noise-aware, posterior-chosen attempts.
+# Noise-aware, posterior-chosen attempts.
 NOISY = NoiseConfig(distance_m=0.005, angle_deg=0.5)
 
 

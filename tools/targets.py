@@ -1,4 +1,4 @@
-"""The model strategy against issue 11's four targets.
+"""The model strategy against its four target cells (profile x sensor noise).
 
 ``python tools/targets.py --help``; the code is tools/measure/targets.py."""
 

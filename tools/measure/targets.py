@@ -1,4 +1,4 @@
-"""The model strategy against issue 11's four targets: ``python tools/targets.py [--throws 1000]``.
+"""The model strategy against its four target cells: ``python tools/targets.py [--throws 1000]``.
 
 Each cell (profile x sensor noise) runs the model strategy, made with the cell's noise, over a seeded suite
 in this process and prints pass/fail with caught %, moves mean / median / p95 / max and wall ms per throw.

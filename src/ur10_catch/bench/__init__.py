@@ -23,6 +23,6 @@ after the fact) and ``trace`` (after each move: distance m, angle deg, tool0 x, 
 Modules: options (settings), suite (seeded throws), worker (runs), sweep (grids of settings), table,
 results (JSON), plots, recording (GIF), report (docs/benchmarks.md), ros_bench (--ros, and the process
 plumbing the tools share; rospy only in the child process ``ur10_catch.ros.bench_client``), cli. The
-measuring instruments (the simulation's speed, latency tails, floors, scaling, issue 11's targets) are a
+measuring instruments (the simulation's speed, latency tails, floors, scaling, the model's target cells) are a
 checkout's tools/, not part of the package.
 """

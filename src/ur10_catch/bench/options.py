@@ -1,4 +1,4 @@
-"""The benchmark's settings with their documented defaults (the issue's default suite: 200 throws, seed 2026)."""
+"""The benchmark's settings with their documented defaults (the default suite: 200 throws, seed 2026)."""
 
 from __future__ import annotations
 

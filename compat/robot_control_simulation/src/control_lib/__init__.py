@@ -1,7 +1,7 @@
 """The course's helper library, ``from control_lib import UR_Controller``, written anew for ur10_catch.
 
 The PDE-3433 staff package shipped a ``control_lib.py`` beside the students' scripts; this module has the
-same API, as the course used it (ur10_catch issue 21), and none of its code. It is course-side code, like a
+same API, as course programs use it (ur10_catch's docs/course.md), and none of its code. It is course-side code, like a
 student's controller: it speaks ROS (tf2 for the pose, the /ball_traj service for the errors) and builds the
 URScript programs that the student publishes on /ur_hardware_interface/script_command.
 
