@@ -167,8 +167,8 @@ def closest_approach(launch_points, velocities, gravity_mps2: float, points) -> 
     return np.choose(best, times), np.sqrt(np.min(d2, axis=0))
 
 
-def errors_array(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
-    """main's feedback.errors_array: distance (M x N, m) and angular (M x N, deg) errors of M throws at N
+def errors_grid(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
+    """main's feedback.errors_grid: distance (M x N, m) and angular (M x N, deg) errors of M throws at N
     tool positions with unit hand vectors (N x 3)."""
     t, distance = closest_approach(launch_points, velocities, gravity_mps2, points)
     v = np.atleast_2d(velocities)
@@ -275,7 +275,7 @@ def aim_first_catch(aim, positions, hands, times, q_now):
 
 
 def coursework_flight_targets(profile, throw, count: int, min_height_m: float = 0.0) -> tuple:
-    """CourseworkProfile.flight_targets as main 2b0667b had it (its flights_targets: this, flight by flight)."""
+    """CourseworkProfile.flight_targets as main 2b0667b had it (its flight_targets_of_many: this, flight by flight)."""
     s, counts = profile.samples(throw.launch_point, throw.launch_velocity, throw.gravity_mps2)
     last = counts[0] - 1 if min_height_m <= 0.0 else max(int(np.sum(s[0, :counts[0], 2] >= min_height_m)) - 1, 0)
     pick = np.unique(np.linspace(0, last, count).round().astype(int))

@@ -173,7 +173,7 @@ def test_forward_equals_the_dh_chain_bit_for_bit():
 
 
 def test_feedback_for_one_pose_equals_the_arrays_bit_for_bit():
-    from ur10_catch.game.feedback import errors, errors_array
+    from ur10_catch.game.feedback import errors, errors_grid
     rng = np.random.default_rng(4)
     for _ in range(4000):
         p0 = rng.uniform([-1.0, 1.0, 0.5], [1.0, 3.0, 2.5]) * rng.choice([1.0, 0.0, 1e-9])
@@ -181,7 +181,7 @@ def test_feedback_for_one_pose_equals_the_arrays_bit_for_bit():
         point = rng.uniform(-1.5, 1.5, 3) if rng.random() < 0.8 else p0 + rng.normal(0.0, 1e-6, 3)
         hand = rng.normal(size=3)
         hand /= np.linalg.norm(hand)
-        got, want = errors(p0, v, 9.81, point, hand), errors_array(p0, v, 9.81, point, hand[None])
+        got, want = errors(p0, v, 9.81, point, hand), errors_grid(p0, v, 9.81, point, hand[None])
         assert got[0].shape == want[0].shape == (1, 1)
         for g, w in zip(got, want):
             assert equal_nan(g, w), (p0, v, point, hand)
@@ -228,13 +228,13 @@ def unit_hands(rng, n: int) -> np.ndarray:
 
 @pytest.mark.parametrize("throws, poses", [(300, 40), (250, 160), (600, 1), (600, 3), (60000, 1)])
 def test_errors_array_equals_main_s_bit_for_bit(throws, poses):
-    """Distances and angles as main's stacked errors_array gives them, in one block and (250 x 160,
+    """Distances and angles as main's stacked errors_grid gives them, in one block and (250 x 160,
     60000 x 1) in several."""
-    from ur10_catch.game.feedback import errors_array
+    from ur10_catch.game.feedback import errors_grid
     rng = np.random.default_rng(throws + poses)
     p0, v = flights(rng, throws)
     q, h = points_for(rng, p0, v, poses), unit_hands(rng, poses)
-    got, want = errors_array(p0, v, 9.81, q, h), ref.errors_array(p0, v, 9.81, q, h)
+    got, want = errors_grid(p0, v, 9.81, q, h), ref.errors_grid(p0, v, 9.81, q, h)
     for g, w in zip(got, want):
         assert g.shape == w.shape == (throws, poses)
         bad = ~((g == w) | (np.isnan(g) & np.isnan(w)))
@@ -322,15 +322,15 @@ def test_collision_checks_equal_main_s_placing(scene):
 
 @pytest.mark.parametrize("radius_m", [0.05, 0.3])
 def test_errors_near_are_the_arrays_where_near_and_inf_only_where_far(radius_m):
-    """errors_near: errors_array's bits wherever it computes, inf only where the exact distance is at least
+    """errors_grid_near: errors_grid's bits wherever it computes, inf only where the exact distance is at least
     the radius (may_pass_within never rules out a near pair), and most far pairs ruled out."""
-    from ur10_catch.game.feedback import errors_array, errors_near, may_pass_within
+    from ur10_catch.game.feedback import errors_grid, errors_grid_near, may_pass_within
     rng = np.random.default_rng(31)
     p0, v = flights(rng, 300)
     q = points_for(rng, p0, v, 200)
     near_flight = p0[rng.integers(0, 300, 100)] + rng.normal(0.0, 0.03, (100, 3))   # points near launches
     q, h = np.vstack([q, near_flight]), unit_hands(rng, 300)
-    (d, a), (dn, an) = errors_array(p0, v, 9.81, q, h), errors_near(p0, v, 9.81, q, h, radius_m)
+    (d, a), (dn, an) = errors_grid(p0, v, 9.81, q, h), errors_grid_near(p0, v, 9.81, q, h, radius_m)
     computed = np.isfinite(dn)
     assert np.array_equal(computed, may_pass_within(p0, v, 9.81, q, radius_m))
     assert np.array_equal(dn[computed], d[computed]) and equal_nan(an[computed], a[computed])
@@ -340,11 +340,11 @@ def test_errors_near_are_the_arrays_where_near_and_inf_only_where_far(radius_m):
 
 
 def test_errors_pairs_equal_the_arrays_bit_for_bit():
-    from ur10_catch.game.feedback import errors_array, errors_pairs
+    from ur10_catch.game.feedback import errors_grid, errors_pairs
     rng = np.random.default_rng(32)
     p0, v = flights(rng, 200)
     q, h = points_for(rng, p0, v, 60), unit_hands(rng, 60)
-    d, a = errors_array(p0, v, 9.81, q, h)
+    d, a = errors_grid(p0, v, 9.81, q, h)
     i, j = rng.integers(0, 200, 5000), rng.integers(0, 60, 5000)
     dp, ap = errors_pairs(p0[i], v[i], 9.81, q[j], h[j])
     assert np.array_equal(dp, d[i, j]) and equal_nan(ap, a[i, j])
@@ -440,13 +440,13 @@ def test_coursework_errors_equal_main_s_bit_for_bit(throws, poses, seed):
 
 @pytest.mark.parametrize("radius", [0.0, 1e-6, 0.02, 0.05, 0.3])
 def test_coursework_errors_near_are_errors_or_certainly_far(radius):
-    """errors_near: errors' figures, bit for bit, wherever it gives them, and inf only where the nearest
+    """errors_grid_near: errors' figures, bit for bit, wherever it gives them, and inf only where the nearest
     sample is at least the radius away."""
     from ur10_catch.game.profiles import COURSEWORK
     rng = np.random.default_rng(int(radius * 1e6) + 7)
     p0, v = coursework_flights(rng, 300)
     q, h = coursework_points(rng, COURSEWORK, p0, v, 60), unit_hands(rng, 60)
-    d, a = COURSEWORK.errors_near(p0, v, 9.81, q, h, radius)
+    d, a = COURSEWORK.errors_grid_near(p0, v, 9.81, q, h, radius)
     want_d, want_a = ref.coursework_errors(COURSEWORK, p0, v, 9.81, q, h)
     kept = np.isfinite(d)
     assert np.array_equal(d[kept], want_d[kept]) and equal_nan(a[kept], want_a[kept])
@@ -613,7 +613,7 @@ def test_coursework_flights_targets_in_one_batch_equal_main_s_one_by_one(count, 
     from ur10_catch.game.throws import Throw
     rng = np.random.default_rng(count)
     p0, v = coursework_flights(rng, 300)
-    got = COURSEWORK.flights_targets(p0, v, 9.81, count, min_height)
+    got = COURSEWORK.flight_targets_of_many(p0, v, 9.81, count, min_height)
     parts = [ref.coursework_flight_targets(COURSEWORK, Throw(a, b, 9.81), count, min_height) for a, b in zip(p0, v)]
     want = [np.concatenate([part[j] for part in parts]) for j in range(3)]
     assert all(np.array_equal(g, w) for g, w in zip(got, want)) and len(got[0]) > 300

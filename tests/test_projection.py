@@ -8,7 +8,7 @@ import pytest
 
 from ur10_catch.config import CatchConfig, NoiseConfig
 from ur10_catch.game.error_gradients import errors_with_gradients
-from ur10_catch.game.feedback import errors_array
+from ur10_catch.game.feedback import errors_grid
 from ur10_catch.game.profiles import COURSEWORK, EXACT, Profile
 from ur10_catch.game.throws import Throw
 from ur10_catch.strategies.model.forward import Reading, ThrowSpace
@@ -24,13 +24,13 @@ def unit_vectors(rng, n: int) -> np.ndarray:
 
 
 def central_differences(p0, v0, points, hands) -> tuple:
-    """d(distance), d(angle) by (p0, v) (M x N x 6), by central differences of errors_array."""
+    """d(distance), d(angle) by (p0, v) (M x N x 6), by central differences of errors_grid."""
     dd, da = np.zeros(p0.shape[:1] + (len(points), 6)), np.zeros(p0.shape[:1] + (len(points), 6))
     for j in range(6):
         step = np.zeros(6)
         step[j] = EPS
-        up = errors_array(p0 + step[:3], v0 + step[3:], 9.81, points, hands)
-        down = errors_array(p0 - step[:3], v0 - step[3:], 9.81, points, hands)
+        up = errors_grid(p0 + step[:3], v0 + step[3:], 9.81, points, hands)
+        down = errors_grid(p0 - step[:3], v0 - step[3:], 9.81, points, hands)
         dd[..., j], da[..., j] = (up[0] - down[0]) / (2 * EPS), (up[1] - down[1]) / (2 * EPS)
     return dd, da
 
@@ -42,7 +42,7 @@ def test_gradients_match_central_differences_and_errors_are_errors_arrays():
     points = rng.uniform([-0.8, 0.0, -0.2], [0.8, 1.5, 2.0], (40, 3))   # near and far, above and below
     hands = unit_vectors(rng, 40)
     d, a, dd, da = errors_with_gradients(p0, v0, 9.81, points, hands)
-    want = errors_array(p0, v0, 9.81, points, hands)
+    want = errors_grid(p0, v0, 9.81, points, hands)
     assert np.array_equal(d, want[0]) and np.array_equal(a, want[1])
     num_d, num_a = central_differences(p0, v0, points, hands)
     assert np.max(np.abs(dd - num_d)) < 1e-6

@@ -24,7 +24,7 @@ SUBCOMMANDS = {
     "ros-floor": ("ros_floor", "rospy's own floor per MovePose call, its own master (a sourced workspace)"),
     "tf": ("tf_latency", "a fresh tf listener's time to base -> tool0 (a running simulation)"),
     "env": ("env_steps", "the Gymnasium env's steps per second, per profile and control"),
-    "errors": ("errors", "feedback.errors_array against the tests' reference implementation, side by side"),
+    "errors": ("errors", "feedback.errors_grid against the tests' reference implementation, side by side"),
 }
 
 

@@ -1,4 +1,4 @@
-"""errors_array against main's (reference_impl.errors_array), side by side in one process: per shape (throws x
+"""errors_grid against main's (reference_impl.errors_grid), side by side in one process: per shape (throws x
 poses), 5 interleaved rounds of old then new, each the best of 3 repeats; medians and their ratio.
 
 Run: ``python tools/speed.py errors`` (seeded; throws of the exact profile's ranges). The reference is the
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ur10_catch.game.feedback import errors_array
+from ur10_catch.game.feedback import errors_grid
 from ur10_catch.game.profiles import EXACT
 from ur10_catch.strategies.model.forward import ThrowSpace
 
@@ -47,8 +47,8 @@ def main(argv=None, rounds: int = 5) -> int:
         number = max(1, 200000 // (throws * poses))
         old, new = [], []
         for _ in range(rounds):
-            old.append(seconds(ref.errors_array, args, number))
-            new.append(seconds(errors_array, args, number))
+            old.append(seconds(ref.errors_grid, args, number))
+            new.append(seconds(errors_grid, args, number))
         o, n = statistics.median(old), statistics.median(new)
         print(f"{throws} x {poses}: main {o * 1e3:.3f} ms, now {n * 1e3:.3f} ms: {o / n:.2f}x")
     return 0

@@ -23,7 +23,7 @@ import numpy as np
 
 from ur10_catch.bench.tasks import fresh_world
 from ur10_catch.game.arm import InProcessArm
-from ur10_catch.game.feedback import errors_array
+from ur10_catch.game.feedback import errors_grid
 from ur10_catch.game.profiles import EXACT
 from ur10_catch.game.sim_config import SimConfig
 from ur10_catch.robot import kinematics
@@ -92,14 +92,14 @@ def ik_figures(rng, n: int) -> tuple:
 
 def error_pairs_rate(rng, options: SpeedOptions) -> float:
     """Throw-pose pairs per second of the exact errors for many throws at many poses at once
-    (feedback.errors_array), on throws of the exact profile's ranges and random tool poses."""
+    (feedback.errors_grid), on throws of the exact profile's ranges and random tool poses."""
     space = ThrowSpace(EXACT)
     p0, v0 = space.launch_state(space.params(space.sample(rng, options.error_throws)))
     points = rng.uniform([-0.5, 0.3, 0.5], [0.5, 1.0, 1.5], (options.error_poses, 3))
     hands = rng.normal(size=(options.error_poses, 3))
     hands /= np.linalg.norm(hands, axis=1, keepdims=True)
     pairs = options.error_throws * options.error_poses * options.error_calls
-    return _rate(pairs, lambda: [errors_array(p0, v0, 9.81, points, hands) for _ in range(options.error_calls)])
+    return _rate(pairs, lambda: [errors_grid(p0, v0, 9.81, points, hands) for _ in range(options.error_calls)])
 
 
 def measure_speed(options: SpeedOptions = SpeedOptions(), sim: SimConfig = SimConfig(profile=EXACT)) -> SpeedFigures:

@@ -20,7 +20,7 @@ def errors_with_gradients(launch_points, velocities, gravity_mps2: float, points
     """(distance M x N m, angle M x N deg, d distance M x N x 6, d angle M x N x 6) of M throws at N tool
     poses; the derivatives are by (x0, y0, z0 m, vx, vy, vz m/s), in m per unit and deg per unit.
 
-    The errors are errors_array's. Where the object passes through the tool point (distance 0) or flies
+    The errors are errors_grid's. Where the object passes through the tool point (distance 0) or flies
     along or against the hand (angle 0 or 180 deg) an error is not differentiable; its gradient is then
     finite (the distance's and angle's zero-safe forms), not NaN.
     """

@@ -12,7 +12,7 @@ from ..config import CatchConfig
 from ..robot.transforms import Pose
 from .throws import Throw, fall_time
 
-# Throws x poses per block of errors_array, so that a block's M x N temporaries (8 bytes an element) stay in
+# Throws x poses per block of errors_grid, so that a block's M x N temporaries (8 bytes an element) stay in
 # the cache. Measured (best of 5, tools/speed.py errors' inputs): 250 x 160 took 7.5 ms in blocks of 10240,
 # 8.0 of 8192, 8.8 of 12288, 10.3 of 16384; 60000 x 1 11.4 ms in blocks of 10240, 12.2 of 8192, 10.7 of 16384.
 BLOCK_ELEMENTS = 10240
@@ -309,16 +309,16 @@ def errors(launch_points, velocities, gravity_mps2: float, points, hands) -> tup
 
     Tool positions and hand vectors (unit) are N x 3, base; the angle is the hand's to the flight
     direction at the closest point. One throw at one pose (every move's feedback) goes through
-    ``errors_one``, in scalar math.
+    ``errors_scalar``, in scalar math.
     """
     if np.size(launch_points) == 3 and np.size(points) == 3 and np.size(hands) == 3 and np.size(velocities) == 3:
-        d, a = errors_one(*(np.asarray(x, dtype=float).reshape(3).tolist()
+        d, a = errors_scalar(*(np.asarray(x, dtype=float).reshape(3).tolist()
                             for x in (launch_points, velocities, points, hands)), float(gravity_mps2))
         return np.array([[d]]), np.array([[a]])
-    return errors_array(launch_points, velocities, gravity_mps2, points, hands)
+    return errors_grid(launch_points, velocities, gravity_mps2, points, hands)
 
 
-def errors_one(p0: list, v: list, q: list, h: list, g: float) -> tuple:
+def errors_scalar(p0: list, v: list, q: list, h: list, g: float) -> tuple:
     """errors() for one throw (launch point p0 m, velocity v m/s) at one tool position q (m) with hand h,
     as floats (m, deg): the same IEEE operations in the same order as the arrays', so bit for bit equal."""
     vx, vy, vz = v
@@ -364,7 +364,7 @@ def _cubic_roots_one(a: float, b: float, c: float) -> tuple:
     return tuple(out)
 
 
-def errors_array(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
+def errors_grid(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
     """errors() for arrays of throws and poses, in blocks of throws whose temporaries stay in the cache."""
     p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
     q, h = np.atleast_2d(np.asarray(points, dtype=float)), np.atleast_2d(np.asarray(hands, dtype=float))
@@ -385,7 +385,7 @@ def _errors_block(p0, v, gravity_mps2: float, q, h) -> tuple:
 
 def errors_pairs(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
     """errors() of K (throw, pose) pairs: launch points, velocities, tool positions, hands K x 3 each; the
-    distances (K, m) and angles (K, deg) are errors_array's for the same throw and pose, bit for bit."""
+    distances (K, m) and angles (K, deg) are errors_grid's for the same throw and pose, bit for bit."""
     p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
     q, h = np.atleast_2d(np.asarray(points, dtype=float)), np.atleast_2d(np.asarray(hands, dtype=float))
     r = [p0[:, i:i + 1] - q[:, i:i + 1] for i in range(3)]                            # K x 1 each, m
@@ -395,8 +395,8 @@ def errors_pairs(launch_points, velocities, gravity_mps2: float, points, hands) 
     return distance[:, 0], angle[:, 0]
 
 
-def errors_near(launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
-    """errors_array's (M x N) where a flight may pass within ``radius_m`` of a point (may_pass_within), and
+def errors_grid_near(launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
+    """errors_grid's (M x N) where a flight may pass within ``radius_m`` of a point (may_pass_within), and
     inf for both errors elsewhere: the same figures where they are near, for the work of the near pairs."""
     h = np.atleast_2d(np.asarray(hands, dtype=float))
     offsets = _offsets(launch_points, velocities, gravity_mps2, points)

@@ -24,7 +24,7 @@ from ..robot.transforms import Pose, axis_rotation, frame_with_z, frames_with_z,
 from .error_gradients import errors_with_gradients
 from .feedback import Feedback, cubic_extreme_roots, feedback_of, may_pass_within
 from .feedback import errors as exact_errors
-from .feedback import errors_near as exact_errors_near
+from .feedback import errors_grid_near as exact_errors_near
 from .throws import Throw, fall_time, launch_velocity
 
 
@@ -53,7 +53,7 @@ class Profile(ABC):
     def errors(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
         """Distance errors (M x N, m) and angular errors (M x N, deg) of M throws at N tool poses."""
 
-    def errors_near(self, launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
+    def errors_grid_near(self, launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
         """errors(), except that pairs certainly farther apart than ``radius_m`` (m) may read inf for both: for
         scores that count only near pairs, at the cost of those. This default takes every pair."""
         return self.errors(launch_points, velocities, gravity_mps2, points, hands)
@@ -74,7 +74,7 @@ class Profile(ABC):
         points on the flight there (n x 3, m) and the direction this profile measures there (n x 3): where a
         hand along that direction has both errors zero."""
 
-    def flights_targets(self, launch_points, velocities, gravity_mps2: float, count: int,
+    def flight_targets_of_many(self, launch_points, velocities, gravity_mps2: float, count: int,
                         min_height_m: float = 0.0) -> tuple:
         """flight_targets of M throws (launch points, velocities M x 3), concatenated: times (n, s), points
         (n x 3, m) and directions (n x 3)."""
@@ -131,7 +131,7 @@ class ExactProfile(Profile):
     def errors(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
         return exact_errors(launch_points, velocities, gravity_mps2, points, hands)
 
-    def errors_near(self, launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
+    def errors_grid_near(self, launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
         return exact_errors_near(launch_points, velocities, gravity_mps2, points, hands, radius_m)
 
     def errors_with_gradients(self, launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
@@ -142,7 +142,7 @@ class ExactProfile(Profile):
         times = np.linspace(0.0, float(t_end), count)
         return times, throw.position(times), throw.velocity(times)
 
-    def flights_targets(self, launch_points, velocities, gravity_mps2: float, count: int,
+    def flight_targets_of_many(self, launch_points, velocities, gravity_mps2: float, count: int,
                         min_height_m: float = 0.0) -> tuple:
         """As the base's, the M flights' times in one batch (the same values as flight_targets')."""
         p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
@@ -240,7 +240,7 @@ class CourseworkProfile(Profile):
             angle = np.degrees(np.arccos(np.clip(dot / norms, -1.0, 1.0)))
         return distance, angle
 
-    def errors_near(self, launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
+    def errors_grid_near(self, launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
         """errors() where a flight's samples may come within ``radius_m`` (m) of a point, inf elsewhere: the
         samples lie on the continuous flight up to the last one, so where that flight certainly stays farther
         (feedback.may_pass_within up to the last sample's time) the nearest sample does too."""
@@ -346,9 +346,10 @@ class CourseworkProfile(Profile):
         return np.clip(out, 0, last, out=out)
 
     def flight_targets(self, throw: Throw, count: int, min_height_m: float = 0.0) -> tuple:
-        return self.flights_targets(throw.launch_point, throw.launch_velocity, throw.gravity_mps2, count, min_height_m)
+        return self.flight_targets_of_many(throw.launch_point, throw.launch_velocity, throw.gravity_mps2, count,
+                                           min_height_m)
 
-    def flights_targets(self, launch_points, velocities, gravity_mps2: float, count: int,
+    def flight_targets_of_many(self, launch_points, velocities, gravity_mps2: float, count: int,
                         min_height_m: float = 0.0) -> tuple:
         """As the base's, the M flights sampled in one batch (padding past a flight's last sample is never
         picked, and a chord depends on its own flight's count alone: the same values as one by one)."""

@@ -53,7 +53,7 @@ def candidate_poses(posterior: Posterior, config: ChoiceConfig) -> tuple:
     picks = np.unique(systematic(posterior.weights, config.flights, rng))
     space = posterior.space
     p0, v0 = space.launch_state(posterior.thetas()[picks])
-    times, points, hands = space.profile.flights_targets(p0, v0, space.gravity_mps2, config.points,
+    times, points, hands = space.profile.flight_targets_of_many(p0, v0, space.gravity_mps2, config.points,
                                                          config.min_height_m)
     near = kinematics.in_reach(points)
     return times[near], points[near], hands[near] / np.linalg.norm(hands[near], axis=1, keepdims=True)

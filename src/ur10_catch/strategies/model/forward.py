@@ -96,9 +96,9 @@ class ThrowSpace:
 
     def predict_near(self, theta, positions, hands, radius_m: float) -> tuple:
         """``predict``, except that pairs certainly farther apart than ``radius_m`` (m) may read inf for both
-        errors (Profile.errors_near): for scores that count only the pairs near a catch."""
+        errors (Profile.errors_grid_near): for scores that count only the pairs near a catch."""
         p0, v0 = self.launch_state(np.atleast_2d(theta))
-        return self.profile.errors_near(p0, v0, self.gravity_mps2, positions, hands, radius_m)
+        return self.profile.errors_grid_near(p0, v0, self.gravity_mps2, positions, hands, radius_m)
 
     def predict_with_gradients(self, u, positions, hands) -> tuple:
         """(distance M x N m, angle M x N deg, their derivatives M x N x n by the free unit coordinates u (M x n))
