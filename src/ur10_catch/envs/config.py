@@ -61,7 +61,7 @@ class EnvConfig:
     action: ActionScale = field(default_factory=ActionScale)
     reward: RewardConfig = field(default_factory=RewardConfig)
     max_distance_m: float = 5.0       # the distance reading is clipped to [0, max_distance_m]
-    max_moves: int = 1000             # the moves counter is clipped to [0, max_moves]
+    moves_observed_max: int = 1000    # the observation's moves counter is clipped to [0, this] (not the budget)
 
     def __post_init__(self):
         for name, value, choices in (("profile", self.profile, tuple(PROFILES)), ("control", self.control, CONTROLS),
@@ -70,8 +70,8 @@ class EnvConfig:
                 raise ConfigError(f"{name} must be one of {', '.join(choices)}, got {value!r}")
         NoiseConfig(self.distance_noise_m, self.angle_noise_deg)   # raises ConfigError for a bad deviation
         _positive("max_distance_m", self.max_distance_m)
-        if not (isinstance(self.max_moves, int) and self.max_moves > 0):
-            raise ConfigError(f"max_moves must be an integer above 0, got {self.max_moves!r}")
+        if not (isinstance(self.moves_observed_max, int) and self.moves_observed_max > 0):
+            raise ConfigError(f"moves_observed_max must be an integer above 0, got {self.moves_observed_max!r}")
 
     @property
     def noise(self) -> NoiseConfig:

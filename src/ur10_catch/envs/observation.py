@@ -39,7 +39,7 @@ def fields(config: EnvConfig, model: Ur10Model) -> tuple:
         Field("hand", 3, "unit vector, base", (-1.0,) * 3, (1.0,) * 3),
         Field("joints_rad", 6, "rad, shoulder_pan ... wrist_3", model.lower, model.upper),
         Field("previous_action", 6, "the last action, [-1, 1]", (-1.0,) * 6, (1.0,) * 6),
-        Field("moves", 1, "moves so far this episode", (0.0,), (float(config.max_moves),)),
+        Field("moves", 1, "moves so far this episode", (0.0,), (float(config.moves_observed_max),)),
     )
 
 
