@@ -11,7 +11,7 @@ import numpy as np
 from ..exceptions import ShuttingDown, ThrowInterrupted
 from .arm import Arm
 from .feedback import Feedback
-from .player import Log, Strategy, ThrowOver, TrackedArm
+from .strategy_contract import Log, Strategy, ThrowOver, TrackedArm
 
 
 @dataclass

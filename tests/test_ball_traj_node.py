@@ -7,7 +7,7 @@ import io
 import pytest
 
 pytest.importorskip("rospy", reason="ball_traj's question is asked by a ROS node (make test-compat runs without ROS)")
-from ur10_catch.ros.course_mode import QUESTION, ask
+from ur10_catch.ros.ball_traj_node import QUESTION, ask
 
 
 class Terminal(io.StringIO):
