@@ -258,7 +258,7 @@ def test_closest_approach_equals_main_s_on_every_kind_of_candidate():
 
 
 def test_cubic_roots_equal_main_s_in_both_branches():
-    from ur10_catch.game.feedback import cubic_real_roots
+    from oracles import cubic_real_roots
     rng = np.random.default_rng(12)
     a = rng.normal(0.0, 2.0, (200, 1)) * rng.choice([1.0, 1e-6, 0.0], (200, 1))
     b, c = rng.normal(0.0, 2.0, (2, 200, 50)) * rng.choice([1.0, 1e-6, 0.0], (2, 200, 50))
@@ -273,7 +273,9 @@ def test_cubic_roots_equal_main_s_in_both_branches():
 def test_extreme_roots_are_the_polished_least_and_greatest_well_inside_the_candidates_margin():
     """cubic_extreme_roots against cubic_real_roots' polished roots: on the coursework's closest-approach
     cubics (times in samples of 10 ms) within a tenth of CANDIDATE_MARGIN, near double roots too."""
-    from ur10_catch.game.feedback import cubic_extreme_roots, cubic_real_roots
+    from oracles import cubic_real_roots
+
+    from ur10_catch.game.feedback import cubic_extreme_roots
     from ur10_catch.game.profiles import CANDIDATE_MARGIN, COURSEWORK
     rng = np.random.default_rng(13)
     p0, v = coursework_flights(rng, 4000)
@@ -340,7 +342,9 @@ def test_errors_near_are_the_arrays_where_near_and_inf_only_where_far(radius_m):
 
 
 def test_errors_pairs_equal_the_arrays_bit_for_bit():
-    from ur10_catch.game.feedback import errors_grid, errors_pairs
+    from oracles import errors_pairs
+
+    from ur10_catch.game.feedback import errors_grid
     rng = np.random.default_rng(32)
     p0, v = flights(rng, 200)
     q, h = points_for(rng, p0, v, 60), unit_hands(rng, 60)

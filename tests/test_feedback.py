@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from oracles import closest_time
 from scipy.spatial.transform import Rotation
 
 from ur10_catch.config import CatchConfig
-from ur10_catch.game.feedback import closest_time
 from ur10_catch.game.profiles import EXACT
 from ur10_catch.game.throws import Throw, ThrowSampler
 from ur10_catch.robot.transforms import Pose

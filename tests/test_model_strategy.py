@@ -4,11 +4,11 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from oracles import catch_scores, closest_time
 
 from ur10_catch.bench.suite import throw_from_list
 from ur10_catch.config import CatchConfig, NoiseConfig, ThrowConfig
 from ur10_catch.game.arm import InProcessArm
-from ur10_catch.game.feedback import closest_time
 from ur10_catch.game.profiles import COURSEWORK, EXACT, ExactProfile
 from ur10_catch.game.runner import run_throw, run_throws
 from ur10_catch.game.throws import Throw, launch_velocity
@@ -305,7 +305,7 @@ def test_first_move_is_the_posterior_best_reachable_candidate(scene):
     choice = choose_catch(posterior, aim, q_now, CATCH, config)
     assert choice.target is not None and choice.score > 0.0
     times, points, hands = candidate_poses(posterior, config)
-    scores = posterior.catch_scores(points, hands, CATCH, config.soft, config.score_particles)
+    scores = catch_scores(posterior, points, hands, CATCH, config.soft, config.score_particles)
     assert choice.score == pytest.approx(np.max(scores[[aim.first_catch([p], [h], [t], q_now) is not None
                                                          for t, p, h in zip(times, points, hands)]]))
     assert choice.score > np.median(scores)   # the choice matters: most candidates score less

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from oracles import catch_scores
 
 from ur10_catch.config import CatchConfig, NoiseConfig
 from ur10_catch.game.error_gradients import errors_with_gradients
@@ -146,7 +147,7 @@ def test_posterior_projects_exact_readings_only():
     assert np.max(np.abs(d - [r.distance_m for r in exact.readings])) < 1e-3
     t = 0.3
     position, velocity = THROW.position(t), THROW.velocity(t)
-    score = exact.catch_scores(position[None], (velocity / np.linalg.norm(velocity))[None], CatchConfig(), 0.3, 250)
+    score = catch_scores(exact, position[None], (velocity / np.linalg.norm(velocity))[None], CatchConfig(), 0.3, 250)
     assert score[0] > 0.0
 
 

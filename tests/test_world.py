@@ -6,6 +6,7 @@ import re
 
 import numpy as np
 import pytest
+from oracles import pose_list
 from scipy.spatial.transform import Rotation
 
 from ur10_catch.config import CatchConfig
@@ -26,9 +27,9 @@ SOMEWHERE = np.array([-1.2, -1.4, 1.5, -1.7, -1.5708, 0.4])  # where the world i
 def snapshot(world) -> dict:
     """Everything a refusal must leave alone (the move counters apart)."""
     return {
-        "joints": world.joints.copy(), "pose": world.pose.as_list(), "feedback": world.feedback,
+        "joints": world.joints.copy(), "pose": pose_list(world.pose), "feedback": world.feedback,
         "sim_time_s": world.sim_time_s, "throw": world.throw.as_array(), "catches": world.catches,
-        "throws": world.throws, "shown": world.scene.link_pose("tool0").as_list(),
+        "throws": world.throws, "shown": pose_list(world.scene.link_pose("tool0")),
     }
 
 
@@ -104,7 +105,7 @@ def test_refused_move_leaves_the_world_as_it_was(moved, case):
     assert moved.moves == moves + 1 and moved.refused == refused + 1
     assert_unchanged(before, snapshot(moved))
     np.testing.assert_array_equal(result.joints, before["joints"])
-    assert result.pose.as_list() == before["pose"] and result.feedback == before["feedback"]
+    assert pose_list(result.pose) == before["pose"] and result.feedback == before["feedback"]
 
 
 @pytest.mark.parametrize("stage", ["plan", "path check", "motion rules"])

@@ -7,10 +7,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..backports import broadcast_shapes, cbrt
+from ..backports import cbrt
 from ..config import CatchConfig
 from ..robot.transforms import Pose
-from .throws import Throw, fall_time
+from .throws import fall_time
 
 # Throws x poses per block of errors_grid, so that a block's M x N temporaries (8 bytes an element) stay in
 # the cache. Measured (best of 5, tools/speed.py errors' inputs): 250 x 160 took 7.5 ms in blocks of 10240,
@@ -69,18 +69,10 @@ def feedback_of(distance_m: float, angle_deg: float, catch: CatchConfig) -> Feed
     return Feedback(distance_m, angle_deg, bool(caught(distance_m, angle_deg, catch)))
 
 
-def cubic_real_roots(a, b, c) -> np.ndarray:
-    """Real roots (3 x ...; NaN where absent) of t^3 + a t^2 + b t + c, in closed form, Newton-polished."""
-    shape = broadcast_shapes(np.shape(a), np.shape(b), np.shape(c))
-    first, three, others = _cubic_roots(*(np.reshape(x, (-1, 1)) for x in np.broadcast_arrays(a, b, c)))
-    roots = np.full((3, first.size), np.nan)
-    roots[0], roots[1:, three] = first.ravel(), others
-    return roots.reshape((3,) + shape)
-
-
 def _cubic_roots(a, b, c) -> tuple:
-    """cubic_real_roots for a (M x 1) and b, c (M x N), sparse: the first root (M x N), the flat indices
-    (K) of the cubics with three real roots, and their other two roots (2 x K).
+    """The real roots of t^3 + a t^2 + b t + c (closed form, Newton-polished) for a (M x 1) and b, c (M x N),
+    sparse: the first root (M x N), the flat indices (K) of the cubics with three real roots, and their other
+    two roots (2 x K).
 
     Each branch's transcendental functions (most of the cost) are taken only where it applies and the
     other two roots polished only where they exist; flat indices gather and scatter much faster than
@@ -98,9 +90,9 @@ def _cubic_roots(a, b, c) -> tuple:
 
 def cubic_extreme_roots(a, b, c) -> np.ndarray:
     """The least and the greatest real root (2 x ..., equal where only one is real) of t^3 + a t^2 + b t + c,
-    in closed form, not polished: within about 1e-9 s of cubic_real_roots' on the closest-approach cubics,
+    in closed form, not polished: within about 1e-9 s of _cubic_roots' on the closest-approach cubics,
     2e-6 s where two roots nearly meet (and either is ill-conditioned), for callers whose margin is far
-    wider (CourseworkProfile's candidate samples). A cos and the Newton steps fewer than cubic_real_roots,
+    wider (CourseworkProfile's candidate samples). A cos and the Newton steps fewer than _cubic_roots,
     whose middle root such callers do not need."""
     shape = np.broadcast(a, b, c).shape
     a, b, c = (np.reshape(x, -1) for x in np.broadcast_arrays(a, b, c))
@@ -344,7 +336,7 @@ def errors_scalar(p0: list, v: list, q: list, h: list, g: float) -> tuple:
 
 
 def _cubic_roots_one(a: float, b: float, c: float) -> tuple:
-    """cubic_real_roots for one cubic, as floats (NaN where absent)."""
+    """_cubic_roots' three roots of one cubic, as floats (NaN where absent)."""
     p = b - a * a / 3.0
     q = (2.0 * a * a / 27.0 - b / 3.0) * a + c
     disc = q * q / 4.0 + p * p * p / 27.0
@@ -383,18 +375,6 @@ def _errors_block(p0, v, gravity_mps2: float, q, h) -> tuple:
     return distance, _angle(v[:, 0:1], v[:, 1:2], v[:, 2:3] - gravity_mps2 * t, h[:, 0], h[:, 1], h[:, 2])
 
 
-def errors_pairs(launch_points, velocities, gravity_mps2: float, points, hands) -> tuple:
-    """errors() of K (throw, pose) pairs: launch points, velocities, tool positions, hands K x 3 each; the
-    distances (K, m) and angles (K, deg) are errors_grid's for the same throw and pose, bit for bit."""
-    p0, v = np.atleast_2d(launch_points), np.atleast_2d(velocities)
-    q, h = np.atleast_2d(np.asarray(points, dtype=float)), np.atleast_2d(np.asarray(hands, dtype=float))
-    r = [p0[:, i:i + 1] - q[:, i:i + 1] for i in range(3)]                            # K x 1 each, m
-    vx, vy, vz = v[:, 0:1], v[:, 1:2], v[:, 2:3]
-    t, distance = _closest(*r, vx, vy, vz, fall_time(p0[:, 2:3], vz, gravity_mps2), gravity_mps2)
-    angle = _angle(vx, vy, vz - gravity_mps2 * t, h[:, 0:1], h[:, 1:2], h[:, 2:3])
-    return distance[:, 0], angle[:, 0]
-
-
 def errors_grid_near(launch_points, velocities, gravity_mps2: float, points, hands, radius_m: float) -> tuple:
     """errors_grid's (M x N) where a flight may pass within ``radius_m`` of a point (may_pass_within), and
     inf for both errors elsewhere: the same figures where they are near, for the work of the near pairs."""
@@ -423,8 +403,3 @@ def _angle(vx, vy, wz, hx, hy, hz) -> np.ndarray:
     np.clip(cos, -1.0, 1.0, out=cos)
     return np.degrees(np.arccos(cos, out=cos), out=cos)
 
-
-def closest_time(throw: Throw, point) -> float:
-    """The time (s) in [0, flight time] at which the object is nearest ``point`` (m), exactly."""
-    t, _ = closest_approach(throw.launch_point, throw.launch_velocity, throw.gravity_mps2, point)
-    return float(t[0, 0])

@@ -32,10 +32,6 @@ class Pose:
         """The hand vector: tool0's +z axis in base (unit)."""
         return quat_to_matrix(self.orientation)[:, 2]
 
-    def as_list(self) -> list:
-        """[x, y, z, qx, qy, qz, qw] as plain floats."""
-        return [float(v) for v in (*self.position, *self.orientation)]
-
 
 def checked_pose(position, orientation) -> Pose:
     """A Pose from raw numbers, normalising the quaternion; refuses NaN/inf and a zero or subnormal quaternion.

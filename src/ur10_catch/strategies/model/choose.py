@@ -26,7 +26,7 @@ from .posterior import Posterior, systematic
 class ChoiceConfig:
     """``flights`` particles (drawn by weight, distinct) give ``points`` catch poses each, from the launch
     down to ``min_height_m``; scores are taken over ``score_particles`` particles, a catch inside both
-    thresholds by ``soft`` of them scoring fully (see Posterior.catch_scores)."""
+    thresholds by ``soft`` of them scoring fully (see Posterior.catch_matrix)."""
 
     flights: int = 16
     points: int = 10

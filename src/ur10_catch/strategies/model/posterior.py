@@ -244,12 +244,6 @@ class Posterior:
             return 0.0
         return float(np.sqrt(-2.0 * np.max(self.cloud.loglik) / (2 * len(self.readings))))
 
-    def catch_scores(self, positions, hands, catch: CatchConfig, soft: float, sample: int) -> np.ndarray:
-        """Posterior catch score of N tool poses: the weighted mean over (up to ``sample``) particles of
-        clip(min(1 - d / d_max, 1 - a / a_max) / soft, 0, 1): 1 well inside both thresholds, 0 outside."""
-        w, _, caught = self.catch_matrix(positions, hands, catch, soft, sample)
-        return w @ caught
-
     def scoring_particles(self, sample: int) -> tuple:
         """(weights, thetas) of up to ``sample`` particles drawn by weight (reproducibly), each distinct one
         once with its draws' weight: what scores use (a resampled cloud repeats particles)."""
