@@ -45,6 +45,11 @@ class ThrowRecord:
         return cls(**fields_by_name)
 
 
+def trace_row(distance_m: float, angle_deg: float, position) -> list:
+    """One row of a record's ``trace``: the reading after a move and where tool0 was (x, y, z m), floats."""
+    return [float(distance_m), float(angle_deg), *map(float, position)]
+
+
 def run_throw(strategy: Strategy, arm: Arm, max_moves: int, index: int = 0) -> ThrowRecord:
     """Let ``strategy`` work on the current throw until it is caught or ``max_moves`` moves are spent."""
     tracked = TrackedArm(arm, max_moves)
@@ -55,7 +60,7 @@ def run_throw(strategy: Strategy, arm: Arm, max_moves: int, index: int = 0) -> T
         pass
     wall = time.perf_counter() - start
     last = tracked.feedback()
-    trace = [[r.feedback.distance_error_m, r.feedback.angular_error_deg, *map(float, r.pose.position)]
+    trace = [trace_row(r.feedback.distance_error_m, r.feedback.angular_error_deg, r.pose.position)
              for r in tracked.log.results]
     return ThrowRecord(index, strategy.name, tracked.caught_throw, tracked.log.moves, tracked.log.refused,
                        tracked.log.sim_time_s, wall, tracked.log.move_wall_s, last.distance_error_m,

@@ -17,7 +17,7 @@ import rosbag
 
 from ..bench.plots import PlotOptions, errors_by_move, throw_3d
 from ..game.profiles import DEFAULT_PROFILE, profile_named
-from ..game.runner import ThrowRecord
+from ..game.runner import ThrowRecord, trace_row
 from ..game.sim_config import SimConfig
 
 FEEDBACK, THROW = "/feedback", "/debug/throw"
@@ -45,8 +45,8 @@ def read_records(path: Path) -> list:
 def _record(index: int, readings: list, throw) -> ThrowRecord:
     """The bench's record of one throw's readings: the first is the start, every later one a move."""
     moves = readings[1:]
-    trace = [[m.distance_error, m.angular_error, m.tool_pose.position.x, m.tool_pose.position.y,
-              m.tool_pose.position.z] for m in moves]
+    trace = [trace_row(m.distance_error, m.angular_error, (m.tool_pose.position.x, m.tool_pose.position.y,
+                                                          m.tool_pose.position.z)) for m in moves]
     last = readings[-1]
     wall = readings[-1].header.stamp.to_sec() - readings[0].header.stamp.to_sec()
     return ThrowRecord(index=index, strategy=NAME, caught=any(m.caught for m in readings), moves=len(moves),
