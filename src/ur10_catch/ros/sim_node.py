@@ -35,20 +35,11 @@ from ..viz.gui_drawing import GuiDrawing
 from ..viz.readings import ThrowReading, ThrowReadings
 from . import conversions, markers, params
 from .node_threads import FAULT_STATUS, NodeThreads
+from .publish_schedule import PublishRound, PublishSchedule
 from .throttle import ThrottledLog
 
 SCRIPT_TOPIC = "/ur_hardware_interface/script_command"   # the UR ROS driver's URScript topic
 MARKER_PERIOD_S = 0.05     # /catch_markers at most this often (s); the last change always goes out
-# The state topics after changes at most this often (s; 200 Hz, above the UR driver's 125 Hz /joint_states):
-# a move's publishes cost about as much as the move, so a client moving 1000 times a second gets the latest
-# state each 5 ms rather than every state; a single move still goes out at once.
-CHANGE_PERIOD_S = 0.005
-# Moves in a run (changes come within a period and are still coming at its end): the round waits for them to
-# pause for CHANGE_QUIET_S, up to CHANGE_MAX_DELAY_S past the period: a client moving flat out gets the state
-# every 50 ms (publishing was most of what ROS cost it per move), one that waits for the topics after each
-# move pauses, so it gets them at the period's end as before.
-CHANGE_QUIET_S = 0.002
-CHANGE_MAX_DELAY_S = 0.05
 CHANGES_KEPT = 1000        # changes waiting for /feedback (a bound, never reached at any real move rate)
 # Refused moves on rosout at most once a second (s), the first at once, then with the count of those left out:
 # a line on rosout costs about 1 ms (two whole moves), and a search refused often paid it on every refusal.
@@ -75,9 +66,8 @@ class _State(NamedTuple):
 class ThrowSimNode:
     """The catch game over ROS. Moves are served one at a time; state goes out on latched topics.
 
-    Publishers (latched; after every change the topics it changed (a new throw: all), at most every
-    CHANGE_PERIOD_S with the latest state (moves in a run: when they pause, at least every CHANGE_MAX_DELAY_S),
-    and all republished at ~publish_rate):
+    Publishers (latched; after every change the topics it changed (a new throw: all), coalesced as
+    publish_schedule says, and all republished at ~publish_rate):
         /distance_error (std_msgs/Float64, m), /angular_error (std_msgs/Float64, deg),
         /caught (std_msgs/Bool), /throw_id (std_msgs/UInt32: throws drawn so far),
         /ee_pose (geometry_msgs/PoseStamped, base),
@@ -126,7 +116,7 @@ class ThrowSimNode:
         self._readings = ThrowReadings()      # the publisher thread's own
         self._drawn = None                            # the last state in self._readings
         self._markers_stale, self._next_markers = False, 0.0
-        self._first_change_s = None                   # monotonic s of the first change not yet sent
+        self._schedule = PublishSchedule(1.0 / self.options.publish_rate_hz, 1.0 / self.options.joint_state_rate_hz)
         self._sent = {}                               # topic key -> the value last published on it
         self._refusals = ThrottledLog(rospy.loginfo, REFUSAL_LOG_PERIOD_S)   # refused moves, on rosout
         self._hazards = ThrottledLog(rospy.logwarn, REFUSAL_LOG_PERIOD_S)    # moves a real UR10 would stop
@@ -272,9 +262,7 @@ class ThrowSimNode:
         """Capture the state for the topics and wake the publisher (call with the lock held)."""
         w = self.world
         self._state = _State(w.feedback, w.pose, w.throws, w.throw, rospy.Time.now())
-        self._last_change_s = time.monotonic()
-        if self._first_change_s is None:     # the first change the next round will carry
-            self._first_change_s = self._last_change_s
+        self._schedule.changed()
         self._changes.append(self._state)
         if self._ledger is not None:
             self._ledger.note(w)
@@ -284,64 +272,39 @@ class ThrowSimNode:
         self._wake.set()
 
     def _publish_loop(self) -> None:
-        """The housekeeping thread: the state topics soon after every change (coalesced: at most one round
-        every CHANGE_PERIOD_S, held while moves come in a run, always with the latest state, the last change
-        never left out) and at
-        ~publish_rate otherwise, /joint_states at ~joint_state_rate too, and the next throw after a catch's
-        pause; services never wait on it (it reads the last captured state without the lock)."""
-        state_period, joint_period = 1.0 / self.options.publish_rate_hz, 1.0 / self.options.joint_state_rate_hz
-        next_state = next_joints = time.monotonic()
-        next_change = 0.0          # monotonic s from which the next change may go out
-        published_throw, dirty = None, False
+        """The housekeeping thread: the state topics as the PublishSchedule says (soon after every change,
+        coalesced, and at ~publish_rate otherwise), /joint_states at ~joint_state_rate, and the next throw
+        after a catch's pause; services never wait on it (it reads the last captured state without the lock)."""
+        schedule = self._schedule
         while not rospy.is_shutdown():
             pending = self._rethrow
-            due = min(next_state, next_joints, self._change_due(next_change) if dirty else np.inf,
-                      pending[0] if pending is not None else np.inf)
-            dirty = self._wait(due, dirty, next_change)
+            seconds, wakeable = schedule.nap(pending[0] if pending is not None else np.inf)
+            schedule.woke(self._wake.wait(timeout=seconds) if wakeable else self._slept(seconds))
+            if schedule.dirty:   # cleared only when seen: a change coming after the look stays for the next one
+                self._wake.clear()
             self._rethrow_if_due()
-            state, now = self._state, time.monotonic()   # read after the wake is cleared: no change is missed
-            send = dirty and now >= self._change_due(next_change)
+            state = self._state   # read after the wake is cleared: no change is missed
+            due = schedule.round(state.throw_id)
             try:
-                if send:
-                    self._first_change_s = None
-                    self._publish_changes()
-                    dirty, next_change = False, now + CHANGE_PERIOD_S
-                self._publish_markers(now)
-                tick, new_throw = now >= next_state, state.throw_id != published_throw
-                if send or tick:
-                    self._publish(state, everything=tick or new_throw, reveal=new_throw)
-                    published_throw = state.throw_id
-                    next_state = now + state_period if tick or new_throw else next_state
-                joints_due = now >= next_joints
-                if send or joints_due:
-                    self._publish_joints(everything=joints_due)
-                    next_joints = max(next_joints + joint_period, now) if joints_due else next_joints
+                self._publish_round(due, state)
             except rospy.ROSException:    # the topics close as rospy shuts down (Ctrl-C): end quietly
                 if rospy.is_shutdown() or rospy.core.is_shutdown_requested():
                     return
                 raise
 
-    def _change_due(self, next_change: float) -> float:
-        """When waiting changes may go out (monotonic s): at ``next_change``, the period's end; for moves in a
-        run, once they pause for CHANGE_QUIET_S, or CHANGE_MAX_DELAY_S past the period's end at the latest."""
-        first = self._first_change_s
-        if first is None or first >= next_change or time.monotonic() < next_change:
-            return next_change
-        return min(max(self._last_change_s + CHANGE_QUIET_S, next_change), next_change + CHANGE_MAX_DELAY_S)
+    def _slept(self, seconds: float) -> bool:
+        """Sleep ``seconds`` without being woken by changes; whether one came meanwhile."""
+        time.sleep(seconds)
+        return self._wake.is_set()
 
-    def _wait(self, due: float, dirty: bool, next_change: float) -> bool:
-        """Until ``due`` (monotonic s), or a change; whether a change is waiting. Before ``next_change``, or
-        with a change waiting, changes do not wake the thread (a wake is a thread switch during a move): it
-        sleeps to its next deadline and then looks."""
-        now = time.monotonic()
-        if dirty or now < next_change:
-            time.sleep(max((due if dirty else min(due, next_change)) - now, 0.0))
-            dirty = dirty or self._wake.is_set()
-        else:
-            dirty = self._wake.wait(timeout=max(due - now, 0.0))
-        if dirty:   # cleared only when seen: a change coming after the look stays for the next one
-            self._wake.clear()
-        return dirty
+    def _publish_round(self, due: PublishRound, state: _State) -> None:
+        if due.changes:
+            self._publish_changes()
+        self._publish_markers(due.now_s)
+        if due.state:
+            self._publish(state, everything=due.state_whole, reveal=due.reveal)
+        if due.joints:
+            self._publish_joints(everything=due.joints_whole)
 
     def _publish(self, state: _State, everything: bool, reveal: bool) -> None:
         """The state topics: all of them (a republishing tick, a new throw), else only those whose value a
