@@ -24,7 +24,10 @@ GRADING = REPO / "tests" / "grading"
 SETUP = REPO / "build" / "ws" / "devel" / "setup.bash"
 WORKERS = 2
 SPEED = 10
-ARGS = ["--seed", "3", "--throws", "2", "--speed", str(SPEED), "--time-limit", "150", "--hang-after", "40",
+# The bounds in program seconds: at x10 a program's start (CPU work, imports of rospy and tf) costs ten times
+# its seconds, 20-40 on a loaded machine and more on Debian 11's Python 3.9 in a chroot beside other builds; 100
+# keeps a slow start from reading as a hang (docs/grading.md, "How fast, and what bounds it").
+ARGS = ["--seed", "3", "--throws", "2", "--speed", str(SPEED), "--time-limit", "200", "--hang-after", "100",
         "--workers", str(WORKERS), "--entry", "catch.py", "--memory-mb", "1024", "--processes", "128",
         "--output-mb", "4", "--disk-mb", "64"]
 
@@ -125,7 +128,7 @@ def test_the_results_folder_holds_every_format(graded):
 def test_a_memory_hog_graded_alone_meets_the_memory_bound(tmp_path):
     """tests/grading/alone/memory_hog, graded on its own with a smaller bound and a longer hang bound: filling
     1 GiB is CPU work, which the dilated clock does not speed up, so on a loaded machine it took longer than
-    the class's 40 s hang bound at x10 (docs/grading.md, "The clock")."""
+    a 40 s hang bound at x10 (docs/grading.md, "The clock")."""
     out = tmp_path / "out"
     command = ["python3", "-m", "ur10_catch.grade", str(GRADING / "alone" / "memory_hog"), "--out", str(out),
                *ARGS[:ARGS.index("--hang-after")], "--hang-after", "600", "--memory-mb", "256"]
