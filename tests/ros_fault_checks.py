@@ -208,6 +208,47 @@ def test_an_error_in_a_node_thread_logs_fatal_and_ends_the_launch(launches, tmp_
     assert "REQUIRED process [throw_sim" in out and re.search(r"process has died \[pid \d+, exit code 1,", out), out
 
 
+SERVER = """
+import sys, time, rospy
+from std_srvs.srv import Trigger
+def handle(_request):
+    if sys.argv[1] == "fails":
+        raise RuntimeError("a handler's bug")
+    time.sleep(30)                                          # killed meanwhile
+rospy.init_node("server")
+rospy.Service("probe", Trigger, handle)
+print("SERVING", flush=True)
+rospy.spin()
+"""
+CALLER = """
+import rospy
+from std_srvs.srv import Trigger
+from ur10_catch.ros.arm_client import _answered_with_an_error
+rospy.init_node("caller")
+rospy.wait_for_service("/probe", 30)
+try:
+    rospy.ServiceProxy("/probe", Trigger)()
+except rospy.ServiceException as error:
+    print("ANSWERED" if _answered_with_an_error(error) else "LOST", flush=True)
+"""
+
+
+@pytest.mark.parametrize("server, told", [("fails", "ANSWERED"), ("killed", "LOST")])
+def test_a_server_s_error_is_told_from_a_lost_connection(launches, server, told):
+    """rospy raises both as ServiceException: the arm client tells them apart by how rospy raised them, a
+    handler's error (a bug there: the controller ends) from a connection lost mid-call (it reconnects)."""
+    port = free_port()
+    launches(["rosmaster", "--core", "-p", str(port)], "master", port)
+    serving = launches([sys.executable, "-c", SERVER, server], "server", port)
+    serving.wait_for(r"^SERVING")
+    caller = launches([sys.executable, "-c", CALLER], "caller", port)
+    if server == "killed":
+        time.sleep(2.0)                                     # the call is in the handler's sleep
+        os.killpg(serving.proc.pid, signal.SIGKILL)
+    assert caller.status(START_S) == 0, caller.output()
+    assert caller.output().split()[-1] == told, caller.output()
+
+
 def test_a_simulation_started_anew_is_reconnected_to(launches):
     port = free_port()
     launches(["rosmaster", "--core", "-p", str(port)], "master", port)

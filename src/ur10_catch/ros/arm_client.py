@@ -67,6 +67,13 @@ class _Latest:
             raise SimulationUnavailable(f"no {what} from the simulation within {timeout_s:.0f} s")
 
 
+def _answered_with_an_error(error: Exception) -> bool:
+    """Whether a failed call reached the service, which answered that its handler failed, rather than losing
+    the connection. rospy raises both as ServiceException: a lost connection while it handles the transport's
+    or the socket's error (the exception's context), the server's answer with none."""
+    return isinstance(error, rospy.ServiceException) and error.__context__ is None and error.__cause__ is None
+
+
 def _stop_if_shut_down() -> None:
     if rospy.is_shutdown():
         raise ShuttingDown("rospy is shutting down")
@@ -162,7 +169,7 @@ class RosArm(Arm):
             return self._proxies[name](*args)
         except (rospy.ServiceException, rospy.ROSSerializationException) as error:
             _stop_if_shut_down()
-            if "responded with an error" in str(error):
+            if _answered_with_an_error(error):
                 raise SimulationUnavailable(f"{self._name(name)} failed: {error}") from None
             self._reconnect(f"lost the connection to {self._name(name)} ({error})")
             raise ThrowInterrupted(f"lost the connection to the simulation ({error})") from None
