@@ -21,7 +21,7 @@ from ur10_catch.strategies.model.fit import FitConfig, TrajectoryFit
 from ur10_catch.strategies.model.forward import Reading, ThrowSpace
 from ur10_catch.strategies.model.posterior import Posterior, PosteriorConfig
 from ur10_catch.strategies.model.probes import ProbeConfig
-from ur10_catch.strategies.model.strategy import ModelConfig, ModelStrategy
+from ur10_catch.strategies.model.strategy import ModelConfig, ModelStrategy, Phase
 
 CATCH = CatchConfig()
 
@@ -164,6 +164,38 @@ def test_falls_back_to_local_search_when_no_throw_in_its_ranges_explains_the_rea
     assert any(line.startswith("FALLBACK") for line in lines)
     assert any(line.startswith("SEARCH") for line in lines)
     assert record.moves <= 25
+
+
+def phases_of_lines(config: ModelConfig, world, throws: int = 1, max_moves: int = 40) -> list:
+    """(phase name, log label) of every line a model strategy logs over ``throws`` throws, the phase as it
+    stands when the line is logged."""
+    seen = []
+    strategy = ModelStrategy(config, log=lambda line: seen.append(
+        (strategy.throw.phase.name, line.split(":")[0].split(" (")[0])))
+    run_throws(strategy, InProcessArm(world), throws=throws, max_moves=max_moves, log=lambda _line: None)
+    strategy.close()
+    return seen
+
+
+def test_phases_move_forward_probes_then_fit_then_search_when_no_particle_explains_the_readings(make_world):
+    wrong = ThrowConfig(x_range_m=(2.0, 2.2), speed_range_mps=(0.1, 0.2))
+    seen = phases_of_lines(ModelConfig(profile=ExactProfile(wrong), probes=ProbeConfig(initial=1)), make_world(seed=3))
+    order = [phase for phase, _ in seen]
+    assert order == sorted(order, key=[p.name for p in Phase].index)      # never back to an earlier phase
+    assert seen[:2] == [("PROBES", "START"), ("PROBES", "PROBE 1")]
+    assert "POSTERIOR" not in order                                        # no particle near 2 m away explains them
+    assert ("SEARCH", "FALLBACK") in seen and ("FIT", "FIT") in seen
+    assert {label for phase, label in seen if label == "SEARCH"} and all(
+        phase == "SEARCH" for phase, label in seen if label == "SEARCH")
+
+
+def test_the_posterior_chooses_attempts_until_they_run_out_then_the_fit_aims(make_world):
+    seen = phases_of_lines(ModelConfig(profile=EXACT, posterior_attempts=1), make_world(seed=5), throws=4)
+    attempts = [(phase, label) for phase, label in seen if label.startswith("CATCH ATTEMPT")]
+    assert attempts[0] == ("FIT", "CATCH ATTEMPT 1")          # the posterior's one attempt, logged as it ends
+    assert ("FIT", "CATCH ATTEMPT 2") in attempts               # a second attempt is the fit's
+    lines = phases_of_lines(ModelConfig(profile=EXACT), make_world(seed=5), throws=4)
+    assert {phase for phase, label in lines if label.startswith("CATCH ATTEMPT")} == {"POSTERIOR"}
 
 
 def test_probes_chosen_by_information_gain_come_first_when_asked(make_world):

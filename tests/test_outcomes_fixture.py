@@ -1,11 +1,7 @@
-"""Speed without changing a single outcome: a short default-suite bench, recorded from main 57ee01d as
-tests/data/bench_outcomes.json (the model's exact-profile records re-recorded when its posterior came to take
-exact readings by projection, when the projection came to move 150 points in 4 steps, and in 3 steps from
-a pool of 2500; the model's records on both profiles when its particles came to take 2 Metropolis moves a
-stage; greedy's and every suite unchanged), must come out the same (suites, moves, catches, errors and
-traces to 1e-9).
+"""Speed without changing a single outcome: a short default-suite bench, recorded as
+tests/data/bench_outcomes.json, must come out the same (suites, moves, catches, errors and traces to 1e-9).
 
-Regenerate (only when an outcome changes on purpose, and say so in the commit):
+Regenerate (only when an outcome changes on purpose, and say so in the commit and CHANGELOG.md):
 ``build/venv/bin/python tests/test_outcomes_fixture.py``.
 
 Outcomes are bit-sensitive (greedy turns an ulp into another throw), and the C library's math and a
@@ -15,8 +11,8 @@ that reason, elsewhere. Measured: Debian 12's own numpy 1.24.2 / scipy 1.10.1, a
 1.24.4 / scipy 1.10.1 / pybullet 3.2.5, reproduce it bit for bit; Noetic's numpy 1.17.4 (and Debian 11's
 1.19.5) do not: their wheels' OpenBLAS rounds 4 x 4 matrix products (1.17.4) and LAPACK's det / solve
 (both) differently in the last bit, and greedy turns that into other moves (make test-compat skips here).
-The CPU matters too: on one with AVX-512, numpy's AVX-512 loops gave sin, cos, arctan2 ... of arrays other last
-bits and this comparison failed, until ur10_catch/__init__.py came to turn those loops off (AVX2's are used).
+The CPU matters too: numpy's AVX-512 loops give sin, cos, arctan2 ... of arrays other last bits than its
+AVX2 loops, so ur10_catch/__init__.py turns the AVX-512 ones off.
 """
 
 from __future__ import annotations
