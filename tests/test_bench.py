@@ -17,7 +17,8 @@ from ur10_catch.bench.cli import main, options_from, parser
 from ur10_catch.bench.recording import RecordOptions, record_throw
 from ur10_catch.bench.ros_bench import Processes, RosBenchError, free_port, ros_environment
 from ur10_catch.bench.suite import throw_from_list
-from ur10_catch.bench.table import summarise_one
+from ur10_catch.bench.table import summarise, summarise_one
+from ur10_catch.game.runner import ThrowRecord
 from ur10_catch.strategies import STRATEGIES
 
 BASE = ["--strategies", "greedy", "--throws", "3", "--workers", "1", "--no-progress"]
@@ -93,8 +94,9 @@ def test_records_do_not_depend_on_the_worker_count(tmp_path, seed_11):
 
 
 def test_summary_figures():
-    records = [{"strategy": "s", "caught": m < 50, "moves": m, "refused": 1, "sim_time_s": m / 2.0,
-                "wall_time_s": m / 1000.0} for m in (10, 20, 30, 40, 100)]
+    records = [ThrowRecord(i, "s", caught=m < 50, moves=m, refused=1, sim_time_s=m / 2.0, wall_time_s=m / 1000.0,
+                           move_wall_time_s=0.0, distance_error_m=0.1, angular_error_deg=1.0)
+               for i, m in enumerate((10, 20, 30, 40, 100))]
     s = summarise_one("s", records)
     assert (s.caught, s.moves_median, s.moves_p95, s.moves_max, s.refused) == (4, 30, 100, 100, 5)
     assert s.sim_time_median_s == 15.0 and s.wall_ms_per_move == pytest.approx(1.0)
@@ -123,6 +125,24 @@ def test_report_embeds_table_and_plots(tmp_path):
         assert (tmp_path / "docs" / link).stat().st_size > 10_000
     for name, _, _ in results.RECORD_FIELDS:
         assert f"`{name}`" in text
+
+
+def test_a_document_s_records_read_back_as_throw_records_give_its_summary_and_throw(seed_11):
+    records = results.read_records(seed_11["records"])
+    assert all(type(r) is ThrowRecord for r in records)
+    assert [s.as_dict() for s in summarise(records, ["greedy"])] == seed_11["summary"]
+    assert [results.record_dict(r) for r in records] == seed_11["records"]
+    index = results.pick_throw(records)
+    assert results.throw_of(records, index) == seed_11["records"][index]["throw"]
+
+
+def test_a_ros_record_keeps_from_start_after_the_bench_s_fields():
+    record = results.RosThrowRecord(0, "greedy", True, 2, 0, 4.0, 0.1, 0.05, 0.01, 1.0, [], None, from_start=False)
+    written = results.record_dict(record)
+    assert list(written) == [*results.RECORD_KEYS, "from_start"] and written["from_start"] is False
+    assert results.read_records([written], results.RosThrowRecord) == [record]
+    with pytest.raises(ValueError, match="fields"):
+        results.read_records([written])          # a bench record has no from_start
 
 
 def test_recording_renders_the_throw(tmp_path, seed_11):

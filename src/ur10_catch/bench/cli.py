@@ -114,19 +114,19 @@ def _say(line: str = "") -> None:
     print(line, flush=True)
 
 
-def _pictures(args, options, doc, summaries):
+def _pictures(args, options, doc, records):
     images, recording = {}, None
     folder = Path(args.report) / "img" if args.report else (Path(args.plots) if args.plots else None)
     if folder is not None:
         from .plots import write_all
-        images = write_all(doc["records"], options.strategies, options.max_moves, folder, options.sim)
+        images = write_all(records, options.strategies, options.max_moves, folder, options.sim)
         if doc.get("sweep"):
             from .plots import sweep_plot
             images["sweep"] = sweep_plot(doc["sweep"]["cells"], options.strategies, folder / "sweep.png")
     if args.record:
         from .recording import record_throw
-        index = args.record_throw if args.record_throw is not None else results.pick_throw(doc["records"])
-        throw = throw_from_list(results.throw_of(doc["records"], index), options.sim.throw.gravity_mps2)
+        index = args.record_throw if args.record_throw is not None else results.pick_throw(records)
+        throw = throw_from_list(results.throw_of(records, index), options.sim.throw.gravity_mps2)
         recording = record_throw(options.strategies[0], throw, args.record, options.sim, options.max_moves, index,
                                  seed=options.seed, strategy_options=options.options_of(options.strategies[0]))
         _say(f"recording: {recording.path} ({recording.frames} frames, {options.strategies[0]} on throw {index})")
@@ -202,7 +202,7 @@ def run(args, command: str) -> int:
                            sweep_section)
     if args.json:
         _say(f"records: {results.write(args.json, doc)}")
-    images, recording = _pictures(args, options, doc, summaries)
+    images, recording = _pictures(args, options, doc, records)
     if args.report:
         table = markdown_table([], ros_text) if ros_text else None
         _say(f"report: {write_report(args.report, doc, summaries, images, table, recording)}")

@@ -32,7 +32,7 @@ class PlotOptions:
 
 
 def _by_strategy(records: list, strategies) -> dict:
-    return {name: [r for r in records if r["strategy"] == name] for name in strategies}
+    return {name: [r for r in records if r.strategy == name] for name in strategies}
 
 
 def _color(k: int):
@@ -54,8 +54,8 @@ def moves_distribution(records: list, strategies, max_moves: int, path: Path,
     bins = np.unique(np.geomspace(1, max_moves + 1, 40).astype(int))
     n = np.arange(1, max_moves + 1)
     for k, (name, mine) in enumerate(_by_strategy(records, strategies).items()):
-        moves = np.array([r["moves"] for r in mine])
-        caught = np.array([r["moves"] for r in mine if r["caught"]])
+        moves = np.array([r.moves for r in mine])
+        caught = np.array([r.moves for r in mine if r.caught])
         hist.hist(moves, bins=bins, histtype="step", lw=1.8, color=_color(k), label=f"{name} ({len(mine)} throws)")
         share = np.searchsorted(np.sort(caught), n, side="right") / max(1, len(mine))
         ecdf.step(n, 100 * share, where="post", color=_color(k), lw=1.8, label=name)
@@ -74,10 +74,10 @@ def errors_by_move(records: list, strategies, path: Path, sim: SimConfig = SimCo
     fig, (dist, ang) = plt.subplots(1, 2, figsize=options.size_in)
     styles = ("-", "--", ":", "-.")
     for k, (name, mine) in enumerate(_by_strategy(records, strategies).items()):
-        for j, r in enumerate(r for r in mine if r["index"] in options.error_throws):
-            trace = np.array(r["trace"]).reshape(-1, 5)
+        for j, r in enumerate(r for r in mine if r.index in options.error_throws):
+            trace = np.array(r.trace).reshape(-1, 5)
             moves = np.arange(1, len(trace) + 1)
-            label = f"{name}, throw {r['index']}" + ("" if r["caught"] else " (missed)")
+            label = f"{name}, throw {r.index}" + ("" if r.caught else " (missed)")
             style = dict(color=_color(k), ls=styles[j % len(styles)], lw=1.3, label=label)
             dist.plot(moves, trace[:, 0], **style)
             ang.plot(moves, trace[:, 1], **style)
@@ -98,7 +98,7 @@ def errors_by_move(records: list, strategies, path: Path, sim: SimConfig = SimCo
 def throw_3d(records: list, strategies, index: int, path: Path, sim: SimConfig = SimConfig(),
              options: PlotOptions = PlotOptions()) -> Path:
     """One throw in 3D (base, m): its trajectory, each strategy's tool path and catch point."""
-    mine = [r for r in records if r["index"] == index]
+    mine = [r for r in records if r.index == index]
     throw = throw_from_list(throw_of(records, index), sim.throw.gravity_mps2)
     flight = throw.position(np.linspace(0.0, throw.flight_time_s, options.trajectory_samples))
     start = kinematics.forward(np.array(sim.start_joints_rad))[:3, 3]
@@ -108,12 +108,12 @@ def throw_3d(records: list, strategies, index: int, path: Path, sim: SimConfig =
     ax.scatter(*throw.launch_point, color="k", marker="o", s=30, label="launch point")
     paths = [flight, start[None]]
     for k, name in enumerate(strategies):
-        for r in (r for r in mine if r["strategy"] == name):
-            tool = np.vstack([start, np.array(r["trace"]).reshape(-1, 5)[:, 2:]])
+        for r in (r for r in mine if r.strategy == name):
+            tool = np.vstack([start, np.array(r.trace).reshape(-1, 5)[:, 2:]])
             paths.append(tool)
             ax.plot(*tool.T, color=_color(k), lw=1.0, marker=".", ms=3,
-                    label=f"{name}: tool path, {r['moves']} moves")
-            if r["caught"]:
+                    label=f"{name}: tool path, {r.moves} moves")
+            if r.caught:
                 ax.scatter(*tool[-1], color=_color(k), marker="*", s=180, edgecolor="k",
                            label=f"{name}: catch point")
     _to_scale(ax, np.vstack(paths))

@@ -5,8 +5,11 @@ docs/benchmarks.md), writing and reading.
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
+
+from ..game.runner import ThrowRecord
 
 SCHEMA = "ur10_catch.bench/1"
 
@@ -56,10 +59,25 @@ RECORD_FIELDS = (
 RECORD_KEYS = tuple(name for name, _, _ in RECORD_FIELDS)
 
 
-def record_dict(record) -> dict:
-    """A ThrowRecord as a JSON-ready dict with exactly RECORD_KEYS, numbers as plain Python types."""
-    d = record.as_dict() if hasattr(record, "as_dict") else dict(record)
-    return {k: _plain(d[k]) for k in RECORD_KEYS}
+@dataclass
+class RosThrowRecord(ThrowRecord):
+    """A throw's record over ROS (``ros.records``): also whether the arm got back to the start joints
+    before the throw."""
+
+    from_start: bool = True
+
+
+def record_dict(record: ThrowRecord) -> dict:
+    """A ThrowRecord as a JSON-ready dict: RECORD_KEYS, then a subclass's own fields (a RosThrowRecord's
+    from_start), numbers as plain Python types."""
+    d = record.as_dict()
+    return {k: _plain(d[k]) for k in (*RECORD_KEYS, *(k for k in d if k not in RECORD_KEYS))}
+
+
+def read_records(dicts: list, kind: type = ThrowRecord) -> list:
+    """The records of a document's ``records`` list as ``kind`` (ThrowRecord, or RosThrowRecord for
+    ``ros.records``): every field, no other key."""
+    return [kind.from_dict(d) for d in dicts]
 
 
 def _plain(value):
@@ -115,13 +133,13 @@ def read(path) -> dict:
 
 
 def pick_throw(records: list) -> int:
-    """The first suite index that every strategy in ``records`` (dicts) caught; else the first index."""
-    caught, indices = {}, sorted({r["index"] for r in records})
+    """The first suite index that every strategy in ``records`` (ThrowRecords) caught; else the first index."""
+    caught, indices = {}, sorted({r.index for r in records})
     for r in records:
-        caught.setdefault(r["index"], []).append(bool(r["caught"]))
+        caught.setdefault(r.index, []).append(bool(r.caught))
     return next((i for i in indices if all(caught[i])), indices[0])
 
 
 def throw_of(records: list, index: int) -> list:
-    """The [x0, y0, z0, vx, vy, vz] of suite throw ``index``, from the records (dicts)."""
-    return next(r["throw"] for r in records if r["index"] == index)
+    """The [x0, y0, z0, vx, vy, vz] of suite throw ``index``, from the records (ThrowRecords)."""
+    return next(r.throw for r in records if r.index == index)

@@ -26,7 +26,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ..exceptions import Ur10CatchError
+from ..game.runner import ThrowRecord
 from .options import BenchOptions
+from .results import RosThrowRecord, read_records, record_dict
 from .suite import throw_to_list
 from .table import summarise_one
 from .worker import run_suite
@@ -151,7 +153,7 @@ def _client(procs: Processes, strategy: str, options: BenchOptions, ros: RosOpti
             raise RosBenchError(f"the ROS client for {strategy} failed (status {status}):\n"
                                 f"{procs.tail(f'client_{strategy}')}\n-- throw_sim log:\n"
                                 f"{procs.tail(f'throw_sim_{strategy}')}")
-        return json.loads(out.read_text())
+        return read_records(json.loads(out.read_text()), RosThrowRecord)
     finally:
         procs.stop(sim)
 
@@ -176,25 +178,21 @@ def run_ros(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
                     found[name] = error
                     continue
                 for r in records:
-                    r["throw"] = throw_to_list(suite[r["index"]])
+                    r.throw = throw_to_list(suite[r.index])
                 found[name] = records
             return found
         finally:
             procs.stop_all()
 
 
-def _same(a: dict, b) -> bool:
-    return bool(a["caught"]) == bool(b.caught) and a["moves"] == b.moves and a["refused"] == b.refused
+def _same(a: ThrowRecord, b: ThrowRecord) -> bool:
+    return bool(a.caught) == bool(b.caught) and a.moves == b.moves and a.refused == b.refused
 
 
 def move_call_ms(records: list) -> float:
     """Mean wall time (ms) inside the arm's move calls per move: the strategy's thinking left out."""
-    moves = sum(_get(r, "moves") for r in records)
-    return 1000.0 * sum(_get(r, "move_wall_time_s") for r in records) / max(1, moves)
-
-
-def _get(record, key):
-    return record[key] if isinstance(record, dict) else getattr(record, key)
+    moves = sum(r.moves for r in records)
+    return 1000.0 * sum(r.move_wall_time_s for r in records) / max(1, moves)
 
 
 def _row(name: str, throws: int, there: list, before: list, after: list) -> dict:
@@ -245,7 +243,7 @@ def compare(options: BenchOptions, ros: RosOptions, suite: list) -> dict:
         mine = [[r for r in run if r.strategy == name] for run in local]
         rows.append(_median_row([_row(name, throws, there[name], mine[i], mine[i + 1])
                                  for i, there in enumerate(over_ros)]))
-    return {"throws": throws, "records": records, "comparison": rows}
+    return {"throws": throws, "records": [record_dict(r) for r in records], "comparison": rows}
 
 
 def failures(section: dict) -> list:

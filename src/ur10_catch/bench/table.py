@@ -39,27 +39,24 @@ class StrategySummary:
 
 
 def summarise_one(name: str, records: list) -> StrategySummary:
-    """The summary of one strategy's records (ThrowRecord or dicts of the JSON schema)."""
-    get = (lambda r, k: r[k]) if isinstance(records[0], dict) else getattr
-    moves = np.array([get(r, "moves") for r in records])
-    wall = np.array([get(r, "wall_time_s") for r in records])
+    """The summary of one strategy's records (ThrowRecords; a document's read back by results.read_records)."""
+    moves = np.array([r.moves for r in records])
+    wall = np.array([r.wall_time_s for r in records])
     return StrategySummary(
-        strategy=name, throws=len(records), caught=int(sum(bool(get(r, "caught")) for r in records)),
+        strategy=name, throws=len(records), caught=int(sum(bool(r.caught) for r in records)),
         moves_total=int(moves.sum()), moves_median=float(np.median(moves)),
         moves_p95=int(percentile_inverted_cdf(moves, 95)), moves_max=int(moves.max()),
-        sim_time_median_s=float(np.median([get(r, "sim_time_s") for r in records])),
+        sim_time_median_s=float(np.median([r.sim_time_s for r in records])),
         wall_ms_per_move=1000.0 * float(wall.sum()) / max(1, int(moves.sum())),
         wall_ms_per_throw_median=1000.0 * float(np.median(wall)),
-        refused=int(sum(get(r, "refused") for r in records)))
+        refused=int(sum(r.refused for r in records)))
 
 
 def summarise(records: list, strategies) -> list:
     """One StrategySummary per strategy, in the order given (strategies without records are left out)."""
-    def name_of(r):
-        return r["strategy"] if isinstance(r, dict) else r.strategy
     out = []
     for name in strategies:
-        mine = [r for r in records if name_of(r) == name]
+        mine = [r for r in records if r.strategy == name]
         if mine:
             out.append(summarise_one(name, mine))
     return out

@@ -57,15 +57,14 @@ def _record(index: int, readings: list, throw) -> ThrowRecord:
 
 def write_plots(records: list, folder: Path, profile: str = DEFAULT_PROFILE.name) -> list:
     """The plots of ``records`` (ThrowRecords) into ``folder``; the 3D view of the first revealed throw with
-    moves. The plots draw the bench's JSON records: each record's ``as_dict``."""
+    moves."""
     folder, sim = Path(folder), SimConfig(profile=profile_named(profile))
     moved = [r for r in records if r.moves]
     options = replace(PlotOptions(), error_throws=tuple(r.index for r in moved))
-    drawn = [r.as_dict() for r in moved]
-    written = [errors_by_move(drawn, [NAME], folder / "errors_by_move.png", sim, options)]
+    written = [errors_by_move(moved, [NAME], folder / "errors_by_move.png", sim, options)]
     shown = next((r for r in moved if r.throw is not None), None)
     if shown is not None:
-        written.append(throw_3d(drawn, [NAME], shown.index, folder / "throw_3d.png", sim, options))
+        written.append(throw_3d(moved, [NAME], shown.index, folder / "throw_3d.png", sim, options))
     return written
 
 

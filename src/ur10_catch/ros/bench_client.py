@@ -2,8 +2,8 @@
 
 Started by ``ur10_catch.bench.ros_bench`` as ``python -m ur10_catch.ros.bench_client ...`` in the ROS
 environment. Each throw starts from the start joints (a ``/move_joints`` that is not counted), like the
-in-process bench, so both see the same throws from the same pose; the records (the bench's JSON schema,
-without the throw, which the client never sees) go to ``--out``. Exit status 3: the simulation never
+in-process bench, so both see the same throws from the same pose; the records (RosThrowRecords as the
+bench's JSON, without the throw, which the client never sees) go to ``--out``. Exit status 3: the simulation never
 came up, or was lost or restarted mid-run (the message says which service or topic, or what happened).
 """
 
@@ -16,6 +16,7 @@ import sys
 import rospy
 from sensor_msgs.msg import JointState
 
+from ..bench.results import RosThrowRecord, record_dict
 from ..exceptions import SimulationUnavailable, ThrowInterrupted
 from ..game.runner import move_on, run_throw
 from ..game.sim_config import SimConfig
@@ -58,7 +59,7 @@ def run(strategy: str, throws: int, max_moves: int, timeout_s: float, options: d
         for i in range(throws):
             at_start = back_to_start(arm, start)
             record = run_throw(made, arm, max_moves, i)
-            records.append({**record.as_dict(), "throw": None, "from_start": at_start})
+            records.append(RosThrowRecord(**record.as_dict(), from_start=at_start))
             if i + 1 == throws:
                 break
             move_on(arm, record)
@@ -81,7 +82,7 @@ def main(argv=None) -> int:
         print(f"bench_client: {error}", file=sys.stderr, flush=True)
         return UNAVAILABLE
     with open(args.out, "w") as out:
-        json.dump(records, out)
+        json.dump([record_dict(r) for r in records], out)
     return 0
 
 
