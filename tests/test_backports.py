@@ -22,15 +22,6 @@ def test_cbrt_is_the_real_cube_root():
         assert all(math.cbrt(x) == float(np.cbrt(x)) for x in xs)
 
 
-def test_broadcast_shapes_written_out_equals_numpy_s():
-    cases = [((), ()), ((3,), ()), ((1, 4), (3, 1)), ((2, 1, 5), (4, 1), ()), ((0,), (1,))]
-    for shapes in cases:
-        got = backports._broadcast_shapes(*shapes)
-        assert got == np.broadcast(*(np.empty(s) for s in shapes)).shape
-        if hasattr(np, "broadcast_shapes"):
-            assert got == np.broadcast_shapes(*shapes)
-
-
 def test_percentile_inverted_cdf_written_out_equals_numpy_s(monkeypatch):
     rng = np.random.default_rng(11)
     samples = [rng.integers(0, 300, size=n) for n in (1, 2, 3, 19, 20, 21, 40, 199, 200, 201)]

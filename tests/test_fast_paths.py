@@ -6,8 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import reference_impl as ref
+from oracles import inverse_batch, urdf_link_pose
 
-from ur10_catch.robot import kinematics
+from ur10_catch.robot import batched_ik, kinematics
 from ur10_catch.robot.transforms import axis_rotation
 
 TOL = 1e-9
@@ -315,11 +316,10 @@ def test_collision_checks_equal_main_s_placing(scene):
             assert got == (0, want[0])
         scene._place(q)
         assert scene.contacts() == want
-        assert np.allclose(scene.link_pose("tool0").position, scene.link_pose("tool0").position)
+        assert np.allclose(urdf_link_pose(scene, "tool0").position, kinematics.forward(q)[:3, 3], atol=1e-6)
         scene.set_joints(shown)
     assert 100 < hits < len(qs) - 100
     ref.place_each(scene, shown)
-    assert scene.link_pose("tool0") is not None
 
 
 @pytest.mark.parametrize("radius_m", [0.05, 0.3])
@@ -523,11 +523,11 @@ def test_aim_first_catch_equals_main_s(aims):
 
 
 def test_batched_ik_finds_inverse_all_s_solutions_outside_its_doubtful_poses(cases):
-    """batched_ik.inverse_batch against kinematics.inverse_all on random, singular and limit poses: the same
+    """The batched IK (oracles.inverse_batch over batched_ik.branches) against kinematics.inverse_all on random,
+    singular and limit poses: the same
     solutions (angles modulo 2 pi) where it is not in doubt, and in doubt only near the edges it names."""
-    from ur10_catch.robot import batched_ik
     targets = np.array(cases[0])
-    Q, doubtful = batched_ik.inverse_batch(targets, kinematics.UR10)
+    Q, doubtful = inverse_batch(targets, kinematics.UR10)
     assert Q.shape == (len(targets), batched_ik.SOLUTIONS, 6) and doubtful.shape == (len(targets),)
     worst = 0.0
     for T, rows, doubt in zip(targets, Q, doubtful):

@@ -7,6 +7,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 from conftest import random_joints
+from oracles import urdf_link_pose
 from scipy.spatial.transform import Rotation
 
 from ur10_catch.robot import kinematics
@@ -52,10 +53,10 @@ def test_base_to_tool0_in_the_urdf_is_the_dh_chain(rng):
 
 
 def test_pybullet_world_is_base(scene):
-    root = scene.link_pose(kinematics.ROOT_FRAME)
+    root = urdf_link_pose(scene, kinematics.ROOT_FRAME)
     np.testing.assert_allclose(Rotation.from_quat(root.orientation).as_matrix(), np.diag([-1.0, -1.0, 1.0]),
                                atol=1e-12)
     q = np.array([0.3, -1.2, 1.1, -0.8, 1.4, 0.2])
     scene.set_joints(q)
-    tool = scene.link_pose("tool0")
+    tool = urdf_link_pose(scene, "tool0")
     np.testing.assert_allclose(tool.matrix(), kinematics.forward(q), atol=1e-6)   # PyBullet: single precision

@@ -7,6 +7,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 from conftest import LOWER, UPPER, random_joints, rotation_angle_deg
+from oracles import urdf_link_pose
 from scipy.spatial.transform import Rotation
 
 from ur10_catch.robot import kinematics
@@ -54,7 +55,7 @@ def test_dh_reference_puts_the_flange_where_the_ur10_datasheet_does():
 def test_pybullet_forward_kinematics_matches_the_dh_chain(scene, rng):
     for q in random_joints(rng, 250):
         scene.set_joints(q)
-        pose = scene.link_pose("tool0")
+        pose = urdf_link_pose(scene, "tool0")
         expected = dh_forward(q)
         got = Rotation.from_quat(pose.orientation).as_matrix()   # PyBullet's (x, y, z, w)
         assert np.linalg.norm(pose.position - expected[:3, 3]) < 1e-3, q

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from oracles import urdf_link_pose
 from scipy.spatial.transform import Rotation
 
 from ur10_catch.config import CatchConfig, ThrowConfig
@@ -121,7 +122,7 @@ def test_throws_handed_out_are_catchable_by_the_profiles_own_errors_and_not_caug
         options = world.reach.options(throw, first_only=True)
         assert options
         world.scene.set_joints(options[0].joints)
-        tool = world.scene.link_pose("tool0")
+        tool = urdf_link_pose(world.scene, "tool0")
         assert profile.measure(throw, tool, CatchConfig()).caught
         world.scene.set_joints(world.joints)
         world.new_throw()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from conftest import LOWER, UPPER
+from oracles import urdf_link_pose
 from scipy.spatial.transform import Rotation
 
 from ur10_catch.config import CatchConfig, ReachConfig, ThrowConfig
@@ -77,7 +78,7 @@ def assert_catch_option_is_real(scene, throw: Throw, option) -> None:
     assert np.all(q >= LOWER - 1e-9) and np.all(q <= UPPER + 1e-9)
     scene.set_joints(q)
     assert scene.contacts() == []
-    tool = scene.link_pose("tool0")
+    tool = urdf_link_pose(scene, "tool0")
     point, velocity = throw.position(option.t_s), throw.velocity(option.t_s)
     assert 0.0 <= option.t_s <= throw.flight_time_s
     assert np.linalg.norm(tool.position - point) < 1e-4

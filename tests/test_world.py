@@ -6,7 +6,7 @@ import re
 
 import numpy as np
 import pytest
-from oracles import pose_list
+from oracles import pose_list, urdf_link_pose
 from scipy.spatial.transform import Rotation
 
 from ur10_catch.config import CatchConfig
@@ -29,7 +29,7 @@ def snapshot(world) -> dict:
     return {
         "joints": world.joints.copy(), "pose": pose_list(world.pose), "feedback": world.feedback,
         "sim_time_s": world.sim_time_s, "throw": world.throw.as_array(), "catches": world.catches,
-        "throws": world.throws, "shown": pose_list(world.scene.link_pose("tool0")),
+        "throws": world.throws, "shown": pose_list(urdf_link_pose(world.scene, "tool0")),
     }
 
 
@@ -203,7 +203,7 @@ def test_successful_joint_move_reports_its_duration_and_advances_the_clock(world
     assert (world.moves, world.refused) == (moves + 1, refused)
     np.testing.assert_allclose(world.joints, target)
     np.testing.assert_allclose(result.pose.matrix(), kinematics.forward(target), atol=1e-12)
-    np.testing.assert_allclose(world.scene.link_pose("tool0").position, result.pose.position, atol=1e-6)
+    np.testing.assert_allclose(urdf_link_pose(world.scene, "tool0").position, result.pose.position, atol=1e-6)
     assert result.feedback == world.feedback == world.measure(world.pose)
 
 

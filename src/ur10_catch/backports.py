@@ -15,13 +15,6 @@ from scipy.optimize import least_squares
 cbrt = getattr(math, "cbrt", None) or (lambda x: float(np.cbrt(x)))
 
 
-def _broadcast_shapes(*shapes) -> tuple:
-    """The shape that arrays of ``shapes`` broadcast to (np.broadcast_shapes before numpy 1.20)."""
-    return np.broadcast(*(np.broadcast_to(np.empty(()), shape) for shape in shapes)).shape
-
-
-broadcast_shapes = getattr(np, "broadcast_shapes", None) or _broadcast_shapes
-
 _PERCENTILE_METHOD = "method" in inspect.signature(np.percentile).parameters     # numpy >= 1.22
 
 

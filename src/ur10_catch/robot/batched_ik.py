@@ -26,27 +26,13 @@ DOUBT_WRIST_SIN = 1e-4
 
 SOLUTIONS = 8   # per pose at most: two shoulder pans x two wrists x two elbows
 
-
-def inverse_batch(Ts, model: Ur10Model) -> tuple:
-    """(Q, doubtful) for n tool0 transforms Ts (n x 4 x 4, base): Q (n x 8 x 6, rad, not wrapped) holds each
-    pose's solutions, NaN rows where a pan, wrist and elbow combination has none; ``doubtful`` (n,) marks the
-    poses where only kinematics.inverse_all is to be trusted (near an edge, see the DOUBT_ constants).
-
-    Outside the doubtful poses every solution of inverse_all is a row of Q to rounding and every row is one
-    of its solutions (joint limits aside: Q ignores them)."""
-    b = branches(Ts, model)
-    shape = b.t3.shape     # elbow x wrist x pan x n
-    Q = np.stack([np.broadcast_to(a, shape) for a in (b.t1, b.t2, b.t3, b.phi4 - b.t2 - b.t3, b.t5, b.t6)], axis=-1)
-    Q = np.where(np.broadcast_to(b.ok, shape)[..., None], Q, np.nan)              # elbow x wrist x pan x n x 6
-    return np.moveaxis(Q, 3, 0).reshape(shape[-1], SOLUTIONS, 6), b.doubtful
-
-
 @dataclass(frozen=True)
 class Branches:
     """The IK's angles (rad) on every branch as arrays that broadcast to elbow x wrist x pan x n (2 x 2 x 2 x n):
     shoulder pan t1, shoulder lift t2, elbow t3, wrist 2 t5, wrist 3 t6, and phi4 = t2 + t3 + t4 (wrist 1
-    is phi4 - t2 - t3); ``ok`` (wrist x pan x n) where the branch has a solution; ``doubtful`` (n,) as in
-    inverse_batch. Not wrapped into (-pi, pi]."""
+    is phi4 - t2 - t3); ``ok`` (wrist x pan x n) where the branch has a solution; ``doubtful`` (n,) marks
+    the poses where only kinematics.inverse_all is to be trusted (near an edge, see the DOUBT_ constants).
+    Not wrapped into (-pi, pi]."""
 
     t1: np.ndarray
     t2: np.ndarray

@@ -46,7 +46,6 @@ with _c_output_discarded():
 from pybullet_utils.bullet_client import BulletClient  # noqa: E402
 
 from .kinematics import JOINT_NAMES, ROOT_FRAME  # noqa: E402
-from .transforms import Pose  # noqa: E402
 
 # Package data, so it is there wherever the package is installed (catkin devel or install space, pip); the
 # ROS package's urdf/ur10.urdf (robot_description) is the same file.
@@ -144,15 +143,6 @@ class BulletScene:
         pybullet.resetJointStatesMultiDof(self.robot, self._arm_joints, [[a] for a in values],
                                           physicsClientId=self._p._client)
         self._placed = values
-
-    def link_pose(self, link: str) -> Pose:
-        """The URDF frame of ``link`` in base (the world frame here) at the current joints."""
-        if self._link_index[link] == -1:
-            pos, orn = self._p.getBasePositionAndOrientation(self.robot)
-        else:
-            state = self._p.getLinkState(self.robot, self._link_index[link], computeForwardKinematics=True)
-            pos, orn = state[4], state[5]
-        return Pose(np.array(pos), np.array(orn))
 
     def contacts(self) -> list[Contact]:
         """Self-contacts and floor contacts (overlapping shapes only) of the arm at its current joints."""
