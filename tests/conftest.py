@@ -29,7 +29,7 @@ if not hasattr(Rotation, "magnitude"):
 TOOLS = Path(__file__).resolve().parents[1] / "tools"
 sys.path.insert(0, str(TOOLS))
 
-# URDF joint limits (rad), the numbers: +-2 pi on every joint but the elbow (+-pi).
+# URDF joint limits (rad): +-2 pi on every joint but the elbow (+-pi).
 LOWER = np.array([-2 * np.pi, -2 * np.pi, -np.pi, -2 * np.pi, -2 * np.pi, -2 * np.pi])
 UPPER = -LOWER
 

@@ -1,4 +1,4 @@
-"""One source for every default (issue 22): the dataclasses. The launch files cannot import Python, so their
+"""One source for every default: the dataclasses. The launch files cannot import Python, so their
 defaults are checked against the dataclasses here; ros/params.py reads its defaults from the dataclasses
 (checked in its source: no second literal), and every way to run defaults to the course's profile."""
 

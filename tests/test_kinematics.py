@@ -13,13 +13,13 @@ from scipy.spatial.transform import Rotation
 from ur10_catch.robot import kinematics
 from ur10_catch.robot.bullet import URDF_PATH
 
-# The UR10 CB3's published standard DH parameters (issue 2), written out here, not imported.
+# The UR10 CB3's published standard DH parameters, written out here, not imported.
 DH_D = (0.1273, 0.0, 0.0, 0.163941, 0.1157, 0.0922)
 DH_A = (0.0, -0.612, -0.5723, 0.0, 0.0, 0.0)
 DH_ALPHA = (np.pi / 2, 0.0, 0.0, np.pi / 2, -np.pi / 2, 0.0)
 JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
           "wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
-# Issue 2: shoulder pan and lift 120 deg/s, elbow and wrists 180 deg/s.
+# The UR10's joint speed limits: shoulder pan and lift 120 deg/s, elbow and wrists 180 deg/s.
 VELOCITY_LIMITS = np.radians([120.0, 120.0, 180.0, 180.0, 180.0, 180.0])
 
 
@@ -162,7 +162,7 @@ def test_pose_inside_the_shoulder_cylinder_has_no_solution():
     assert kinematics.nearest_solution(T, np.zeros(6)) is None
 
 
-# Issue "hardening": the wrist singularity (wrist 2 at 0 or +-pi, and just off it), the elbow's (straight or
+# The IK at its singularities: the wrist's (wrist 2 at 0 or +-pi, and just off it), the elbow's (straight or
 # folded) and the shoulder's (wrist centre at d4 from the base axis: both pan solutions coincide).
 WRIST_2_CASES = {"random": None, "0": 0.0, "pi": np.pi, "-pi": -np.pi, "1e-8": 1e-8, "-1e-8": -1e-8,
                  "1e-12": 1e-12, "-1e-12": -1e-12}
@@ -237,7 +237,7 @@ def test_singular_ik_picks_the_family_member_nearest_the_reference(rng, wrist_2)
         assert cost <= min(l1_to_nearest_shift(s, q_ref) for s in [q, *others]) + 1e-6
 
 
-def test_ik_reaches_the_pose_the_issue_found_refused():
+def test_ik_reaches_a_pose_with_wrist_2_exactly_at_zero():
     q = np.array([1.2715017700173172, -0.7299156698475548, 0.04011211531509096, -0.6546276886933673, 0.0,
                   0.588047060029719])
     solution = kinematics.nearest_solution(kinematics.forward(q), q)
@@ -254,7 +254,7 @@ def test_joint_limits_hold_exactly():
         under[j] = np.nextafter(under[j], -np.inf)
         assert not m.within_limits(over), j
         assert not m.within_limits(under), j
-    assert not m.within_limits(np.array([6.283185308179586, 0, 0, 0, 0, 0]))   # the issue's value
+    assert not m.within_limits(np.array([6.283185308179586, 0, 0, 0, 0, 0]))   # 2 pi rounded up, 1e-9 past it
 
 
 def test_unwrap_puts_rounding_past_a_limit_onto_it_and_shifts_more():

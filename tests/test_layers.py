@@ -1,4 +1,4 @@
-"""The package's folders are layers (issue 22): no import cycles, rospy only in ros/, and each layer imports
+"""The package's folders are layers: no import cycles, rospy only in ros/, and each layer imports
 only the layers below it. Read from the sources with ``ast`` (nothing is imported), so a cycle dodged by an
 import inside a function counts as well."""
 

@@ -220,7 +220,7 @@ def test_model_catches_the_course_model_within_the_budget(make_world):
     assert np.median([r.moves for r in records]) <= 3
 
 
-# Issue "hardening": the bench made a model strategy, and with it a physics client, per throw.
+# One model strategy, and so one physics client, per bench worker, not per throw.
 def live_connections() -> int:
     """PyBullet clients connected in this process (client ids are reused from 0 on, so 256 covers them),
     after a garbage collection: an earlier test's scene left in a reference cycle would otherwise close

@@ -20,7 +20,7 @@ from ur10_catch.robot.motion import (
 from ur10_catch.robot.transforms import Pose
 
 UR10 = kinematics.UR10
-# URScript's movej defaults (issue 2).
+# URScript's movej defaults (rad/s, rad/s^2).
 MOVEJ_SPEED, MOVEJ_ACCEL = 1.05, 1.4
 START = np.array([-1.5708, -1.3, 1.6, -1.9, -1.5708, 0.0])
 

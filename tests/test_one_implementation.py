@@ -1,4 +1,4 @@
-"""One implementation per concept (issue 22): a class name means one class, the catch rule is one function,
+"""One implementation per concept: a class name means one class, the catch rule is one function,
 the reach test one, the rotation vector's quaternion one, base_link one constant, a throw record one type."""
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The tools compute the product's numbers: tools/measure imports ur10_catch before numpy loads, so that BLAS runs
-on one thread as in the nodes and the bench (ur10_catch/__init__.py; with two OpenBLAS threads issue 11's noisy
-exact cell took 1.96 moves a throw, not 1.97)."""
+on one thread as in the nodes and the bench (ur10_catch/__init__.py; with two OpenBLAS threads the noisy
+exact target cell took 1.96 moves a throw, not 1.97)."""
 
 import os
 import subprocess

@@ -270,7 +270,7 @@ def test_with_catches_on_move_off_only_evaluate_pose_catches(make_world):
     assert world.catches == 1 and world.throws == first + 1
 
 
-# Issue "hardening": quaternions far from unit length are normalised without overflow or underflow, or
+# Quaternions far from unit length are normalised without overflow or underflow, or
 # refused; limits hold exactly.
 def _expected_turn(quaternion) -> Rotation:
     """The rotation asked for, normalised by hand (exact for these: equal components or one)."""
@@ -307,9 +307,9 @@ def test_joint_targets_exactly_at_a_limit_are_accepted_and_one_ulp_past_refused(
     result = world.move_joints(past)
     assert not result.success and "limits" in result.message
     np.testing.assert_array_equal(world.joints, at_limit)
-    issue = at_limit.copy()
-    issue[0] = 6.283185308179586          # the issue's value, 1e-9 past 2 pi
-    assert not world.move_joints(issue).success
+    rounded_up = at_limit.copy()
+    rounded_up[0] = 6.283185308179586          # 2 pi rounded up in decimal, 1e-9 past it
+    assert not world.move_joints(rounded_up).success
 
 
 def test_a_joint_move_ends_exactly_at_its_target_even_at_a_limit(world):
