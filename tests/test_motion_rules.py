@@ -1,5 +1,6 @@
-"""Motion rules as part of a profile: exact refuses what a real UR10 would hit (today's strict checks);
-coursework executes it as URSim does, warns and counts it, and still refuses what URSim refuses."""
+"""Motion rules as part of a profile: exact refuses what a real UR10 would hit (the strict checks);
+coursework executes it as URSim does, warns and counts it, and still refuses what URSim refuses; a real
+UR10's (robot:=real) stops the arm before the contact, a protective stop, until it is unlocked."""
 
 from __future__ import annotations
 
@@ -8,12 +9,14 @@ import math
 import numpy as np
 import pytest
 
+from ur10_catch.course.dashboard import Dashboard
 from ur10_catch.course.script_runner import WorldScriptTarget
 from ur10_catch.course.urscript import run
 from ur10_catch.game.profiles import COURSEWORK, EXACT
+from ur10_catch.game.robot_state import ProgramState, SafetyMode
 from ur10_catch.robot.kinematics import UR10
-from ur10_catch.robot.motion_rules import STRICT, URSIM
-from ur10_catch.robot.transforms import pose_from_urscript
+from ur10_catch.robot.motion_rules import MOTION_RULES, REAL, STRICT, URSIM
+from ur10_catch.robot.transforms import Pose, pose_from_urscript
 
 FLOOR = [0.0, 0.6, 0.0, 0.0, 0.0, 0.0]               # upper arm lowered: the wrist in the floor
 FOLDED = [0.0, -1.57, 3.0, 0.0, 0.0, 0.0]            # forearm folded onto the upper arm
@@ -75,3 +78,70 @@ def test_a_clean_move_has_no_warning_under_either(make_world):
         world = make_world(profile=profile)
         result = world.move_joints([-1.5708, -1.3, 1.6, -1.9, -1.5708, 0.2])
         assert result.success and result.warning == "" and sum(world.would_have_hit.values()) == 0
+
+
+# A real UR10's rules (robot:=real): the first contact on the path is a protective stop there.
+CLEAN = [-1.5708, -1.3, 1.6, -1.9, -1.5708, 0.2]
+
+
+def stopped_world(make_world, clock):
+    """A coursework world under the real rules, protective-stopped by a move into the floor."""
+    world = make_world(profile=COURSEWORK, motion_rules=REAL)
+    world.robot.clock = clock
+    start = world.joints.copy()
+    result = world.move_joints(FLOOR)
+    return world, start, result
+
+
+def test_real_stops_the_arm_before_the_first_contact_and_reports_it(make_world):
+    world, start, result = stopped_world(make_world, lambda: 100.0)
+    assert not result.success and result.reason.startswith("protective stop: collision at ")
+    assert "with floor" in result.reason and 0.0 < result.duration_s
+    assert world.protective_stops == 1 and world.refused == 0 and sum(world.would_have_hit.values()) == 0
+    assert world.robot.safety_mode is SafetyMode.PROTECTIVE_STOP and world.robot.stopped_at_s == 100.0
+    assert not np.allclose(world.joints, start) and not np.allclose(world.joints, FLOOR)   # on the way
+    assert world.scene.is_free(world.joints)                       # before the contact, not in it
+    np.testing.assert_allclose(result.pose.position, world.pose.position)
+
+
+def test_real_refuses_every_kind_of_move_until_unlocked_then_moves(make_world):
+    now = [100.0]
+    world, _, _ = stopped_world(make_world, lambda: now[0])
+    here = world.joints.copy()
+    tries = [world.move_joints(CLEAN), world.move_j_pose(world.pose), world.move_l(world.pose),
+             run("movej([0.0, -1.5, 1.5, -1.5, -1.5, 0.0])", WorldScriptTarget(world))]
+    assert all("protective stop" in (t.message if hasattr(t, "message") else "") for t in tries)
+    np.testing.assert_array_equal(world.joints, here)
+    dashboard = Dashboard(world.robot)
+    now[0] += 2.0
+    assert dashboard.answer("unlock protective stop").startswith("Cannot unlock protective stop until 5s")
+    assert not world.move_joints(CLEAN).success
+    now[0] += 4.0
+    assert dashboard.answer("unlock protective stop") == "Protective stop releasing"
+    assert world.robot.safety_mode is SafetyMode.NORMAL and world.move_joints(CLEAN).success
+
+
+def test_real_stops_the_program_that_caused_the_stop(make_world):
+    world = make_world(profile=COURSEWORK, motion_rules=REAL)
+    world.robot.start_script("course_program")
+    outcome = run(f"movej({FLOOR})\nmovej({CLEAN})", WorldScriptTarget(world))
+    assert outcome.status == "stopped" and "protective stop" in outcome.message
+    assert world.robot.program_state is ProgramState.STOPPED and world.moves == 1
+
+
+def test_real_has_ursim_s_joint_limits_and_the_default_rules_are_unchanged(make_world):
+    assert REAL.joint_model(UR10) == URSIM.joint_model(UR10) and MOTION_RULES["real"] is REAL
+    assert make_world(profile=COURSEWORK).motion is URSIM and make_world(profile=EXACT).motion is STRICT
+    clean = make_world(profile=COURSEWORK, motion_rules=REAL).move_joints(CLEAN)
+    assert clean.success and clean.warning == ""
+
+
+def test_the_speed_slider_scales_every_move_s_duration(make_world):
+    durations = {}
+    for fraction in (1.0, 0.25):
+        world = make_world(profile=COURSEWORK)
+        world.robot.set_speed_slider(fraction)
+        joint = world.move_joints(CLEAN).duration_s
+        lower = Pose(world.pose.position + [0.0, 0.0, -0.05], world.pose.orientation)
+        durations[fraction] = [joint, world.move_l(lower).duration_s]
+    np.testing.assert_allclose(durations[0.25], 4.0 * np.array(durations[1.0]), rtol=1e-12)

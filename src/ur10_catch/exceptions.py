@@ -13,6 +13,16 @@ class MoveRefused(Ur10CatchError):
         self.reason = reason
 
 
+class ProtectiveStop(Ur10CatchError):
+    """A move stopped where a real UR10 would have stopped it (motion rules ``real``): ``reason`` says what it
+    met, ``index`` is the path sample (0-based) of the first contact."""
+
+    def __init__(self, reason: str, index: int):
+        super().__init__(reason)
+        self.reason = reason
+        self.index = index
+
+
 class SimulationUnavailable(Ur10CatchError):
     """The simulation could not be reached (e.g. its services never came up)."""
 

@@ -32,9 +32,9 @@ REFUSED_PREFIX = "refused: "   # a refused move's message: this, then its reason
 
 @dataclass(frozen=True)
 class MoveResult:
-    """The outcome of one move: success (False = refused, arm unmoved), the feedback, pose and joints after
-    it, its time (s); for a refused move its ``reason``, for a move executed under URSim's motion rules what
-    a real UR10 would have hit (``warning``, else "")."""
+    """The outcome of one move: success (False: refused, the arm unmoved, or protective-stopped, the arm where
+    it stopped), the feedback, pose and joints after it, its time (s); for a move that failed its ``reason``,
+    for a move executed under URSim's motion rules what a real UR10 would have hit (``warning``, else "")."""
 
     success: bool
     feedback: Feedback

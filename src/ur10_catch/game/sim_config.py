@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 from ..config import CatchConfig, MotionConfig, NoiseConfig, ReachConfig, ThrowConfig
 from ..exceptions import ConfigError
+from ..robot.motion_rules import MotionRules
 from .profiles import DEFAULT_PROFILE, Profile
 
 
@@ -18,7 +19,8 @@ from .profiles import DEFAULT_PROFILE, Profile
 class SimConfig:
     """Everything the simulation needs; ``seed`` None draws a fresh seed. ``profile`` is the throw model
     and its errors (``profiles.COURSEWORK``, the default, or ``profiles.EXACT``), holding the throw ranges.
-    ``seed`` also seeds the sensor noise, per throw (see World)."""
+    ``seed`` also seeds the sensor noise, per throw (see World). ``motion_rules``: which moves the arm
+    executes (robot.motion_rules; ``REAL`` for a real UR10's protective stops), None for the profile's."""
 
     seed: int | None = None
     profile: Profile = DEFAULT_PROFILE
@@ -26,6 +28,7 @@ class SimConfig:
     noise: NoiseConfig = field(default_factory=NoiseConfig)
     motion: MotionConfig = field(default_factory=MotionConfig)
     reach: ReachConfig = field(default_factory=ReachConfig)
+    motion_rules: MotionRules | None = None
     catch_pause_s: float = 1.0
     start_joints_rad: tuple = (-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0)  # hand down, in front
 

@@ -2,9 +2,11 @@
 
 Every move is planned and checked along its whole path before the arm moves; a refused move returns a
 MoveResult with success False and leaves the world exactly as it was. What is refused is the profile's
-motion rules' (``Profile.motion``): under URSim's (coursework) a path through the floor or the arm's own
-links, or with the elbow beyond +-pi, is executed, its MoveResult carrying a warning, and counted in
-``would_have_hit``.
+motion rules' (``SimConfig.motion_rules``, else ``Profile.motion``): under URSim's (coursework) a path through
+the floor or the arm's own links, or with the elbow beyond +-pi, is executed, its MoveResult carrying a
+warning, and counted in ``would_have_hit``; under a real UR10's (``REAL``) the arm stops before the first such
+contact, a protective stop (``protective_stops``), and ``robot`` (game.robot_state) refuses every move until
+it is unlocked. The robot's speed slider scales every move's duration.
 
 Sensor noise (SimConfig.noise) is drawn per throw from a stream seeded by (seed, throw index): throw k of a
 seeded simulation reads the same noise wherever it is replayed (the ROS node, the bench's workers).
@@ -18,7 +20,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..exceptions import MoveRefused
+from ..exceptions import MoveRefused, ProtectiveStop
 from ..robot import kinematics
 from ..robot.bullet import BulletScene
 from ..robot.kinematics import JOINT_NAMES, Ur10Model
@@ -27,6 +29,7 @@ from ..robot.motion_rules import HAZARD_KINDS, Hazard
 from ..robot.transforms import Pose, checked_pose
 from .feedback import Feedback, MoveResult
 from .reach import Reach
+from .robot_state import RobotState
 from .sim_config import SimConfig
 from .throws import Throw, ThrowSampler
 
@@ -44,7 +47,8 @@ class World:
         self.model = model
         self.scene = scene or BulletScene()
         self.profile = config.profile
-        self.motion = self.profile.motion
+        self.motion = config.motion_rules or self.profile.motion
+        self.robot = RobotState()      # the controller's modes, program and speed slider
         self._move_model = self.motion.joint_model(model)   # the joint limits moves are planned in
         self.reach = Reach(self.scene, model, config.reach, self.profile, catch=lambda: self.config.catch)
         self.sampler = ThrowSampler(self.profile, np.random.default_rng(config.seed), self._acceptable)
@@ -62,6 +66,7 @@ class World:
         # Moves executed that a real UR10 would have hit (the floor, its own links) or stopped at (the elbow
         # beyond +-pi), by kind (motion_rules.HAZARD_KINDS): a move counts once per kind.
         self.would_have_hit = dict.fromkeys(HAZARD_KINDS, 0)
+        self.protective_stops = 0      # moves a real UR10's rules stopped at a contact (motion rules REAL)
         self.catches = 0
         self.throws = 0
         self._throw: Throw = None
@@ -156,30 +161,52 @@ class World:
             self.joints, self.pose, _checked(target), self.config.motion, self._move_model, speed_scale, timing))
 
     def _execute(self, plan: Callable[[], Plan]) -> MoveResult:
-        """Plan, check and run one move. What the request caused (a pose out of reach, a timing past the
-        limits, a collision) each planner and rule raises as MoveRefused with its reason, the world as it was;
-        any other error is a bug of ours and comes out as it is."""
+        """Plan, check and run one move. What the request caused (a robot that may not move, a pose out of
+        reach, a timing past the limits, a collision) each planner and rule raises as MoveRefused with its
+        reason, the world as it was; a protective stop runs the path up to the contact. Any other error is a
+        bug of ours and comes out as it is."""
         self.moves += 1
         try:
+            self.robot.check()
             chosen = plan()
-            self._check_duration(chosen.duration_s)
+            duration_s = chosen.duration_s / self.robot.speed_slider
+            self._check_duration(duration_s)
             executed_with = self.motion.judge(self._check_path(chosen.path))
+        except ProtectiveStop as stop:
+            return self._stop_before(chosen.path, duration_s, stop)
         except MoveRefused as refusal:
             self.refused += 1
             return self._result(False, 0.0, reason=refusal.reason)
+        self._run(chosen.path, duration_s)
+        for kind in {h.kind for h in executed_with}:
+            self.would_have_hit[kind] += 1
+        warning = "a real UR10 would have stopped: " + "; ".join(h.text for h in executed_with) if executed_with else ""
+        return self._result(True, duration_s, warning=warning)
+
+    def _run(self, path: np.ndarray, duration_s: float) -> None:
+        """The arm along ``path`` (n x 6 rad) in ``duration_s``: the clock, the pose's feedback, a catch there
+        counted once."""
         if self.animate:
-            self._play(chosen)
-        self.joints = chosen.path[-1].copy()
+            self._play(path, duration_s)
+        self.joints = path[-1].copy()
         self.scene.set_joints(self.joints)
-        self.sim_time_s += chosen.duration_s
+        self.sim_time_s += duration_s
         self.feedback = self.measure(self.pose)
         if self.feedback.caught and self.config.catch.on_move and not self._throw_caught:   # caught once
             self.catches += 1
             self._throw_caught = True
-        for kind in {h.kind for h in executed_with}:
-            self.would_have_hit[kind] += 1
-        warning = "a real UR10 would have stopped: " + "; ".join(h.text for h in executed_with) if executed_with else ""
-        return self._result(True, chosen.duration_s, warning=warning)
+
+    def _stop_before(self, path: np.ndarray, duration_s: float, stop: ProtectiveStop) -> MoveResult:
+        """A protective stop: the arm runs to the last sample before the contact (within one sample of it)
+        and stays; the robot is protective-stopped. Not a success: the move did not reach its goal. Its time
+        is the move's in proportion to the samples run (the path's samples are evenly spaced along it, not
+        in time: a stop's time is approximate)."""
+        last = max(stop.index - 1, 0)
+        taken_s = duration_s * last / max(1, len(path) - 1)
+        self._run(path[:last + 1], taken_s)
+        self.protective_stops += 1
+        self.robot.protective_stop(stop.reason)
+        return self._result(False, taken_s, reason=stop.reason)
 
     def _check_duration(self, duration_s: float) -> None:
         limit = self.config.motion.max_move_s
@@ -195,18 +222,19 @@ class World:
         if hit is not None:
             index, contact = hit
             kind = "floor" if "floor" in (contact.link_a, contact.link_b) else "self"
-            hazards.append(Hazard(kind, f"collision {_where(index, path)}: {contact.link_a} with {contact.link_b}"))
+            hazards.append(Hazard(kind, f"collision {_where(index, path)}: {contact.link_a} with {contact.link_b}",
+                                  index))
         elbow, lower, upper = path[:, 2], self.model.lower[2], self.model.upper[2]
         beyond = (elbow < lower) | (elbow > upper)
         if beyond.any():
             index = int(np.argmax(beyond))
             hazards.append(Hazard("elbow", f"the elbow at {elbow[index]:.3f} rad {_where(index, path)}, beyond "
-                                           f"ur_description's [{lower:.4f}, {upper:.4f}] rad"))
+                                           f"ur_description's [{lower:.4f}, {upper:.4f}] rad", index))
         return hazards
 
-    def _play(self, chosen: Plan) -> None:
-        pause = chosen.duration_s / max(1, len(chosen.path) - 1)
-        for q in chosen.path[1:]:
+    def _play(self, path: np.ndarray, duration_s: float) -> None:
+        pause = duration_s / max(1, len(path) - 1)
+        for q in path[1:]:
             self.scene.set_joints(q)
             self._sleep(pause)
 

@@ -10,6 +10,9 @@ plan a path in the rules' joint limits and then hand the path's hazards to ``jud
   +-pi elbow is a planning convention), so such paths are executed; each is a hazard a real UR10 would have
   met, warned and counted by the world (``World.would_have_hit``). What URSim itself refuses stays refused: no
   IK solution, its own +-2 pi joint limits.
+- ``RealMotion`` (``robot:=real``, any profile): a real UR10's. URSim's limits, but the first hazard on the
+  path is a protective stop there (``ProtectiveStop``): the arm stops before the contact, the robot's safety
+  mode is PROTECTIVE_STOP and no move runs until it is unlocked (game.robot_state).
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass, replace
 from typing import ClassVar
 
-from ..exceptions import MoveRefused
+from ..exceptions import MoveRefused, ProtectiveStop
 from .kinematics import Ur10Model
 
 HAZARD_KINDS = ("floor", "self", "elbow")   # through the floor, through the arm's own links, elbow beyond +-pi
@@ -27,11 +30,12 @@ HAZARD_KINDS = ("floor", "self", "elbow")   # through the floor, through the arm
 
 @dataclass(frozen=True)
 class Hazard:
-    """Something on a planned path that a real UR10 would hit or stop at: its kind (HAZARD_KINDS) and a
-    sentence saying where (the refusal's reason, or the warning's)."""
+    """Something on a planned path that a real UR10 would hit or stop at: its kind (HAZARD_KINDS), a
+    sentence saying where (the refusal's reason, or the warning's) and the path sample it is first met at."""
 
     kind: str
     text: str
+    index: int = 0
 
 
 @dataclass(frozen=True)
@@ -47,7 +51,7 @@ class MotionRules(ABC):
     @abstractmethod
     def judge(self, hazards: list) -> tuple:
         """The hazards (Hazard, in path order) the move is executed with, each to be warned and counted;
-        raises MoveRefused for a hazard these rules refuse."""
+        raises MoveRefused for a hazard these rules refuse, ProtectiveStop for one they stop the arm at."""
 
 
 @dataclass(frozen=True)
@@ -81,5 +85,21 @@ class UrsimMotion(MotionRules):
         return tuple(hazards)
 
 
+@dataclass(frozen=True)
+class RealMotion(UrsimMotion):
+    """A real UR10's: URSim's joint limits; the first hazard met along the path (the earliest sample) stops
+    the arm there, a protective stop."""
+
+    name: ClassVar[str] = "real"
+
+    def judge(self, hazards: list) -> tuple:
+        if hazards:
+            first = min(hazards, key=lambda hazard: hazard.index)
+            raise ProtectiveStop(f"protective stop: {first.text}", first.index)
+        return ()
+
+
 STRICT = StrictMotion()
 URSIM = UrsimMotion()
+REAL = RealMotion()
+MOTION_RULES = {rules.name: rules for rules in (STRICT, URSIM, REAL)}   # by name: robot:=real, --robot real
