@@ -73,14 +73,16 @@ $(BUILD)/.venv.stamp: requirements.txt $(BUILD)/.apt.stamp
 
 workspace: $(BUILD)/.ws.stamp
 $(BUILD)/.ws.stamp: $(BUILD)/.venv.stamp CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.srv env-hooks/* native/*) \
-		$(wildcard compat/*/package.xml compat/*/CMakeLists.txt compat/*/setup.py compat/*/srv/*.srv)
+		$(wildcard compat/*/package.xml compat/*/CMakeLists.txt compat/*/setup.py compat/*/srv/*.srv compat/*/msg/*.msg) \
+		compat/link-into-workspace.sh
 	@# The package in the workspace links to each top-level entry of the repository but build/ itself
 	@# (a link to the whole root would make roslaunch's file search walk build/ws/... forever); each
-	@# package under compat/ (the course's robot_control_simulation) is linked beside it.
+	@# package under compat/ (the course's robot_control_simulation, the UR driver's message types where
+	@# the machine lacks them) is linked beside it (docs/driver.md, "Message types").
 	[ ! -L $(WS)/src/ur10_catch ] || rm $(WS)/src/ur10_catch
 	mkdir -p $(WS)/src/ur10_catch
 	for f in $(filter-out build compat,$(wildcard *)); do ln -sfn $(CURDIR)/$$f $(WS)/src/ur10_catch/$$f; done
-	for p in compat/*/; do ln -sfn $(CURDIR)/$$p $(WS)/src/$$(basename $$p); done
+	compat/link-into-workspace.sh $(WS)/src
 	cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DUR10_CATCH_VENV=$(VENV) > $(BUILD)/catkin_make.log 2>&1 \
 	  || { tail -40 $(BUILD)/catkin_make.log; exit 1; }
 	@touch $@

@@ -1,4 +1,4 @@
-"""The ROS way: a throwaway catkin workspace holding this package and compat/robot_control_simulation, built
+"""The ROS way: a throwaway catkin workspace holding this package and its compat/ packages, built
 with ``catkin_make install``; with only ``install/setup.bash`` sourced, both launch files catch throws and
 every resource (URDF, grammar, RViz config, the loopback shim) comes from the install space.
 
@@ -32,8 +32,8 @@ def copy_sources(ws: Path) -> None:
     another)."""
     package = copy_checkout(ws / "src" / "ur10_catch")
     for compat in (package / "compat").iterdir():
-        compat.rename(ws / "src" / compat.name)
-    (package / "compat").rmdir()
+        if compat.is_dir():
+            compat.rename(ws / "src" / compat.name)
 
 
 @pytest.fixture(scope="module")

@@ -12,6 +12,7 @@ from scipy.spatial.transform import Rotation
 from ur10_catch.course.script_runner import ProgramRunner, WorldScriptTarget
 from ur10_catch.course.urscript import ScriptRejected, compile_program, run
 from ur10_catch.game.feedback import Feedback, MoveResult
+from ur10_catch.game.robot_state import ProgramState
 from ur10_catch.robot.motion import joint_limit_time, trapezoid_time
 from ur10_catch.robot.transforms import Pose, pose_from_urscript, pose_to_urscript, quat_to_rotvec, rotvec_to_quat
 
@@ -499,3 +500,63 @@ def test_a_closed_runner_refuses_programs(world, reports):
     runner.close()
     assert not runner.submit(f"movej({NEAR_Q})")
     assert world.moves == 0 and reports.items[-1][0] == "warn"
+
+
+# The controller's primary slot: a sent program replaces the External Control program while it runs; a
+# secondary program (sec) runs beside it; pause holds a program between statements.
+def test_a_sent_program_holds_the_primary_slot_from_its_start_to_its_end(world, realtime_runner, reports):
+    robot = world.robot
+    assert robot.external_control_running
+    assert realtime_runner.submit("def waits():\n  sleep(2)\nend")
+    assert wait_until(lambda: robot.program == "waits" and robot.playing)
+    assert not robot.external_control_running and robot.script_running
+    assert realtime_runner.wait(10.0) and reports.wait_for("finished")
+    assert robot.program == "waits" and robot.program_state is ProgramState.STOPPED
+    assert not robot.external_control_running and not robot.script_running
+
+
+def test_a_replaced_program_leaves_the_slot_to_its_successor(world, realtime_runner):
+    assert realtime_runner.submit("def first():\n  sleep(600)\nend")
+    assert wait_until(lambda: world.robot.program == "first")
+    assert realtime_runner.submit("def second():\n  sleep(2)\nend")
+    assert wait_until(lambda: world.robot.program == "second" and world.robot.playing)
+
+
+def test_a_secondary_program_runs_beside_the_primary_and_replaces_nothing(world, realtime_runner, reports):
+    assert realtime_runner.submit("def primary():\n  sleep(600)\nend")
+    assert wait_until(lambda: world.robot.program == "primary")
+    assert realtime_runner.submit('sec beside():\n  textmsg("from the side")\nend')
+    assert reports.wait_for("secondary program 'beside' started") and reports.wait_for("program 'beside' finished")
+    assert reports.wait_for("from the side")
+    assert realtime_runner.busy and world.robot.program == "primary" and world.robot.playing
+
+
+def test_a_secondary_program_leaves_the_external_control_program_running(world, reports):
+    runner = ProgramRunner.for_world(world, report=reports)
+    assert runner.submit('sec note():\n  x = 1\n  textmsg("x is ", x)\nend')
+    assert reports.wait_for("finished")
+    assert world.robot.external_control_running
+    runner.close()
+
+
+def test_pause_holds_a_program_before_its_next_statement_until_resumed(world, realtime_runner):
+    assert realtime_runner.submit(f"def steps():\n  sleep(0.3)\n  movej({NEAR_Q})\nend")
+    assert wait_until(lambda: world.sim_time_s == 0.3)
+    realtime_runner.pause()
+    time.sleep(0.8)                       # past the sleep's end: held before the movej
+    assert world.moves == 0 and realtime_runner.busy
+    realtime_runner.resume()
+    assert realtime_runner.wait(10.0) and world.moves == 1
+
+
+def test_a_paused_program_is_stopped_by_a_cancel(world, realtime_runner, reports):
+    assert realtime_runner.submit(f"def steps():\n  sleep(0.2)\n  movej({NEAR_Q})\nend")
+    realtime_runner.pause()
+    realtime_runner.cancel()
+    assert realtime_runner.wait(5.0) and world.moves == 0 and reports.wait_for("cancelled")
+
+
+@pytest.mark.parametrize("statement", ["movej([0, -1.5, 1.5, -1.5, -1.5, 0])", "sleep(1)", "stopj(2)"])
+def test_a_secondary_program_that_would_take_time_is_rejected(statement):
+    with pytest.raises(ScriptRejected, match="secondary program"):
+        compile_program(f"sec busy():\n  {statement}\nend")

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..game.feedback import MoveResult
+from ..game.robot_state import RobotState
 from ..game.world import World
 from ..robot.motion import MoveTiming
 from ..robot.transforms import Pose
@@ -92,18 +93,32 @@ class WorldScriptTarget:
 
 @dataclass
 class _Run:
-    """One submitted program: its cancel event and its thread."""
+    """One submitted program: its cancel event, its play/pause gate (set: playing) and its thread."""
 
     program: Program
     cancel: threading.Event = field(default_factory=threading.Event)
+    playing: threading.Event = field(default_factory=lambda: _set(threading.Event()))
     thread: threading.Thread | None = None
+
+
+def _set(event: threading.Event) -> threading.Event:
+    event.set()
+    return event
+
+
+def script_name(program: Program) -> str:
+    """The name the controller shows for a sent program (the dashboard's programState): its def's."""
+    return program.name or "<unnamed>"
 
 
 class ProgramRunner:
     """Runs URScript programs on a background thread, one at a time, the way the UR controller does.
 
     ``submit(text)`` checks the program whole at once. A valid program cancels the running one (between
-    statements, or during a wall-clock wait) and starts when it has ended. A rejected program is reported
+    statements, or during a wall-clock wait) and starts when it has ended; while it runs it holds the
+    controller's primary slot (``RobotState.start_script``: the External Control program is no longer
+    running). A secondary program (``sec``) runs at once beside it and replaces nothing. ``pause()`` holds
+    the running program before its next statement until ``resume()``. A rejected program is reported
     and changes nothing: the running program goes on (a typo is not a stop command). Everything is
     reported through ``report(level, text)``, level "info", "warn" (a program stopped: refused move,
     runtime error) or "error" (a rejection), from the submitting thread or the program's thread. An error
@@ -113,9 +128,12 @@ class ProgramRunner:
     """
 
     def __init__(self, target, report: Callable[[str, str], None] = log_report,
-                 on_crash: Callable[[BaseException], None] | None = None):
-        """``target``: a ``urscript.ScriptTarget`` (e.g. a WorldScriptTarget); ``report``, ``on_crash`` as above."""
+                 on_crash: Callable[[BaseException], None] | None = None, robot: RobotState | None = None):
+        """``target``: a ``urscript.ScriptTarget`` (e.g. a WorldScriptTarget); ``report``, ``on_crash`` as above;
+        ``robot``: the controller state the programs' start and end are shown in (changed under the target's
+        lock), None: shown nowhere."""
         self.target = target
+        self.robot = robot
         self._report = report
         self._on_crash = on_crash
         self._lock = threading.Lock()
@@ -131,7 +149,7 @@ class ProgramRunner:
         """A runner on a WorldScriptTarget (``lock`` and ``serve`` as there); ``real_time``: moves and
         sleeps also take their time on the wall clock (cut short by a cancel); textmsg goes to ``report``
         at "info"; ``on_crash`` as in the class."""
-        runner = cls(None, report, on_crash)
+        runner = cls(None, report, on_crash, world.robot)
         runner.target = WorldScriptTarget(world, lock, runner.wall_sleep if real_time else None, serve,
                                           lambda text: report("info", text))
         return runner
@@ -147,6 +165,9 @@ class ProgramRunner:
             if self._closed:
                 self._report("warn", "URScript program ignored: the runner is closed")
                 return False
+            if program.secondary:
+                self._run_secondary(program)
+                return True
             previous, run = self._current, _Run(program)
             if previous is not None:
                 previous.cancel.set()
@@ -160,6 +181,26 @@ class ProgramRunner:
         with self._lock:
             if self._current is not None:
                 self._current.cancel.set()
+                self._current.playing.set()
+
+    def pause(self) -> None:
+        """Hold the running program before its next statement (a move under way ends first)."""
+        with self._lock:
+            if self._current is not None:
+                self._current.playing.clear()
+
+    def resume(self) -> None:
+        """Let a paused program go on."""
+        with self._lock:
+            if self._current is not None:
+                self._current.playing.set()
+
+    def _run_secondary(self, program: Program) -> None:
+        """A sec program on a thread of its own, beside the primary one (it neither moves nor sleeps)."""
+        def play():
+            self._report("info", f"URScript secondary program {program.label} started")
+            self._outcome(program, lambda: urscript.run(program, self.target), "secondary program")
+        threading.Thread(target=play, name="urscript-sec", daemon=True).start()
 
     @property
     def busy(self) -> bool:
@@ -195,13 +236,29 @@ class ProgramRunner:
             self._report("info", f"URScript program {run.program.label} replaced before it started")
             return
         self._local.cancel = run.cancel
+        name = script_name(run.program)
+        self._show(lambda robot: robot.start_script(name))
         self._report("info", f"URScript program {run.program.label} started")
         try:
-            outcome = urscript.run(run.program, self.target, run.cancel)
+            self._outcome(run.program, lambda: urscript.run(run.program, self.target, run.cancel, run.playing),
+                          "program")
+        finally:
+            self._show(lambda robot: robot.end_script(name))
+
+    def _outcome(self, program: Program, play: Callable, what: str) -> None:
+        """Run ``play`` and report how it ended; an error out of the interpreter goes to on_crash."""
+        try:
+            outcome = play()
         except Exception as error:   # noqa: BLE001 - a bug of ours, never lost on a daemon thread
             if self._on_crash is None:
-                self._report("fatal", f"URScript program {run.program.label} failed: {error!r}")
+                self._report("fatal", f"URScript {what} {program.label} failed: {error!r}")
             else:
                 self._on_crash(error)
             return
         self._report("warn" if outcome.status == "stopped" else "info", f"URScript {outcome.message}")
+
+    def _show(self, change: Callable[[RobotState], None]) -> None:
+        """Apply ``change`` to the controller state, under the target's lock (the services read it there)."""
+        if self.robot is not None:
+            with self.target.lock:
+                change(self.robot)

@@ -117,14 +117,17 @@ class Assign(Node):
 class FuncDef(Node):
     name: str
     body: tuple
+    secondary: bool = False     # a ``sec``: runs beside the primary program, neither moving nor sleeping
 
 
 @dataclass(frozen=True)
 class Program:
-    """A parsed and checked program: the statements that run, and the name of their def (None: bare)."""
+    """A parsed and checked program: the statements that run, the name of their def (None: bare), and
+    whether it is a secondary program (``sec``), which runs beside the primary one instead of replacing it."""
 
     name: str | None
     body: tuple
+    secondary: bool = False
 
     @property
     def label(self) -> str:
@@ -144,6 +147,9 @@ class _ToTree(lark.Transformer):
 
     def funcdef(self, meta, children):
         return FuncDef(name=str(children[0]), body=tuple(children[1:]), **_at(meta))
+
+    def secdef(self, meta, children):
+        return FuncDef(name=str(children[0]), body=tuple(children[1:]), secondary=True, **_at(meta))
 
     def assign(self, meta, children):
         return Assign(name=str(children[0]), value=children[1], **_at(meta))
@@ -276,6 +282,8 @@ BUILTINS = {
     "get_actual_joint_positions": Builtin((), JOINTS),
     "textmsg": Builtin((Param("s1", (ANY,)), Param("s2", (ANY,), True)), NOTHING),
 }
+PAUSE_POLL_S = 0.05   # a paused program looks for a cancel this often (s)
+TAKES_TIME = frozenset({"movej", "movel", "sleep", "stopj", "stopl"})   # not allowed in a sec program
 
 
 def bind(call: Call) -> dict:
@@ -329,8 +337,9 @@ class _Checker:
     """Types every expression of a straight-line block in order (names must be assigned before use) and
     folds constant arithmetic, so that anything knowable before the run is rejected before the run."""
 
-    def __init__(self):
+    def __init__(self, secondary: bool = False):
         self.names: dict = {}
+        self.secondary = secondary    # a sec program: no motion, no sleep (they take physical time)
 
     def statement(self, node) -> None:
         if isinstance(node, Assign):
@@ -385,6 +394,9 @@ class _Checker:
     def call(self, node: Call) -> str:
         builtin = BUILTINS.get(node.name)
         bound = bind(node)
+        if self.secondary and node.name in TAKES_TIME:
+            raise ScriptRejected(f"{node.where}: {node.name}() in a secondary program (sec): it runs beside the "
+                                 "primary program and may neither move nor sleep")
         for param in builtin.params:
             if param.name in bound:
                 value = bound[param.name]
@@ -420,13 +432,13 @@ def _compile(text: str) -> Program:
     if defs and len(defs) != len(items):
         raise ScriptRejected("a program is either defs or bare statements, not both: "
                              "put the statements into a def")
-    blocks = [(d.name, d.body) for d in defs] or [(None, tuple(items))]
-    for _, body in blocks:
-        checker = _Checker()
+    blocks = [(d.name, d.body, d.secondary) for d in defs] or [(None, tuple(items), False)]
+    for _, body, secondary in blocks:
+        checker = _Checker(secondary)
         for statement in body:
             checker.statement(statement)
-    name, body = blocks[0]
-    return Program(name, tuple(body))
+    name, body, secondary = blocks[0]
+    return Program(name, tuple(body), secondary)
 
 
 # ------------------------------------------------------------------------------------------------ running
@@ -574,14 +586,18 @@ def format_value(value) -> str:
     return str(value)
 
 
-def run(program: Program | str, target: ScriptTarget, cancel: threading.Event | None = None) -> ScriptOutcome:
+def run(program: Program | str, target: ScriptTarget, cancel: threading.Event | None = None,
+        playing: threading.Event | None = None) -> ScriptOutcome:
     """Run a program (text is compiled first, raising ScriptRejected) until it ends, stops or is cancelled.
 
-    ``cancel`` is checked before every statement: a set event ends the run there ("cancelled").
+    ``cancel`` is checked before every statement: a set event ends the run there ("cancelled"). While
+    ``playing`` is clear (a pause) the run waits before its next statement.
     """
     program = program if isinstance(program, Program) else compile_program(program)
     interpreter = _Interpreter(target, cancel)
     for statement in program.body:
+        while playing is not None and not playing.is_set() and not interpreter.cancelled():
+            playing.wait(PAUSE_POLL_S)
         if interpreter.cancelled():
             break
         try:

@@ -1,0 +1,5 @@
+string STOPPED=STOPPED
+string PLAYING=PLAYING
+string PAUSED=PAUSED
+
+string state
