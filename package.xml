@@ -31,6 +31,8 @@
   <exec_depend>rviz</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>robot_control_simulation</exec_depend>   <!-- the course's ball_traj service (compat/) -->
+  <exec_depend>ur_dashboard_msgs</exec_depend>   <!-- the UR driver's types: the real package, or compat/'s copy -->
+  <exec_depend>ur_msgs</exec_depend>
   <!-- What the course's programs import beside rospy: tf, tf2_ros, tf2_msgs and a Tk GUI -->
   <exec_depend>tf</exec_depend>
   <exec_depend>tf2_ros</exec_depend>

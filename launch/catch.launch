@@ -2,6 +2,7 @@
   <!-- The simulation plus the controller: catches throw after throw. The simulation's args are those of
        sim.launch (same names, same defaults), passed on with pass_all_args; the controller's follow. -->
   <arg name="profile" default="coursework" doc="Throw and error model, and motion rules: coursework (the course staff's ball_traj model, quirks included; URSim's motion: paths through the floor or the arm's own links and the elbow beyond +-pi executed, warned and counted) or exact (a launch box, the exact closest point, tool0 +z as the hand; such paths refused)."/>
+  <arg name="robot" default="profile" doc="Motion rules: profile (the profile's: coursework URSim's, exact strict), ursim, strict, or real (a real UR10's: a protective stop before the first contact, every move refused until the dashboard's unlock_protective_stop; docs/driver.md)."/>
   <arg name="gui" default="false" doc="Open PyBullet's GUI (needs a DISPLAY; headless otherwise)."/>
   <arg name="real_time" default="false" doc="Play each move (and URScript sleeps) at wall speed, shown in the GUI if it is open."/>
   <arg name="seed" default="-1" doc="Seed of the throws; the same seed gives the same throws. -1: random."/>

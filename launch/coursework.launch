@@ -12,6 +12,7 @@
   <arg name="reveal_throw" default="false" doc="Publish the hidden throw on /debug/throw (teaching and tests only)."/>
   <arg name="distance_noise" default="0.0" doc="Sensor noise: standard deviation (m) of the Gaussian on every distance error (ball_traj's too); 0: exact, as the staff node."/>
   <arg name="angle_noise" default="0.0" doc="Sensor noise: standard deviation (deg) of the Gaussian on every angular error; 0: exact."/>
+  <arg name="robot" default="profile" doc="Motion rules: profile (the profile's: coursework URSim's, exact strict), ursim, strict, or real (a real UR10's: a protective stop before the first contact, every move refused until the dashboard's unlock_protective_stop; docs/driver.md)."/>
   <arg name="rviz" default="false" doc="Open RViz with rviz/catch.rviz: the arm, /tf and /catch_markers (needs a DISPLAY)."/>
 
   <include file="$(find ur10_catch)/launch/sim.launch">
@@ -25,6 +26,7 @@
     <arg name="distance_noise" value="$(arg distance_noise)"/>
     <arg name="angle_noise" value="$(arg angle_noise)"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="robot" value="$(arg robot)"/>
     <arg name="joint_order" value="driver"/>   <!-- /joint_states as the UR driver orders it -->
   </include>
 </launch>

@@ -3,6 +3,7 @@
        (/ur_hardware_interface/script_command) or the course's /ball_traj; robot_state_publisher makes /tf
        (base_link, base, ..., tool0) from the simulation's /joint_states. Poses are in base. -->
   <arg name="profile" default="coursework" doc="Throw and error model, and motion rules: coursework (the course staff's ball_traj model, quirks included; URSim's motion: paths through the floor or the arm's own links and the elbow beyond +-pi executed, warned and counted) or exact (a launch box, the exact closest point, tool0 +z as the hand; such paths refused)."/>
+  <arg name="robot" default="profile" doc="Motion rules: profile (the profile's: coursework URSim's, exact strict), ursim, strict, or real (a real UR10's: a protective stop before the first contact, every move refused until the dashboard's unlock_protective_stop; docs/driver.md)."/>
   <arg name="gui" default="false" doc="Open PyBullet's GUI (needs a DISPLAY; headless otherwise)."/>
   <arg name="real_time" default="false" doc="Play each move (and URScript sleeps) at wall speed, shown in the GUI if it is open."/>
   <arg name="seed" default="-1" doc="Seed of the throws; the same seed gives the same throws. -1: random."/>
@@ -35,6 +36,7 @@
 
   <node name="throw_sim" pkg="ur10_catch" type="throw_sim.py" output="screen" required="true">
     <param name="profile" value="$(arg profile)"/>
+    <param name="robot" value="$(arg robot)"/>
     <param name="gui" value="$(arg gui)"/>
     <param name="real_time" value="$(arg real_time)"/>
     <param name="seed" value="$(arg seed)"/>

@@ -16,6 +16,7 @@ from ur10_catch.config import MOVE_BUDGET, CatchConfig, NoiseConfig
 from ur10_catch.game.profiles import COURSEWORK
 from ur10_catch.game.reach import Reach
 from ur10_catch.game.sim_config import SimConfig
+from ur10_catch.robot.motion_rules import PROFILE_RULES
 from ur10_catch.strategies.model.aim import Aim
 from ur10_catch.strategies.model.forward import Reading, ThrowSpace
 from ur10_catch.strategies.model.strategy import ModelConfig
@@ -70,6 +71,7 @@ def dataclass_defaults() -> dict:
     seed_random = own.constants["SEED_RANDOM"]
     return {
         "profile": sim.profile.name, "seed": seed_random if sim.seed is None else sim.seed,
+        "robot": PROFILE_RULES if sim.motion_rules is None else sim.motion_rules.name,
         "catch_pause": sim.catch_pause_s,
         "distance_threshold": catch.distance_threshold_m, "angle_threshold": catch.angle_threshold_deg,
         "distance_only": catch.distance_only, "move_catches": catch.on_move,

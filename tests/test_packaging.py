@@ -32,6 +32,8 @@ ROSDEP_KEYS = {
     "sensor_msgs": "sensor_msgs", "visualization_msgs": "visualization_msgs", "tf2_ros": "tf2_ros",
     "tf2_msgs": "tf2_msgs",
     "robot_control_simulation": "robot_control_simulation",
+    "ur_dashboard_msgs": "ur_dashboard_msgs",      # the driver's, or compat/'s copy where it is missing
+    "ur_msgs": "ur_msgs",
 }
 PIP_ONLY = {"gymnasium", "ray"}
 # pyproject.toml's distribution names of the same imports

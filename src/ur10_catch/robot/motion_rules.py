@@ -103,3 +103,14 @@ STRICT = StrictMotion()
 URSIM = UrsimMotion()
 REAL = RealMotion()
 MOTION_RULES = {rules.name: rules for rules in (STRICT, URSIM, REAL)}   # by name: robot:=real, --robot real
+PROFILE_RULES = "profile"     # robot:=profile (the default): the profile's own rules
+
+
+def rules_named(name: str) -> MotionRules | None:
+    """The rules ``robot:=name`` asks for: None for PROFILE_RULES (the profile's), else MOTION_RULES[name];
+    ValueError naming the choices for another name."""
+    if name == PROFILE_RULES:
+        return None
+    if name not in MOTION_RULES:
+        raise ValueError(f"robot must be one of {', '.join([PROFILE_RULES, *MOTION_RULES])}, got {name!r}")
+    return MOTION_RULES[name]

@@ -20,6 +20,7 @@ from ..game import ledger
 from ..game.arm import MOTIONS
 from ..game.profiles import PROFILES, Profile, profile_named
 from ..game.sim_config import SimConfig
+from ..robot.motion_rules import MOTION_RULES, PROFILE_RULES, rules_named
 from ..strategies import STRATEGIES, StrategyError, options_by_strategy, parse_options, strategy_class
 from ..strategies.greedy import HOME_SELECTIONS
 from .conversions import JOINT_ORDERS
@@ -187,10 +188,11 @@ def seed() -> int:
 
 def sim_config() -> SimConfig:
     """The simulation's SimConfig from ~seed (-1: drawn here), ~profile, the throw ranges, thresholds,
-    ~distance_noise, ~angle_noise, ~catch_pause."""
+    ~distance_noise, ~angle_noise, ~catch_pause and ~robot (the motion rules: profile, strict, ursim, real)."""
     chosen, catch, noise = profile("~"), catch_config("~"), noise_config("~")   # checked before the seed's log
     pause = catch_pause_s("~")
-    return SimConfig(seed=seed(), profile=chosen, catch=catch, noise=noise, catch_pause_s=pause)
+    rules = rules_named(_choice("robot", PROFILE_RULES, (PROFILE_RULES, *MOTION_RULES)))
+    return SimConfig(seed=seed(), profile=chosen, catch=catch, noise=noise, catch_pause_s=pause, motion_rules=rules)
 
 
 def sim_options() -> SimNodeOptions:

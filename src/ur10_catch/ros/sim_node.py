@@ -34,6 +34,7 @@ from ..robot.transforms import Pose
 from ..viz.gui_drawing import GuiDrawing
 from ..viz.readings import ThrowReading, ThrowReadings
 from . import conversions, markers, params
+from .driver_interface import DriverInterface
 from .node_threads import FAULT_STATUS, NodeThreads
 from .publish_schedule import PublishRound, PublishSchedule
 from .throttle import ThrottledLog
@@ -90,8 +91,12 @@ class ThrowSimNode:
         ~set_distance_only (std_srvs/SetBool: the course's mode, distance alone (true) or distance and angle,
         as `rosrun robot_control_simulation ball_traj` asks it; ~distance_only follows).
         A refused move answers success False and its reason; on rosout, refusals go at most once a second
-        (REFUSAL_LOG_PERIOD_S), each with the count of those left out before it.
-    Parameters: ~profile (coursework | exact), ~seed (int, -1 random), ~gui, ~real_time, ~publish_rate
+        (REFUSAL_LOG_PERIOD_S), each with the count of those left out before it. Under ~robot real a move
+        stopped by a protective stop answers success False, "refused: protective stop: ...", the arm where
+        it stopped; every protective stop is a warning on rosout.
+    The UR driver's robot state, dashboard, speed slider and the rest of its interface: ros/driver_interface.py.
+    Parameters: ~profile (coursework | exact), ~robot (the motion rules: profile, ursim, strict, real),
+        ~seed (int, -1 random), ~gui, ~real_time, ~publish_rate
         (Hz), ~joint_state_rate (Hz), ~joint_order (urdf | driver: the UR driver's alphabetical order of
         /joint_states' names), ~catch_pause (s), ~reveal_throw, ~throw_x_range, ~throw_y_range,
         ~throw_z_range (m), ~speed_range (m/s), ~down_angle_range, ~lateral_angle_range (deg), ~gravity
@@ -135,6 +140,8 @@ class ThrowSimNode:
                                                 serve=self._serve,
                                                 on_crash=lambda error: self._threads.fault("urscript", error))
         rospy.Subscriber(SCRIPT_TOPIC, String, self._script, queue_size=10)
+        self.world.robot.clock = rospy.get_time      # a protective stop's unlock wait, on ROS time
+        self._driver = DriverInterface(self.world.robot, self._lock, self._scripts, self._changed)
         self._threads.start(self._publish_loop, "state_publisher")
         if self._ledger is not None:
             self._ledger.note(self.world, "ready", force=True)
@@ -179,10 +186,12 @@ class ThrowSimNode:
 
     def _serve(self, move) -> MoveResult:
         with self._lock:
-            catches = self.world.catches
+            catches, stops = self.world.catches, self.world.protective_stops
             result = move()
             self._changed()
-            if not result.success:
+            if self.world.protective_stops > stops:      # never throttled: the robot is stopped until unlocked
+                rospy.logwarn("PROTECTIVE STOP at move %d: %s", self.world.moves, result.reason)
+            elif not result.success:
                 self._refusals(f"move {self.world.moves} {result.message}")
             elif result.warning:
                 self._executed_hazard(result)
@@ -298,6 +307,7 @@ class ThrowSimNode:
         return self._wake.is_set()
 
     def _publish_round(self, due: PublishRound, state: _State) -> None:
+        self._driver.publish()       # the robot's modes and program: changed by moves, scripts and the dashboard
         if due.changes:
             self._publish_changes()
         self._publish_markers(due.now_s)
