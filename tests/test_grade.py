@@ -291,3 +291,19 @@ def test_without_root_the_grader_refuses_with_a_line_naming_no_sandbox(monkeypat
     err = capsys.readouterr().err
     assert "the sandbox needs root" in err and "--no-sandbox" in err
     sandbox.entry_words.cache_clear()
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="needs root to start processes as another uid")
+def test_end_uid_leaves_no_process_of_the_slot_s_uid():
+    from ur10_catch.grade.supervisor import end_uid
+    uid = 200_097      # a slot uid no grading test uses
+    children = [subprocess.Popen([sys.executable, "-c", "import os, time; os.fork(); time.sleep(60)"],
+                                 preexec_fn=lambda: (os.setgid(uid), os.setuid(uid)), start_new_session=True)
+                for _ in range(3)]
+    try:
+        assert end_uid(uid, 10.0) == []
+        assert all(child.wait(5) == -signal.SIGKILL for child in children)
+    finally:
+        for child in children:
+            if child.poll() is None:
+                child.kill()

@@ -106,9 +106,10 @@ def test_the_others_ran_unhurt_beside_them(graded):
 
 
 def test_nothing_is_left_running(graded):
-    left = subprocess.run(["pgrep", "-u", ",".join(str(UID_BASE + k) for k in range(WORKERS))],
-                          capture_output=True, text=True)
-    assert left.stdout == ""
+    """No process of a slot's uid runs after the class (a zombie, killed and awaiting its parent, runs nothing)."""
+    uids = ",".join(str(UID_BASE + k) for k in range(WORKERS))
+    left = subprocess.run(["ps", "-o", "pid=,stat=,args=", "-u", uids], capture_output=True, text=True)
+    assert [line for line in left.stdout.splitlines() if line.split()[1][0] != "Z"] == []
     sandboxes = subprocess.run(["pgrep", "-f", "ur10_catch.grade.supervisor"], capture_output=True, text=True)
     assert sandboxes.stdout == ""
 

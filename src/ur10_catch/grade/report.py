@@ -356,7 +356,7 @@ def plot_catches(path: Path, suite: Suite, records: list, dpi: int = 110) -> Pat
         xs, ys = catch_steps(r, suite.time_limit_s)
         ax.step(xs, ys, where="post", lw=1.5, color=tab20(order[k % 20]), label=r.submission)
     if not records:
-        ax.text(0.5, 0.5, "no submissions", transform=ax.transAxes, ha="center", va="center", color="#777")
+        ax.text(0.5, 0.5, "no submissions", transform=ax.transAxes, ha="center", va="center", color="#777777")
     top = max([suite.throws, 1] + [len(r.catch_times_s) for r in records])
     ax.set(xlim=(0, suite.time_limit_s), ylim=(-0.2, top + 0.2), xlabel="program time (s)",
            ylabel="catches so far", title=f"Catches: seed {suite.seed}, {suite.throws} throws")

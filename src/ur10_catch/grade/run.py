@@ -22,8 +22,10 @@ from .options import GradeOptions
 from .plan import NOT_STARTED, RunOutcome, RunPlan
 from .record import TIMED_OUT, GradeRecord
 from .submissions import BadSubmission, Submission, file_name, find_entry, private_copy
+from .supervisor import end_uid
 
 LOG = "log.txt"
+LEFTOVER_WALL_S = 10.0   # how long (wall s) a run's processes get to be gone after its end, killed again and again
 
 
 class GraderFault(Ur10CatchError):
@@ -114,6 +116,11 @@ def grade_one(submission: Submission, options: GradeOptions, slot: int = 0) -> G
     host_plan.seed_file.chmod(0o600)
     command = _command(plan, run_dir, options, hidden_folders(submission, options))
     ended = _run_supervisor(command, run_dir, options.wall_budget_s)
+    if plan.uid is not None:       # the slot's uid runs the next submission: nothing of this one may stay
+        left = end_uid(plan.uid, LEFTOVER_WALL_S)
+        if left:
+            raise GraderFault(f"{submission.name}: processes {left} of uid {plan.uid} outlived "
+                              f"{LEFTOVER_WALL_S:g} s of SIGKILLs")
     _write_log(run_dir, host_plan)
     record = GradeRecord(submission.name, "", entry=entry, throws=options.suite.throws, log=log,
                          replay=replay_command(submission.path.resolve(), entry, options))

@@ -184,11 +184,29 @@ def watch(plan: RunPlan, program: subprocess.Popen, started_s: float) -> str:
         time.sleep(POLL_S)
 
 
+def end_uid(uid: int, timeout_s: float) -> list:
+    """SIGKILL every process of ``uid`` until none is left or ``timeout_s`` (on this process's clock) has
+    passed; the pids still there (a killed process takes a moment to be reaped, longer on a loaded machine)."""
+    end = time.monotonic() + timeout_s
+    while True:
+        pids = _pids_of(uid)
+        if not pids or time.monotonic() >= end:
+            return pids
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        time.sleep(0.01)
+
+
 def _pids_of(uid: int) -> list:
+    """The processes of ``uid`` that still run: a zombie (killed, waiting for its parent's wait) runs nothing."""
     pids = []
     for status in Path("/proc").glob("[0-9]*/status"):
         try:
-            if re.search(rf"^Uid:\s+{uid}\s", status.read_text(), re.M):
+            text = status.read_text()
+            if re.search(rf"^Uid:\s+{uid}\s", text, re.M) and not re.search(r"^State:\s+Z", text, re.M):
                 pids.append(int(status.parent.name))
         except (OSError, ValueError):
             continue
