@@ -145,3 +145,51 @@ def test_the_speed_slider_scales_every_move_s_duration(make_world):
         lower = Pose(world.pose.position + [0.0, 0.0, -0.05], world.pose.orientation)
         durations[fraction] = [joint, world.move_l(lower).duration_s]
     np.testing.assert_allclose(durations[0.25], 4.0 * np.array(durations[1.0]), rtol=1e-12)
+
+
+def test_a_protective_stop_ends_the_throw_and_the_runner_unlocks_before_the_next(make_world):
+    from ur10_catch.game.arm import InProcessArm
+    from ur10_catch.game.runner import run_throws
+    from ur10_catch.strategies.base import Strategy
+
+    class IntoTheFloor(Strategy):
+        name = "floor"
+
+        def catch(self, arm):
+            arm.move_joints(FLOOR)
+            arm.move_joints(CLEAN)          # never runs: the stop ended the throw
+
+    world = make_world(profile=COURSEWORK, motion_rules=REAL)
+    lines = []
+    records = run_throws(IntoTheFloor(), InProcessArm(world), throws=2, max_moves=10, log=lines.append)
+    assert [(r.moves, r.caught, r.protective_stops) for r in records] == [(1, False, 1), (1, False, 1)]
+    assert "a protective stop ended it" in lines[0] and world.protective_stops == 2
+    assert world.robot.safety_mode is SafetyMode.NORMAL and world.robot.external_control_running   # unlocked
+
+
+def test_the_env_ends_an_episode_at_a_protective_stop():
+    gym = pytest.importorskip("gymnasium")
+    del gym
+    from ur10_catch.envs.catch_env import CatchEnv
+    env = CatchEnv(control="joints", robot="real")
+    env.reset(seed=1)
+    try:
+        for _ in range(60):
+            _, _, terminated, _, info = env.step(np.array([0.0, 1.0, 0.0, 0.0, 0.0, 0.0], dtype=np.float32))
+            if terminated:
+                break
+        assert terminated and info["protective_stop"] and not info["caught"]
+        assert "protective stop" in info["message"]
+    finally:
+        env.close()
+
+
+def test_the_bench_takes_the_real_rules_and_counts_the_stops(tmp_path):
+    from ur10_catch.bench import results
+    from ur10_catch.bench.cli import main
+    path = tmp_path / "bench.json"
+    assert main(["--strategies", "greedy", "--throws", "3", "--workers", "1", "--no-progress", "--seed", "11",
+                 "--robot", "real", "--json", str(path)]) == 0
+    records = results.read_records(results.read(path)["records"])
+    assert all(r.protective_stops in (0, 1) for r in records)
+    assert all(r.caught or r.protective_stops or r.moves == 300 for r in records)

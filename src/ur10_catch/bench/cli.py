@@ -13,6 +13,7 @@ from ..config import NoiseConfig
 from ..exceptions import ConfigError, Ur10CatchError
 from ..game.profiles import PROFILES, profile_named
 from ..game.sim_config import SimConfig
+from ..robot.motion_rules import MOTION_RULES, PROFILE_RULES, rules_named
 from ..strategies import options_by_strategy, parse_options
 from . import results, sweep
 from .options import BACKENDS, BenchOptions
@@ -44,6 +45,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--also-profile", action="append", default=[], metavar="PROFILE", choices=sorted(PROFILES),
                    help="also run every strategy on a suite of the same size and seed drawn under this profile "
                         "(repeatable); reported as a table of its own")
+    p.add_argument("--robot", default=PROFILE_RULES, choices=[PROFILE_RULES, *MOTION_RULES],
+                   help="motion rules (default: the profile's); real: a real UR10's, where a contact on a move's "
+                        "path is a protective stop that ends the throw")
     p.add_argument("--max-moves", type=int, default=d.max_moves,
                    help=f"move budget per throw (default {d.max_moves})")
     p.add_argument("--distance-noise", type=float, default=d.sim.noise.distance_m, metavar="M",
@@ -98,7 +102,8 @@ def options_from(args) -> BenchOptions:
         options = BenchOptions(strategies=names, throws=args.throws, seed=args.seed, max_moves=args.max_moves,
                                workers=args.workers, progress=not args.no_progress,
                                backend=args.backend, address=args.address,
-                               sim=SimConfig(profile=profile_named(args.profile), noise=noise),
+                               sim=SimConfig(profile=profile_named(args.profile), noise=noise,
+                                             motion_rules=rules_named(args.robot)),
                                strategy_options={name: own for name, own in given.items() if own})
         check_strategies(names, options.strategy_options, options.sim.profile)
     except (ValueError, ConfigError) as error:

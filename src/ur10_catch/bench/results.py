@@ -55,6 +55,8 @@ RECORD_FIELDS = (
     ("angular_error_deg", "float", "angular error after the last move (deg)"),
     ("throw", "list[6]", "the throw, revealed after the fact: [x0, y0, z0] m and [vx, vy, vz] m/s, base"),
     ("trace", "list[moves][5]", "after each move: [distance error m, angular error deg, tool0 x, y, z m]"),
+    ("protective_stops", "int", "with --robot real: 1 when a protective stop (a contact on a move's path) ended "
+                                "the throw, else 0"),
 )
 RECORD_KEYS = tuple(name for name, _, _ in RECORD_FIELDS)
 

@@ -1,7 +1,8 @@
 """``CatchEnv``: the catch game as a Gymnasium environment over the core World (no ROS).
 
 One episode is one throw: ``reset`` draws it (from a World seeded by the env's ``np_random``), every step
-is one move, ``terminated`` on the catch; ``gymnasium.make`` adds the move budget (``truncated``).
+is one move, ``terminated`` on the catch (and, with ``robot="real"``, on a protective stop, which ends the
+throw as it ends it in the bench); ``gymnasium.make`` adds the move budget (``truncated``).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from ..game.sim_config import SimConfig
 from ..game.world import World
 from ..robot import kinematics
 from ..robot.bullet import BulletScene, CameraView
+from ..robot.motion_rules import rules_named
 from .actions import action_space, apply, checked_action
 from .config import ActionScale, EnvConfig, RewardConfig
 from .observation import Observer
@@ -27,8 +29,9 @@ DEFAULT_REWARD = DEFAULTS.reward
 
 class CatchEnv(gym.Env):
     """Catch an unseen throw from the two errors. Spaces: ``observation.fields``, ``actions``; rewards:
-    ``RewardConfig``. info: ``success`` (False: refused, the arm unmoved), ``message``, ``caught``,
-    ``duration_s`` (the move's simulated time, s) and ``sim_time_s`` (the episode's, s)."""
+    ``RewardConfig``. info: ``success`` (False: refused, the arm unmoved, or protective-stopped),
+    ``message``, ``caught``, ``protective_stop``, ``duration_s`` (the move's simulated time, s) and
+    ``sim_time_s`` (the episode's, s)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
@@ -36,11 +39,14 @@ class CatchEnv(gym.Env):
                  reward_type: str = DEFAULTS.reward_type, distance_noise: float = DEFAULTS.distance_noise_m,
                  angle_noise: float = DEFAULTS.angle_noise_deg,
                  action_scale: ActionScale = DEFAULT_SCALE, reward: RewardConfig = DEFAULT_REWARD,
-                 camera: CameraView = CameraView()):
-        """``distance_noise`` (m) and ``angle_noise`` (deg): standard deviations of the readings' noise."""
+                 camera: CameraView = CameraView(), robot: str = DEFAULTS.robot):
+        """``distance_noise`` (m) and ``angle_noise`` (deg): standard deviations of the readings' noise;
+        ``robot``: the motion rules (robot.motion_rules: profile, the profile's own, or strict, ursim, real)."""
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
-        self.config = EnvConfig(profile, control, reward_type, distance_noise, angle_noise, action_scale, reward)
+        self.config = EnvConfig(profile=profile, robot=robot, control=control, reward_type=reward_type,
+                                distance_noise_m=distance_noise, angle_noise_deg=angle_noise, action=action_scale,
+                                reward=reward)
         self.render_mode = render_mode
         self.camera = camera
         self.model = kinematics.UR10
@@ -55,8 +61,9 @@ class CatchEnv(gym.Env):
         """A new throw from a World seeded by ``np_random``: the same seed gives the same throws."""
         super().reset(seed=seed)
         world_seed = int(self.np_random.integers(SEED_BOUND))
-        self.world = World(SimConfig(seed=world_seed, profile=self._profile, noise=self.config.noise), self._scene,
-                           self.model)
+        sim = SimConfig(seed=world_seed, profile=self._profile, noise=self.config.noise,
+                        motion_rules=rules_named(self.config.robot))
+        self.world = World(sim, self._scene, self.model)
         self._moves = 0
         self._action = np.zeros(self.action_space.shape)
         self._change = (0.0, 0.0)
@@ -74,9 +81,10 @@ class CatchEnv(gym.Env):
         self._change = (result.feedback.distance_error_m - before.distance_error_m,
                         result.feedback.angular_error_deg - before.angular_error_deg)
         info = {"success": result.success, "message": result.message, "caught": result.caught,
-                "duration_s": result.duration_s, "sim_time_s": self.world.sim_time_s}
+                "protective_stop": result.protective_stop, "duration_s": result.duration_s,
+                "sim_time_s": self.world.sim_time_s}
         value = reward(result, self.config.reward_type, self.config.reward)
-        return self._observe(), value, result.caught, False, info
+        return self._observe(), value, result.caught or result.protective_stop, False, info
 
     def render(self):
         """The arm now from ``camera`` (height x width x 3, uint8), by PyBullet's software renderer."""

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from ..config import NoiseConfig
 from ..exceptions import ConfigError
 from ..game.profiles import DEFAULT_PROFILE, PROFILES
+from ..robot.motion_rules import MOTION_RULES, PROFILE_RULES
 
 CONTROLS = ("tool", "joints")
 REWARD_TYPES = ("sparse", "dense")
@@ -50,10 +51,12 @@ class RewardConfig:
 
 @dataclass(frozen=True)
 class EnvConfig:
-    """One environment: the profile (exact | coursework), the control (tool | joints), the reward
+    """One environment: the profile (exact | coursework), the motion rules (``robot``: the profile's, or
+    real: a protective stop at a contact ends the episode), the control (tool | joints), the reward
     (sparse | dense), the sensor noise (standard deviations, m and deg) and the observation's clip bounds."""
 
     profile: str = DEFAULT_PROFILE.name
+    robot: str = PROFILE_RULES
     control: str = "tool"
     reward_type: str = "sparse"
     distance_noise_m: float = 0.0
@@ -65,6 +68,7 @@ class EnvConfig:
 
     def __post_init__(self):
         for name, value, choices in (("profile", self.profile, tuple(PROFILES)), ("control", self.control, CONTROLS),
+                                     ("robot", self.robot, (PROFILE_RULES, *MOTION_RULES)),
                                      ("reward_type", self.reward_type, REWARD_TYPES)):
             if value not in choices:
                 raise ConfigError(f"{name} must be one of {', '.join(choices)}, got {value!r}")

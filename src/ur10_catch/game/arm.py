@@ -10,6 +10,7 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
+from ..exceptions import Ur10CatchError
 from ..robot.transforms import Pose, axis_rotation, matrix_to_quat, quat_to_matrix
 from .feedback import Feedback, MoveResult
 from .world import World
@@ -55,6 +56,11 @@ class Arm(ABC):
     @abstractmethod
     def wait_for_next_throw(self) -> Feedback:
         """After a catch: wait for the simulation's next throw and return its feedback."""
+
+    def recover(self) -> None:
+        """After a protective stop (motion rules ``real``): unlock the robot and play its program again, as the
+        operator does. Arms that never meet one need not implement it."""
+        raise Ur10CatchError(f"{type(self).__name__} cannot recover from a protective stop")
 
     def errors(self) -> tuple:
         """(distance error m, angular error deg)."""
@@ -128,3 +134,7 @@ class InProcessArm(Arm):
     def wait_for_next_throw(self) -> Feedback:
         self.world.sim_time_s += self.world.config.catch_pause_s
         return self.world.new_throw()
+
+    def recover(self) -> None:
+        """The operator's unlock and play, at once: in-process no wall time passes between throws."""
+        self.world.robot.recover()

@@ -34,7 +34,8 @@ REFUSED_PREFIX = "refused: "   # a refused move's message: this, then its reason
 class MoveResult:
     """The outcome of one move: success (False: refused, the arm unmoved, or protective-stopped, the arm where
     it stopped), the feedback, pose and joints after it, its time (s); for a move that failed its ``reason``,
-    for a move executed under URSim's motion rules what a real UR10 would have hit (``warning``, else "")."""
+    for a move executed under URSim's motion rules what a real UR10 would have hit (``warning``, else "");
+    ``protective_stop``: a real UR10's rules stopped it at a contact, and the robot stays stopped."""
 
     success: bool
     feedback: Feedback
@@ -43,6 +44,7 @@ class MoveResult:
     duration_s: float
     reason: str = ""
     warning: str = ""
+    protective_stop: bool = False
 
     @property
     def caught(self) -> bool:

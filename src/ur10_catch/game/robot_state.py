@@ -119,6 +119,12 @@ class RobotState:
         self.stopped_at_s = self.clock()
         self.program_state = ProgramState.STOPPED
 
+    def recover(self) -> None:
+        """An operator's unlock and play without the unlock's wait (in-process runs, between throws): the
+        safety mode NORMAL, the loaded program playing."""
+        self.safety_mode, self.stop_reason = SafetyMode.NORMAL, ""
+        self.play_loaded()
+
     def start_script(self, name: str) -> None:
         """A script sent to the primary slot replaces whatever program ran there, and plays."""
         self.program, self.program_state = name, ProgramState.PLAYING

@@ -30,6 +30,7 @@ class ThrowRecord:
     angular_error_deg: float
     trace: list = field(default_factory=list)
     throw: list | None = None   # [x0, y0, z0, vx, vy, vz], filled in after the fact by the bench
+    protective_stops: int = 0   # motion rules real: 1 when a protective stop ended the throw
 
     def as_dict(self) -> dict:
         """Its fields by name (the bench's JSON record; ``from_dict`` reads one back)."""
@@ -64,7 +65,7 @@ def run_throw(strategy: Strategy, arm: Arm, max_moves: int, index: int = 0) -> T
              for r in tracked.log.results]
     return ThrowRecord(index, strategy.name, tracked.caught_throw, tracked.log.moves, tracked.log.refused,
                        tracked.log.sim_time_s, wall, tracked.log.move_wall_s, last.distance_error_m,
-                       last.angular_error_deg, trace)
+                       last.angular_error_deg, trace, protective_stops=tracked.log.protective_stops)
 
 
 def run_throws(strategy: Strategy, arm: Arm, throws: int, max_moves: int, log: Log = print,
@@ -91,12 +92,16 @@ def _one_throw(strategy: Strategy, arm: Arm, max_moves: int, records: list, log:
     record = run_throw(strategy, arm, max_moves, index=len(records))
     records.append(record)
     if not record.caught:
-        log(f"MISSED: throw {record.index + 1} not caught in {record.moves} moves; asking for a new throw")
+        stopped = ", a protective stop ended it" if record.protective_stops else ""
+        log(f"MISSED: throw {record.index + 1} not caught in {record.moves} moves{stopped}; asking for a new throw")
     move_on(arm, record)
 
 
 def move_on(arm: Arm, record: ThrowRecord) -> Feedback:
-    """After ``record``'s throw, the next throw: the one that follows a catch, or a new one in place of a miss."""
+    """After ``record``'s throw, the next throw: the one that follows a catch, or a new one in place of a miss
+    (after a protective stop, once the robot is unlocked)."""
+    if record.protective_stops:
+        arm.recover()
     return arm.wait_for_next_throw() if record.caught else arm.skip_throw()
 
 

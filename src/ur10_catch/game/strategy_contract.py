@@ -30,12 +30,17 @@ class ThrowCaught(ThrowOver):
     """The throw is already caught; no further move is made for it."""
 
 
+class ProtectiveStopped(ThrowOver):
+    """A protective stop ended the throw (motion rules ``real``): no move runs until the robot is unlocked."""
+
+
 @dataclass
 class MoveLog:
     """What one throw's moves did, in order: results, and the counts."""
 
     results: list = field(default_factory=list)
     refused: int = 0
+    protective_stops: int = 0
     sim_time_s: float = 0.0
     move_wall_s: float = 0.0   # wall time inside the arm's move calls (the simulation's work, and ROS's)
 
@@ -45,7 +50,8 @@ class MoveLog:
 
 
 class TrackedArm(Arm):
-    """Wraps an Arm for one throw: records every move and ends the throw at a catch or at the budget."""
+    """Wraps an Arm for one throw: records every move and ends the throw at a catch, at the budget or at a
+    protective stop."""
 
     def __init__(self, arm: Arm, max_moves: int):
         self.arm = arm
@@ -63,11 +69,14 @@ class TrackedArm(Arm):
             raise ThrowCaught("the throw is caught")
         if self.log.moves >= self.max_moves:
             raise BudgetExhausted(f"move budget of {self.max_moves} spent")
+        if self.log.protective_stops:
+            raise ProtectiveStopped("a protective stop ended the throw")
         start = time.perf_counter()
         result = move()
         self.log.move_wall_s += time.perf_counter() - start
         self.log.results.append(result)
         self.log.refused += not result.success
+        self.log.protective_stops += result.protective_stop
         self.log.sim_time_s += result.duration_s
         return result
 
@@ -93,6 +102,9 @@ class TrackedArm(Arm):
         raise Ur10CatchError("a strategy does not choose the throw; the runner does")
 
     wait_for_next_throw = skip_throw
+
+    def recover(self) -> None:
+        raise Ur10CatchError("a strategy does not unlock the robot; the runner does, after the throw")
 
 
 class Strategy(ABC):

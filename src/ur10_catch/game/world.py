@@ -206,7 +206,7 @@ class World:
         self._run(path[:last + 1], taken_s)
         self.protective_stops += 1
         self.robot.protective_stop(stop.reason)
-        return self._result(False, taken_s, reason=stop.reason)
+        return self._result(False, taken_s, reason=stop.reason, protective_stop=True)
 
     def _check_duration(self, duration_s: float) -> None:
         limit = self.config.motion.max_move_s
@@ -238,9 +238,11 @@ class World:
             self.scene.set_joints(q)
             self._sleep(pause)
 
-    def _result(self, success: bool, duration_s: float, reason: str = "", warning: str = "") -> MoveResult:
-        """The move's outcome as the world stands after it: executed, or refused for ``reason``."""
-        return MoveResult(success, self.feedback, self.pose, self.joints.copy(), duration_s, reason, warning)
+    def _result(self, success: bool, duration_s: float, reason: str = "", warning: str = "",
+                protective_stop: bool = False) -> MoveResult:
+        """The move's outcome as the world stands after it: executed, or refused (or stopped) for ``reason``."""
+        return MoveResult(success, self.feedback, self.pose, self.joints.copy(), duration_s, reason, warning,
+                          protective_stop)
 
 
 def _where(index: int, path: np.ndarray) -> str:

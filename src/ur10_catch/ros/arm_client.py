@@ -18,10 +18,14 @@ from ur10_catch.srv import MoveJoints, MovePose, MovePoseRequest
 from ..exceptions import ShuttingDown, SimulationUnavailable, ThrowInterrupted
 from ..game.arm import Arm, checked_motion
 from ..game.feedback import Feedback, MoveResult
+from ..game.robot_state import UNLOCK_WAIT_S
 from ..robot import kinematics
 from ..robot.transforms import Pose
 from . import conversions
+from .driver_interface import NAMESPACE
 
+DASHBOARD = f"{NAMESPACE}/dashboard"   # the driver's dashboard services
+RECOVER_RETRY_S = 0.5     # how often an unlock is tried again while the stop's wait runs (s)
 SERVICES = {"move_j_pose": MovePose, "move_l": MovePose, "move_joints": MoveJoints, "new_throw": Trigger}
 TOPICS = {"distance_error": Float64, "angular_error": Float64, "caught": Bool, "throw_id": UInt32,
           "ee_pose": PoseStamped, "joint_states": JointState}
@@ -241,6 +245,28 @@ class RosArm(Arm):
 
     def wait_for_next_throw(self) -> Feedback:
         return self._await_next_throw()
+
+    def recover(self) -> None:
+        """After a protective stop, what an operator does at the pendant, through the driver's dashboard:
+        ``unlock_protective_stop``, again until the stop's wait is over (UNLOCK_WAIT_S after it), then ``play``."""
+        deadline = time.monotonic() + UNLOCK_WAIT_S + self.timeout_s
+        unlock, play = (self._connect_dashboard(name, deadline) for name in ("unlock_protective_stop", "play"))
+        while not (answer := unlock()).success:
+            if time.monotonic() > deadline:
+                raise SimulationUnavailable(f"the protective stop was not unlocked within "
+                                            f"{UNLOCK_WAIT_S + self.timeout_s:.0f} s: {answer.message}")
+            rospy.sleep(RECOVER_RETRY_S)
+        play()
+
+    def _connect_dashboard(self, name: str, deadline: float) -> rospy.ServiceProxy:
+        service = f"{DASHBOARD}/{name}"
+        try:
+            rospy.wait_for_service(service, timeout=max(deadline - time.monotonic(), 0.001))
+        except rospy.ROSException:
+            _stop_if_shut_down()
+            raise SimulationUnavailable(f"service {service} did not come up: no dashboard to unlock the "
+                                        "protective stop with") from None
+        return rospy.ServiceProxy(service, Trigger)
 
     def _await_next_throw(self) -> Feedback:
         """Wait for /throw_id to pass the throw worked on, then for fresh errors of the new throw. A

@@ -87,6 +87,7 @@ def fill_response(response, result: MoveResult):
     response.caught = result.feedback.caught
     response.pose = pose_to_msg(result.pose)
     response.duration = result.duration_s
+    response.protective_stop = result.protective_stop
     return response
 
 
@@ -100,7 +101,7 @@ def result_from_response(response) -> MoveResult:
         reason = response.message
         reason = reason[len(REFUSED_PREFIX):] if reason.startswith(REFUSED_PREFIX) else reason
     return MoveResult(response.success, feedback, pose_from_msg(response.pose), np.full(len(JOINT_NAMES), np.nan),
-                      response.duration, reason, warning)
+                      response.duration, reason, warning, response.protective_stop)
 
 
 def throw_msg(throw: Throw) -> Float64MultiArray:
