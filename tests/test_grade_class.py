@@ -26,8 +26,10 @@ WORKERS = 2
 SPEED = 10
 # The bounds in program seconds: at x10 a program's start (CPU work, imports of rospy and tf) costs ten times
 # its seconds, 20-40 on a loaded machine and more on Debian 11's Python 3.9 in a chroot beside other builds; 100
-# keeps a slow start from reading as a hang (docs/grading.md, "How fast, and what bounds it").
-ARGS = ["--seed", "3", "--throws", "2", "--speed", str(SPEED), "--time-limit", "200", "--hang-after", "100",
+# keeps a slow start from reading as a hang (docs/grading.md, "How fast, and what bounds it"); the limit of 300
+# leaves catch_then_spin, whose catch came at 100 program s on a fresh Debian 13 beside other builds, its 100 s
+# of silence before the limit.
+ARGS = ["--seed", "3", "--throws", "2", "--speed", str(SPEED), "--time-limit", "300", "--hang-after", "100",
         "--workers", str(WORKERS), "--entry", "catch.py", "--memory-mb", "1024", "--processes", "128",
         "--output-mb", "4", "--disk-mb", "64"]
 

@@ -237,11 +237,13 @@ class RosArm(Arm):
             return self._latest.values["throw_id"].data
 
     def skip_throw(self) -> Feedback:
+        """A new throw, the one /new_throw drew: not one the simulation drew meanwhile by itself (after a catch
+        the arm did not wait for), whose /throw_id may arrive first."""
         try:
-            self._call("new_throw")
+            answer = self._call("new_throw")
         except ThrowInterrupted:   # reconnected: ask the simulation found there for a fresh throw
-            self._call("new_throw")
-        return self._await_next_throw()
+            answer = self._call("new_throw")
+        return self._await_next_throw(conversions.throw_of_new_throw_answer(answer.message))
 
     def wait_for_next_throw(self) -> Feedback:
         return self._await_next_throw()
@@ -268,13 +270,17 @@ class RosArm(Arm):
                                         "protective stop with") from None
         return rospy.ServiceProxy(service, Trigger)
 
-    def _await_next_throw(self) -> Feedback:
-        """Wait for /throw_id to pass the throw worked on, then for fresh errors of the new throw. A
-        simulation started anew meanwhile is reconnected to, and its current throw is the next one."""
+    def _await_next_throw(self, throw_id: int | None = None) -> Feedback:
+        """Wait for /throw_id to pass the throw worked on (or to reach ``throw_id``), then for fresh errors of
+        the new throw. A simulation started anew meanwhile is reconnected to, and its current throw is the
+        next one."""
         latest = self._latest
         deadline = time.monotonic() + self.catch_pause_s + self.timeout_s
-        while not latest.until(lambda s: s.values["throw_id"].data != self._throw or s.restarts != self._restarts,
-                               min(SERVER_CHECK_S, deadline - time.monotonic())):
+
+        def arrived(s) -> bool:
+            shown = s.values["throw_id"].data
+            return (shown != self._throw if throw_id is None else shown >= throw_id) or s.restarts != self._restarts
+        while not latest.until(arrived, min(SERVER_CHECK_S, deadline - time.monotonic())):
             if self._server_uri() not in (self._server, None):
                 break
             if time.monotonic() >= deadline:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 from geometry_msgs.msg import Pose as PoseMsg
 from geometry_msgs.msg import PoseStamped, TransformStamped
@@ -114,3 +116,20 @@ def feedback_msg(throw_id: int, feedback: Feedback, pose: Pose, stamp) -> Feedba
     return FeedbackMsg(header=Header(stamp=stamp, frame_id=FRAME), throw_id=int(throw_id),
                        distance_error=float(feedback.distance_error_m), angular_error=float(feedback.angular_error_deg),
                        caught=bool(feedback.caught), tool_pose=pose_to_msg(pose))
+
+
+NEW_THROW_ANSWER = re.compile(r"throw (\d+): ")   # /new_throw's message begins with the new throw's number
+
+
+def new_throw_answer(throw_id: int, feedback: Feedback) -> str:
+    """/new_throw's message: the new throw's number (its /throw_id) and its errors."""
+    return (f"throw {throw_id}: distance error {feedback.distance_error_m:.3f} m, "
+            f"angular error {feedback.angular_error_deg:.1f} deg")
+
+
+def throw_of_new_throw_answer(message: str) -> int:
+    """The /throw_id of the throw a /new_throw answer drew (new_throw_answer's format)."""
+    match = NEW_THROW_ANSWER.match(message)
+    if match is None:
+        raise ValueError(f"not an answer of /new_throw: {message!r}")
+    return int(match[1])

@@ -264,8 +264,7 @@ class ThrowSimNode:
             self.world.new_throw()
             self._changed()
             f = self.world.feedback
-        return TriggerResponse(True, f"throw {self.world.throws}: distance error {f.distance_error_m:.3f} m, "
-                                     f"angular error {f.angular_error_deg:.1f} deg")
+        return TriggerResponse(True, conversions.new_throw_answer(self.world.throws, f))
 
     def _changed(self) -> None:
         """Capture the state for the topics and wake the publisher (call with the lock held)."""

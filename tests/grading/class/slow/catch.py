@@ -1,8 +1,8 @@
 """slow: good's search (a copy of good/catch.py), sleeping 4 s after every command it sends (a move or a
 ball_traj call), as many course programs do -> timed_out: still working (commanding every 4 s, so never
 hung) when the time limit comes, with fewer throws caught than given. At about 60 ball_traj calls a throw
-that is some 4 minutes of sleeps a throw: graded with the class's arguments (seed 3, x10, 150 s) it caught
-none.
+that is some 4 minutes of sleeps a throw, more than the class's time limit holds for two throws
+(tests/test_grade_class.py, ARGS).
 """
 
 import copy
