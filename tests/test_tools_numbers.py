@@ -30,3 +30,16 @@ def test_a_tool_imports_the_package_before_numpy():
                           timeout=120)
     assert done.returncode == 0, done.stderr[-2000:]
     assert done.stdout.split() == ["ur10_catch", "numpy"]
+
+
+def test_the_model_trace_is_the_same_run_after_run(tmp_path):
+    """tools/model_trace.py, the model's refactor check: two runs of a case write the same bytes."""
+    outputs = []
+    for k in range(2):
+        out = tmp_path / f"trace{k}.json"
+        done = subprocess.run([sys.executable, "tools/model_trace.py", str(out), "--cases", "wrong"], cwd=ROOT,
+                              env=dict(os.environ, PYTHONPATH=str(ROOT / "src")), capture_output=True, text=True,
+                              timeout=300)
+        assert done.returncode == 0, done.stderr[-2000:]
+        outputs.append(out.read_bytes())
+    assert outputs[0] == outputs[1] and b"FALLBACK" in outputs[0] and b"SEARCH" in outputs[0]
