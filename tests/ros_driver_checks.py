@@ -18,7 +18,9 @@ from ur_dashboard_msgs.srv import (
     GetProgramState,
     GetRobotMode,
     GetSafetyMode,
+    IsInRemoteControl,
     IsProgramRunning,
+    IsProgramSaved,
     Load,
     Popup,
     RawRequest,
@@ -55,13 +57,16 @@ class DriverChecks(unittest.TestCase):
             return rospy.ServiceProxy(name, kind)
         cls.trigger = {n: proxy(f"{NS}/dashboard/{n}", Trigger) for n in (
             "play", "pause", "stop", "power_on", "power_off", "brake_release", "unlock_protective_stop",
-            "close_popup", "close_safety_popup", "connect", "quit")}
+            "close_popup", "close_safety_popup", "restart_safety", "connect", "quit")}
         cls.running = proxy(f"{NS}/dashboard/program_running", IsProgramRunning)
         cls.state = proxy(f"{NS}/dashboard/program_state", GetProgramState)
         cls.robot_mode = proxy(f"{NS}/dashboard/get_robot_mode", GetRobotMode)
         cls.safety_mode = proxy(f"{NS}/dashboard/get_safety_mode", GetSafetyMode)
         cls.loaded = proxy(f"{NS}/dashboard/get_loaded_program", GetLoadedProgram)
         cls.load = proxy(f"{NS}/dashboard/load_program", Load)
+        cls.load_installation = proxy(f"{NS}/dashboard/load_installation", Load)
+        cls.saved = proxy(f"{NS}/dashboard/program_saved", IsProgramSaved)
+        cls.remote = proxy(f"{NS}/dashboard/is_in_remote_control", IsInRemoteControl)
         cls.popup = proxy(f"{NS}/dashboard/popup", Popup)
         cls.add_to_log = proxy(f"{NS}/dashboard/add_to_log", AddToLog)
         cls.raw = proxy(f"{NS}/dashboard/raw_request", RawRequest)
@@ -221,6 +226,12 @@ class DriverChecks(unittest.TestCase):
         self.assertTrue(self.trigger["close_popup"]().success and self.trigger["close_safety_popup"]().success)
         self.assertTrue(self.popup("hello").success and self.add_to_log("a line").success)
         self.assertFalse(self.load("/programs/none.urp").success)
+        self.assertTrue(self.load("/programs/external_control.urp").success)
+        saved = self.saved()
+        self.assertTrue(saved.success and saved.program_saved and saved.program_name == "external_control.urp")
+        remote = self.remote()
+        self.assertTrue(remote.success and remote.in_remote_control)
+        self.assertTrue(self.load_installation("default.installation").success)
         self.assertEqual(self.raw("robotmode").answer, "Robotmode: RUNNING")
         self.assertFalse(self.zero_ft().success)
         self.assertTrue(self.payload(2.0, Vector3(0.0, 0.0, 0.05)).success)
@@ -230,6 +241,10 @@ class DriverChecks(unittest.TestCase):
         self.assertTrue(handed.success)
         self.assertTrue(until(lambda: not self.external_control()))
         self.assertTrue(self.resend().success and until(self.external_control))
+        restarted = self.trigger["restart_safety"]()
+        self.assertEqual((restarted.success, restarted.message), (True, "Restarting safety"))
+        self.assertEqual(self.robot_mode().robot_mode.mode, RobotMode.POWER_OFF)   # as the driver's doc says
+        self.assertTrue(self.trigger["brake_release"]().success and self.trigger["play"]().success)
         self.assertEqual(self.trigger["quit"]().message, "Disconnected")
         self.assertFalse(self.robot_mode().success)
         self.assertTrue(self.trigger["connect"]().success and self.robot_mode().success)
