@@ -30,6 +30,7 @@ from .plan import DONE, EXITED, NOT_STARTED, STALLED, TIME_LIMIT, RunOutcome, Ru
 
 POLL_S = 0.25             # program s between looks at the program and the ledger
 STOP_WALL_S = 10.0        # wall s for the graph to end on SIGINT before it is killed
+END_WALL_S = 1.0          # wall s the program's leftovers are killed for, again and again
 GRADER_ENV = (ledger.LEDGER_ENV, ledger.SEED_FILE_ENV)   # what the program must not inherit
 
 
@@ -218,16 +219,8 @@ def end_program(plan: RunPlan, program: subprocess.Popen) -> None:
     if program.poll() is None:
         os.killpg(program.pid, signal.SIGKILL)
     program.wait()
-    for _ in range(100):
-        pids = _pids_of(plan.uid) if plan.uid is not None else []
-        if not pids:
-            return
-        for pid in pids:
-            try:
-                os.kill(pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-        time.sleep(0.01)
+    if plan.uid is not None:
+        end_uid(plan.uid, _wall(plan, END_WALL_S))    # the grader sweeps again after the sandbox is gone
 
 
 def end_group(process: subprocess.Popen | None, plan: RunPlan, first=signal.SIGINT) -> None:
