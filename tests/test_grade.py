@@ -10,6 +10,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import time
 import zipfile
 from pathlib import Path
 from types import SimpleNamespace
@@ -295,15 +296,29 @@ def test_without_root_the_grader_refuses_with_a_line_naming_no_sandbox(monkeypat
 
 @pytest.mark.skipif(os.geteuid() != 0, reason="needs root to start processes as another uid")
 def test_end_uid_leaves_no_process_of_the_slot_s_uid():
+    """Forked, not exec'd: where / is closed to other uids (a fresh-machine chroot) a slot's uid can run no
+    binary, but a forked child can become it."""
     from ur10_catch.grade.supervisor import end_uid
     uid = 200_097      # a slot uid no grading test uses
-    children = [subprocess.Popen([sys.executable, "-c", "import os, time; os.fork(); time.sleep(60)"],
-                                 preexec_fn=lambda: (os.setgid(uid), os.setuid(uid)), start_new_session=True)
-                for _ in range(3)]
+    children = []
+    for _ in range(3):
+        pid = os.fork()
+        if pid == 0:                      # the child: the slot's uid, with a child of its own, both asleep
+            try:
+                os.setgid(uid)
+                os.setuid(uid)
+                os.fork()
+                time.sleep(60)
+            finally:
+                os._exit(0)
+        children.append(pid)
     try:
         assert end_uid(uid, 10.0) == []
-        assert all(child.wait(5) == -signal.SIGKILL for child in children)
+        assert all(os.WTERMSIG(os.waitpid(pid, 0)[1]) == signal.SIGKILL for pid in children)
     finally:
-        for child in children:
-            if child.poll() is None:
-                child.kill()
+        for pid in children:
+            try:
+                os.kill(pid, signal.SIGKILL)
+                os.waitpid(pid, 0)
+            except (ProcessLookupError, ChildProcessError):
+                pass
