@@ -232,6 +232,7 @@ class DriverChecks(unittest.TestCase):
         remote = self.remote()
         self.assertTrue(remote.success and remote.in_remote_control)
         self.assertTrue(self.load_installation("default.installation").success)
+        self.assertTrue(self.trigger["play"]().success)       # loading a program stopped the one running
         self.assertEqual(self.raw("robotmode").answer, "Robotmode: RUNNING")
         self.assertFalse(self.zero_ft().success)
         self.assertTrue(self.payload(2.0, Vector3(0.0, 0.0, 0.05)).success)
