@@ -1,5 +1,5 @@
 """The settings ur10_catch makes before numpy loads, so a seed gives the same numbers on every machine
-(ur10_catch/__init__.py): BLAS on one thread, numpy's ufuncs without their AVX-512 loops."""
+(ur10_catch/__init__.py): BLAS on one thread with its AVX2 kernels, numpy's ufuncs without their AVX-512 loops."""
 
 from __future__ import annotations
 
@@ -42,3 +42,15 @@ def test_the_environment_s_own_value_wins():
                           "print(repr(os.environ['NPY_DISABLE_CPU_FEATURES']), os.environ['OPENBLAS_NUM_THREADS'])"],
                          env=env, capture_output=True, text=True, timeout=60, check=True)
     assert out.stdout.split() == ["''", "2"]
+
+
+def test_openblas_uses_its_avx2_kernels_where_the_cpu_has_avx2():
+    flags = ur10_catch._cpu_flags()
+    if not {"avx2", "fma"} <= flags:
+        pytest.skip("the CPU has no AVX2 and FMA (or Linux does not list its flags): OpenBLAS chooses")
+    out = subprocess.run([sys.executable, "-c", "import ur10_catch, numpy; numpy.ones((4, 4)) @ numpy.ones((4, 4))"],
+                         env={**os.environ, "OPENBLAS_VERBOSE": "2"}, capture_output=True, text=True, timeout=60,
+                         check=True)
+    if "Core:" not in out.stdout + out.stderr:
+        pytest.skip("this numpy's BLAS is not an OpenBLAS that names its kernels")
+    assert "Core: Haswell" in out.stdout + out.stderr

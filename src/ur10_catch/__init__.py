@@ -11,7 +11,7 @@ import warnings
 __version__ = "0.1.0"
 
 # The same numbers from the same seed on every machine (outcomes are bit-sensitive: greedy turns an ulp into
-# another throw), so two settings are made before numpy loads (import ur10_catch first; the environment's own
+# another throw), so three settings are made before numpy loads (import ur10_catch first; the environment's own
 # values win):
 # - BLAS on one thread. A threaded OpenBLAS (Debian's numpy links openblas-pthread) splits some sums between
 #   threads and rounds their last bits by the thread count, so the same seed gave other moves in a bench worker
@@ -23,6 +23,11 @@ __version__ = "0.1.0"
 #   expected here and silenced, and the variable is then narrowed to this numpy's own, so that the processes
 #   started from here (nodes, Ray's workers) inherit the setting without that warning. A CPU without AVX-512
 #   (Linux tells) is left alone.
+# - OpenBLAS's Haswell (AVX2) kernels, where the CPU has AVX2 and FMA. OpenBLAS picks its kernels by the CPU
+#   it loads on, and its AVX-512 ones (SkylakeX, Cooperlake) round 4 x 4 products and LAPACK's solves other
+#   than the Haswell and Zen ones: on an AMD EPYC with AVX-512 the outcome fixture gave 79 moves for 67 on its
+#   first exact throw, and matched with the Haswell kernels. A CPU without AVX2 keeps OpenBLAS's own choice
+#   (forcing Haswell there would stop the process at its first AVX2 instruction).
 _AVX512_TARGETS = ("AVX512F", "AVX512CD", "AVX512_KNL", "AVX512_KNM", "AVX512_SKX", "AVX512_CLX", "AVX512_CNL",
                    "AVX512_ICL", "AVX512_SPR", "X86_V4")
 _NPY_DISABLE = "NPY_DISABLE_CPU_FEATURES"
@@ -30,7 +35,10 @@ _NPY_DISABLE = "NPY_DISABLE_CPU_FEATURES"
 
 def _same_numbers_on_every_machine() -> None:
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    ours = _NPY_DISABLE not in os.environ and _cpu_may_have_avx512()
+    flags = _cpu_flags()
+    if {"avx2", "fma"} <= flags:
+        os.environ.setdefault("OPENBLAS_CORETYPE", "Haswell")
+    ours = _NPY_DISABLE not in os.environ and (not flags or "avx512f" in flags)
     if ours:
         os.environ[_NPY_DISABLE] = " ".join(_AVX512_TARGETS)
     with warnings.catch_warnings():    # a RuntimeWarning or an ImportWarning, by release
@@ -43,14 +51,17 @@ def _same_numbers_on_every_machine() -> None:
             del os.environ[_NPY_DISABLE]
 
 
-def _cpu_may_have_avx512() -> bool:
-    """False where the CPU's flags can be read (Linux) and lack avx512f: then there is nothing to turn off, and
-    numpy 1.x would warn that the CPU has none of the features named."""
+def _cpu_flags() -> set:
+    """The CPU's feature flags as Linux lists them (/proc/cpuinfo), or an empty set where they cannot be read:
+    then numpy's AVX-512 loops are turned off all the same (the CPU may have them), and OpenBLAS chooses."""
     try:
         with open("/proc/cpuinfo", encoding="ascii", errors="replace") as cpuinfo:
-            return "avx512f" in cpuinfo.read()
+            for line in cpuinfo:
+                if line.startswith("flags"):
+                    return set(line.partition(":")[2].split())
     except OSError:
-        return True
+        pass
+    return set()
 
 
 def _dispatch_targets(numpy) -> list:
