@@ -2,6 +2,9 @@
 """rostest checks of RosArm: the same strategy gives the same moves over ROS as in-process, and a
 controller with no simulation to talk to exits non-zero with a clear message."""
 
+import ur10_catch  # noqa: F401  before numpy: the same numbers as the nodes (ur10_catch/__init__.py)
+
+# isort: split
 import os
 import subprocess
 import unittest

@@ -7,6 +7,9 @@ has no control_lib), a student's own copy beside the script winning; then get_po
 check_errors against /distance_error and /angular_error, and tar_check after a move it built.
 """
 
+import ur10_catch  # noqa: F401  before numpy: the same numbers as the nodes (ur10_catch/__init__.py)
+
+# isort: split
 import os
 import subprocess
 import tempfile

@@ -7,6 +7,9 @@ until the pose matches the target to 3 decimals, and call ball_traj with that po
 (/debug/throw) so that the test knows where a catch is; the errors must shrink on the way there.
 """
 
+import ur10_catch  # noqa: F401  before numpy: the same numbers as the nodes (ur10_catch/__init__.py)
+
+# isort: split
 import time
 import unittest
 

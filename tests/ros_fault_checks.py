@@ -300,7 +300,7 @@ def test_only_debian_11_s_roslaunch_traceback_is_cut():
     assert without_roslaunch_s_own_bug(f"a\n{other}") == f"a\n{other}"
 
 
-@pytest.mark.parametrize("strategy", ["greedy", "model"])
+@pytest.mark.parametrize("strategy", ["greedy", "model", "learned"])
 def test_ctrl_c_ends_a_launch_cleanly(launches, strategy):
     launch = launches(["roslaunch", *CATCH, "throws:=50", f"strategy:={strategy}"])
     launch.wait_for(r"THE BALL HAS BEEN CAUGHT|CAUGHT after")

@@ -15,6 +15,9 @@ Params: ~requests (int, 2000), ~concurrent_requests (int, 300), ~seed (int, 1).
 
 from __future__ import annotations
 
+import ur10_catch  # noqa: F401  before numpy: the same numbers as the nodes (ur10_catch/__init__.py)
+
+# isort: split
 import collections
 import concurrent.futures
 import threading

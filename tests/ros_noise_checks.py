@@ -2,6 +2,9 @@
 """rostest checks of throw_sim with ~distance_noise and ~angle_noise set: every reading told (move responses,
 the topics, /feedback, ball_traj) is the true error plus noise, and a catch pose still catches."""
 
+import ur10_catch  # noqa: F401  before numpy: the same numbers as the nodes (ur10_catch/__init__.py)
+
+# isort: split
 import unittest
 
 import numpy as np

@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
 """rostest checks of throw_sim: responses match the topics, refusals keep the arm, a catch brings a new throw."""
 
+import ur10_catch  # noqa: F401  before numpy: the same numbers as the nodes (ur10_catch/__init__.py)
+
+# isort: split
 import threading
 import time
 import unittest

@@ -8,6 +8,9 @@ half of all /tf messages are the driver's: such a reader gets tool0_controller i
 MIN_RAW_SHARE of its reads (and loops until it does, as the course's did), equal to tf's base -> tool0.
 """
 
+import ur10_catch  # noqa: F401  before numpy: the same numbers as the nodes (ur10_catch/__init__.py)
+
+# isort: split
 import time
 import unittest
 

@@ -7,6 +7,9 @@ rosout says what a real UR10 would have hit, /throw_sim/would_have_hit counts it
 nothing counted. Either way, what URSim refuses too (a joint beyond +-2 pi) is refused.
 """
 
+import ur10_catch  # noqa: F401  before numpy: the same numbers as the nodes (ur10_catch/__init__.py)
+
+# isort: split
 import time
 import unittest
 

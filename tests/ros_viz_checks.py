@@ -2,6 +2,9 @@
 """rostest checks of what a ROS user sees: robot_description, /tf against /ee_pose, /catch_markers against
 the errors, /feedback against the plain topics (and a bag of it turned into the plots), RViz under Xvfb."""
 
+import ur10_catch  # noqa: F401  before numpy: the same numbers as the nodes (ur10_catch/__init__.py)
+
+# isort: split
 import os
 import subprocess
 import sys
