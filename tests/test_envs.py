@@ -17,8 +17,9 @@ gym = pytest.importorskip("gymnasium", reason="gymnasium is not installed (it ne
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 from ur10_catch.envs import ENV_ID, ActionScale, CatchEnv  # noqa: E402
+from ur10_catch.envs.config import CONTROLS, OBSERVATIONS, REWARD_TYPES  # noqa: E402
 
-COMBINATIONS = list(itertools.product(("tool", "joints"), ("sparse", "dense")))
+COMBINATIONS = list(itertools.product(CONTROLS, REWARD_TYPES, OBSERVATIONS))
 
 
 @pytest.fixture
@@ -49,15 +50,15 @@ def run_episode(env, seed: int, steps: int, action_seed: int = 1) -> tuple:
     return np.array(observations), np.array(rewards)
 
 
-@pytest.mark.parametrize("control, reward_type", COMBINATIONS)
-def test_check_env_passes_without_warnings(make_env, control, reward_type):
-    env = make_env(control=control, reward_type=reward_type, render_mode="rgb_array")
+@pytest.mark.parametrize("control, reward_type, observation", COMBINATIONS)
+def test_check_env_passes_without_warnings(make_env, control, reward_type, observation):
+    env = make_env(control=control, reward_type=reward_type, observation=observation, render_mode="rgb_array")
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         check_env(env.unwrapped)
 
 
-@pytest.mark.parametrize("profile, control", list(itertools.product(("exact", "coursework"), ("tool", "joints"))))
+@pytest.mark.parametrize("profile, control", list(itertools.product(("exact", "coursework"), CONTROLS)))
 def test_same_seed_same_episode_other_seed_other_throw(make_env, profile, control):
     first = run_episode(make_env(profile=profile, control=control, distance_noise=0.01), seed=5, steps=15)
     again = run_episode(make_env(profile=profile, control=control, distance_noise=0.01), seed=5, steps=15)
@@ -131,6 +132,35 @@ def test_a_plain_move_is_not_a_catch_and_costs_one(make_env):
     assert info["success"] and not terminated and reward == -1.0
 
 
+def test_progress_pays_the_potential_s_gain_less_the_move_cost():
+    env = CatchEnv(reward_type="progress", control="scaled", observation="history")
+    try:
+        env.reset(seed=4)
+        before = env.world.feedback
+        _, reward, terminated, _, info = env.step([0.3, 0.2, -0.1, 0.1, 0.0, 0.0])
+        after = env.world.feedback
+        assert info["success"] and not terminated
+        expected = (np.log(max(before.distance_error_m, 0.05) / 0.05) + np.log(max(before.angular_error_deg, 5) / 5)
+                    - np.log(max(after.distance_error_m, 0.05) / 0.05) - np.log(max(after.angular_error_deg, 5) / 5))
+        assert reward == pytest.approx(expected - env.config.reward.move_cost)
+    finally:
+        env.close()
+
+
+def test_a_scaled_action_moves_tool0_by_the_distance_reading():
+    env = CatchEnv(control="scaled", observation="history")
+    try:
+        env.reset(seed=4)
+        start, d = env.world.pose.position.copy(), env.world.feedback.distance_error_m
+        _, _, _, _, info = env.step([0.5, 0, 0, 0, 0, 0])
+        step = env.config.action.scaled
+        expected = 0.5 * step.move_gain * np.clip(d, *step.distance_bounds_m)
+        assert info["success"]
+        np.testing.assert_allclose(env.world.pose.position - start, [expected, 0, 0], atol=1e-4)
+    finally:
+        env.close()
+
+
 def test_truncated_at_the_budget(make_env):
     env = make_env(max_episode_steps=3)
     env.reset(seed=1)
@@ -138,7 +168,7 @@ def test_truncated_at_the_budget(make_env):
     assert flags == [False, False, True]
 
 
-@pytest.mark.parametrize("profile, control", list(itertools.product(("exact", "coursework"), ("tool", "joints"))))
+@pytest.mark.parametrize("profile, control", list(itertools.product(("exact", "coursework"), CONTROLS)))
 def test_observation_fields_lie_in_their_bounds_and_match_the_world(make_env, profile, control):
     env = make_env(profile=profile, control=control, angle_noise=2.0, distance_noise=0.02)
     raw = env.unwrapped
@@ -173,6 +203,7 @@ def test_noise_reaches_the_world_and_the_readings(make_env):
                                             ({"angle_noise": float("nan")}, "angle_deg"),
                                             ({"control": "wrist"}, "control"),
                                             ({"reward_type": "shaped"}, "reward_type"),
+                                            ({"observation": "image"}, "observation"),
                                             ({"profile": "lab"}, "profile")])
 def test_bad_settings_are_refused_with_the_reason(kwargs, reason):
     with pytest.raises(ConfigError, match=reason):

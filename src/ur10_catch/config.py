@@ -15,6 +15,9 @@ from .exceptions import ConfigError
 
 # A throw's move budget: when it is spent, the throw is a miss (the controller's, the bench's, the model's cap).
 MOVE_BUDGET = 300
+# The report's restart point (moves): the Gymnasium env's episode length, the horizon the learned policy was
+# trained on (its features count the moves against it).
+EPISODE_MOVES = 100
 
 
 def _check_range(name: str, bounds: tuple) -> None:

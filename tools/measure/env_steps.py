@@ -1,4 +1,6 @@
-"""Env steps per second, one process: ``python tools/speed.py env [--steps N] [--profile P] [--control C]``.
+"""Env steps per second, one process: ``python tools/speed.py env [--steps N] [--profile P] [--control C]
+[--observation O] [--reward-type R]`` (``--control scaled --observation history --reward-type progress``: what
+trains the learned strategy).
 
 Seeded random actions (drawn before the loop) through ``gymnasium.make`` (its wrappers included), resetting
 on every episode's end; the figures are the steps divided by the loop's wall time (perf_counter) and by its
@@ -32,14 +34,16 @@ def steps_per_s(steps: int = 5000, seed: int = 0, **kwargs) -> tuple:
     return steps / elapsed, steps / cpu
 
 
-def speed_lines(steps: int = 5000, profiles=("exact", "coursework"), controls=("tool", "joints")) -> list:
+def speed_lines(steps: int = 5000, profiles=("exact", "coursework"), controls=("tool", "joints"),
+                observation: str = "state", reward_type: str = "sparse") -> list:
     """One line per (profile, control): its env steps/s of wall time and per CPU second."""
     lines = []
     for profile in profiles:
         for control in controls:
-            wall, cpu = steps_per_s(steps, profile=profile, control=control)
-            lines.append(f"profile {profile:<10} control {control:<6} {wall:7.0f} steps/s wall, "
-                         f"{cpu:7.0f} per CPU second")
+            wall, cpu = steps_per_s(steps, profile=profile, control=control, observation=observation,
+                                    reward_type=reward_type)
+            lines.append(f"profile {profile:<10} control {control:<6} observation {observation:<7} "
+                         f"{wall:7.0f} steps/s wall, {cpu:7.0f} per CPU second")
     return lines
 
 
@@ -51,8 +55,10 @@ def main(argv=None) -> int:
     parser.add_argument("--steps", type=int, default=5000)
     parser.add_argument("--profile", nargs="+", default=["exact", "coursework"])
     parser.add_argument("--control", nargs="+", default=["tool", "joints"])
+    parser.add_argument("--observation", default="state")
+    parser.add_argument("--reward-type", default="sparse")
     args = parser.parse_args(argv)
-    print("\n".join(speed_lines(args.steps, args.profile, args.control)))
+    print("\n".join(speed_lines(args.steps, args.profile, args.control, args.observation, args.reward_type)))
     return 0
 
 

@@ -9,10 +9,9 @@ except ImportError as missing:      # an optional extra: the core and the bench 
                       "pip install 'ur10_catch[env]', or pip install gymnasium") from missing
 
 from .catch_env import CatchEnv
-from .config import ActionScale, EnvConfig, RewardConfig
+from .config import DEFAULT_BUDGET, ActionScale, EnvConfig, RewardConfig
 
 ENV_ID = "ur10_catch/Catch-v0"
-DEFAULT_BUDGET = 100   # moves (steps) before truncation
 
 if ENV_ID not in registry:
     register(id=ENV_ID, entry_point="ur10_catch.envs.catch_env:CatchEnv", max_episode_steps=DEFAULT_BUDGET)

@@ -3,7 +3,9 @@
 ``tool``: tool0 moves by a[0:3] * tool_step_m (m) along base x, y, z and turns by the rotation vector
 a[3:6] * tool_turn_rad (rad) about its own axes (roll, pitch, yaw), like the coursework's relative
 helpers combined into one joint move to the pose (IK nearest the current joints). ``joints``: the joints
-(shoulder_pan ... wrist_3) turn by a * joint_step_rad (rad). A move the world refuses leaves the arm as it was.
+(shoulder_pan ... wrist_3) turn by a * joint_step_rad (rad). ``scaled``: tool0 moves and turns about base
+axes in proportion to the readings (ur10_catch.strategies.learned.steps, the learned strategy's action). A
+move the world refuses leaves the arm as it was.
 """
 
 from __future__ import annotations
@@ -44,7 +46,10 @@ def tool_target(pose: Pose, action: np.ndarray, scale: ActionScale) -> Pose:
 
 
 def apply(world: World, control: str, action: np.ndarray, scale: ActionScale) -> MoveResult:
-    """Make the move that ``action`` (checked) asks for under ``control`` (tool | joints)."""
+    """Make the move that ``action`` (checked) asks for under ``control`` (tool | joints | scaled)."""
     if control == "tool":
         return world.move_j_pose(tool_target(world.pose, action, scale))
+    if control == "scaled":
+        f = world.feedback
+        return world.move_j_pose(scale.scaled.target(world.pose, f.distance_error_m, f.angular_error_deg, action))
     return world.move_joints(world.joints + action * scale.joint_step_rad)

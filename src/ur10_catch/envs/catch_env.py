@@ -17,8 +17,8 @@ from ..robot import kinematics
 from ..robot.bullet import BulletScene, CameraView
 from ..robot.motion_rules import rules_named
 from .actions import action_space, apply, checked_action
-from .config import ActionScale, EnvConfig, RewardConfig
-from .observation import Observer
+from .config import DEFAULT_BUDGET, ActionScale, EnvConfig, RewardConfig
+from .observation import observer_for
 from .rewards import reward
 
 SEED_BOUND = 2**63   # the worlds' seeds are drawn below this from np_random
@@ -39,18 +39,20 @@ class CatchEnv(gym.Env):
                  reward_type: str = DEFAULTS.reward_type, distance_noise: float = DEFAULTS.distance_noise_m,
                  angle_noise: float = DEFAULTS.angle_noise_deg,
                  action_scale: ActionScale = DEFAULT_SCALE, reward: RewardConfig = DEFAULT_REWARD,
-                 camera: CameraView = CameraView(), robot: str = DEFAULTS.robot):
+                 camera: CameraView = CameraView(), robot: str = DEFAULTS.robot,
+                 observation: str = DEFAULTS.observation):
         """``distance_noise`` (m) and ``angle_noise`` (deg): standard deviations of the readings' noise;
-        ``robot``: the motion rules (robot.motion_rules: profile, the profile's own, or strict, ursim, real)."""
+        ``robot``: the motion rules (robot.motion_rules: profile, the profile's own, or strict, ursim, real);
+        ``observation``: state (the readings, the pose, the joints) or history (the learned strategy's)."""
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
         self.config = EnvConfig(profile=profile, robot=robot, control=control, reward_type=reward_type,
                                 distance_noise_m=distance_noise, angle_noise_deg=angle_noise, action=action_scale,
-                                reward=reward)
+                                reward=reward, observation=observation)
         self.render_mode = render_mode
         self.camera = camera
         self.model = kinematics.UR10
-        self.observer = Observer(self.config, self.model)
+        self.observer = observer_for(self.config, self.model, DEFAULT_BUDGET)
         self.observation_space = self.observer.space
         self.action_space = action_space()
         self._profile = profile_named(profile)
@@ -67,6 +69,7 @@ class CatchEnv(gym.Env):
         self._moves = 0
         self._action = np.zeros(self.action_space.shape)
         self._change = (0.0, 0.0)
+        self.observer.start(self.world)
         return self._observe(), {"sim_time_s": 0.0}
 
     def step(self, action):
@@ -78,12 +81,13 @@ class CatchEnv(gym.Env):
         result = apply(self.world, self.config.control, a, self.config.action)
         self._moves += 1
         self._action = a
+        self.observer.moved(self.world, result)
         self._change = (result.feedback.distance_error_m - before.distance_error_m,
                         result.feedback.angular_error_deg - before.angular_error_deg)
         info = {"success": result.success, "message": result.message, "caught": result.caught,
                 "protective_stop": result.protective_stop, "duration_s": result.duration_s,
                 "sim_time_s": self.world.sim_time_s}
-        value = reward(result, self.config.reward_type, self.config.reward)
+        value = reward(result, self.config.reward_type, self.config.reward, before)
         return self._observe(), value, result.caught or result.protective_stop, False, info
 
     def render(self):

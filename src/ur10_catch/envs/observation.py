@@ -1,4 +1,6 @@
-"""The observation: one float32 Box whose fields (name, size, unit, bounds) are listed in ``FIELDS`` order.
+"""The observation: ``state`` (``Observer``), one float32 Box whose fields (name, size, unit, bounds) are listed
+in ``fields`` order; or ``history`` (``HistoryObserver``), the learned strategy's scale-free features of the
+last moves' readings (ur10_catch.strategies.learned.features).
 
 Every field is clipped into its bounds (noisy readings can stray below 0: they read 0). The hand vector is
 the one the profile measures (``exact``: tool0's +z; ``coursework``: the staff node's -R^T z), in base.
@@ -11,8 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 from gymnasium import spaces
 
+from ..game.feedback import MoveResult
 from ..game.world import World
 from ..robot.kinematics import Ur10Model
+from ..strategies.learned import features
 from .config import EnvConfig
 
 
@@ -57,6 +61,12 @@ class Observer:
             self.slices[f.name] = slice(start, start + f.size)
             start += f.size
 
+    def start(self, world: World) -> None:
+        """A new episode in ``world`` (the state needs nothing kept)."""
+
+    def moved(self, world: World, result: MoveResult) -> None:
+        """One move made (the state needs nothing kept)."""
+
     def observe(self, world: World, change: tuple, previous_action: np.ndarray, moves: int) -> np.ndarray:
         """The observation now: the readings, their ``change`` (m, deg) by the previous move, the pose, the
         joints, ``previous_action`` and ``moves``, clipped into the Box."""
@@ -68,3 +78,35 @@ class Observer:
     def field(self, observation: np.ndarray, name: str) -> np.ndarray:
         """The named field of an observation vector."""
         return observation[self.slices[name]]
+
+
+class HistoryObserver:
+    """The learned strategy's features (``features.ReadingsHistory``) of the episode's readings so far, in a
+    Box of ``features.SIZE`` float32 within +-``features.BOUND`` (they are clipped there where they are made)."""
+
+    def __init__(self, budget_moves: int):
+        self.history = features.ReadingsHistory(budget_moves)
+        self.space = spaces.Box(-features.BOUND, features.BOUND, shape=(features.SIZE,), dtype=np.float32)
+
+    def _reading(self, world: World, refused: bool = False) -> features.PoseReading:
+        pose = world.pose
+        return features.pose_reading(pose, world.profile.hand(pose), world.feedback, refused)
+
+    def start(self, world: World) -> None:
+        """A new episode: the arm's first reading."""
+        self.history.start(self._reading(world))
+
+    def moved(self, world: World, result: MoveResult) -> None:
+        """The reading after one more move (and whether the world refused it)."""
+        self.history.add(self._reading(world, refused=not result.success))
+
+    def observe(self, world: World, change: tuple, previous_action: np.ndarray, moves: int) -> np.ndarray:
+        """The features now (the arguments are the state's: the history holds what they say)."""
+        return self.history.features()
+
+
+def observer_for(config: EnvConfig, model: Ur10Model, budget_moves: int):
+    """The observer ``config.observation`` names (state | history)."""
+    if config.observation == "history":
+        return HistoryObserver(budget_moves)
+    return Observer(config, model)
