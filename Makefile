@@ -43,10 +43,10 @@ LOOPBACK_PRELOAD := $(if $(filter 127.%,$(ROS_IP)),$(WS)/devel/lib/libur10_catch
 ROSENV := source $(WS)/devel/setup.bash && export ROS_HOME=$(BUILD)/ros_home ROS_IP=$(ROS_IP) \
 	ROS_HOSTNAME=$(ROS_IP) ROS_MASTER_URI=$(ROS_MASTER_URI) UR10_CATCH_LOOPBACK_PRELOAD=$(LOOPBACK_PRELOAD) &&
 
-.PHONY: help setup apt venv workspace demo test lint unit rostest test-compat bench clean
+.PHONY: help setup apt venv workspace demo test lint unit rostest test-compat bench train clean
 
 help:
-	@echo "make demo | make test | make bench | make setup | make test-compat | make clean"
+	@echo "make demo | make test | make bench | make setup | make test-compat | make train | make clean"
 
 setup: $(BUILD)/.apt.stamp $(BUILD)/.venv.stamp $(BUILD)/.ws.stamp
 
@@ -135,6 +135,28 @@ BENCH_ARGS ?=
 bench: setup
 	$(PY) -m ur10_catch.bench --sweep profile=exact,coursework noise=0:0,0.005:0.5,0.01:1 --also-seed 7 --report docs/ \
 	  --record docs/img/throw.gif --ros --ros-setup $(WS)/devel/setup.bash --json build/bench.json $(BENCH_ARGS)
+
+# The learned strategy's policy (docs/learned.md), not part of make test: PPO in build/venv-train
+# (requirements-train.txt: Stable-Baselines3 and torch's CPU build) for TRAIN_STEPS env steps (seeded: the same
+# run again; TRAIN_MINUTES of wall time stops it sooner on a slow machine), the best held-out policy shipped as src/ur10_catch/data/learned_policy.npz, its curve in docs/img/learned_curve.png
+# and build/train/learned/; then the shipped file, run by numpy, on 1,000 unseen throws of each profile beside
+# greedy and model (build/train/evaluation.json).
+VENV_TRAIN := $(BUILD)/venv-train
+TRAIN_STEPS ?= 1000000
+TRAIN_MINUTES ?= 55
+EVAL_ARGS := --throws 1000 --seed 31 --max-moves 100 --no-progress
+train: $(BUILD)/.venv-train.stamp
+	$(VENV_TRAIN)/bin/python tools/train_learned.py --steps $(TRAIN_STEPS) --minutes $(TRAIN_MINUTES) --out $(BUILD)/train/learned \
+	  --ship src/ur10_catch/data/learned_policy.npz --plot docs/img/learned_curve.png
+	$(PY) -m ur10_catch.bench --strategies learned,greedy,model --profile coursework --also-profile exact $(EVAL_ARGS) \
+	  --json $(BUILD)/train/evaluation.json
+
+$(BUILD)/.venv-train.stamp: requirements.txt requirements-train.txt $(BUILD)/.venv.stamp
+	rm -rf $(VENV_TRAIN) && /usr/bin/python3 -m venv --system-site-packages $(VENV_TRAIN)
+	$(VENV_TRAIN)/bin/python -m pip install --disable-pip-version-check -q -r requirements.txt -r requirements-train.txt \
+	  -c $(BUILD)/dist-python.txt
+	$(VENV_TRAIN)/bin/python -c "import site, pathlib; pathlib.Path(site.getsitepackages()[0], 'ur10_catch_src.pth').write_text('$(CURDIR)/src\n')"
+	@touch $@
 
 clean:
 	rm -rf $(BUILD)

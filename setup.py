@@ -9,7 +9,7 @@
 import setuptools
 
 LAYOUT = {"packages": setuptools.find_packages("src"), "package_dir": {"": "src"},
-          "package_data": {"ur10_catch.course": ["urscript.lark"], "ur10_catch.data": ["*.urdf"]}}   # grammar, UR10
+          "package_data": {"ur10_catch.course": ["urscript.lark"], "ur10_catch.data": ["*.urdf", "*.npz"]}}   # grammar, UR10, policy
 # setuptools 61 and later take the metadata from pyproject.toml and warn about any given here too; older ones
 # (Debian 11's 52) know only what setup() is given.
 READS_PYPROJECT = int(setuptools.__version__.split(".")[0]) >= 61

@@ -26,8 +26,8 @@
   <arg name="gravity" default="" doc="Gravity (m/s^2), no drag; empty: the profile's (9.81)."/>
   <arg name="rviz" default="false" doc="Open RViz with rviz/catch.rviz: the arm, /tf and /catch_markers (needs a DISPLAY)."/>
 
-  <arg name="strategy" default="greedy" doc="Catch strategy: greedy (the coursework's), model, or an import path module:Class of your own (its folder on PYTHONPATH), e.g. my_search:RandomSearch."/>
-  <arg name="strategy_options" default="" doc="The strategy's options as one YAML or JSON mapping, e.g. '{max_attempts: 8, fit: {loss: linear}}' (config fields of greedy and model, constructor keywords of your own); empty: none."/>
+  <arg name="strategy" default="greedy" doc="Catch strategy: greedy (the coursework's), model, learned (the shipped policy, docs/learned.md), or an import path module:Class of your own (its folder on PYTHONPATH), e.g. my_search:RandomSearch."/>
+  <arg name="strategy_options" default="" doc="The strategy's options as one YAML or JSON mapping, e.g. '{max_attempts: 8, fit: {loss: linear}}' (config fields of greedy, model and learned, constructor keywords of your own); empty: none."/>
   <arg name="throws" default="0" doc="Throws to catch before the controller prints its summary and exits; 0: forever."/>
   <arg name="max_moves" default="300" doc="Move budget per throw; when spent the throw is a miss and a new one is asked for."/>
   <arg name="home_selection" default="all" doc="greedy: all (try the four home waypoints) or fixed (home 3, facing +Y)."/>

@@ -62,7 +62,8 @@ def run(command: list, env: dict, timeout_s: float = RUN_TIMEOUT_S) -> subproces
 
 def test_every_resource_comes_from_the_install_space(install_space, env):
     where = run(["python3", "-c", "import ur10_catch.robot.bullet as b, ur10_catch.course.urscript as u, "
-                                  "control_lib as c; print(b.URDF_PATH, u.GRAMMAR_PATH, c.__file__, sep='\\n')"], env)
+                                  "control_lib as c, ur10_catch.strategies.learned.policy as p; print(b.URDF_PATH, "
+                                  "u.GRAMMAR_PATH, c.__file__, p.SHIPPED_PATH, sep='\\n')"], env)
     assert where.returncode == 0, where.stderr[-2000:]
     for path in where.stdout.split():
         assert Path(path).is_file() and install_space in Path(path).parents, path

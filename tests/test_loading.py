@@ -83,7 +83,7 @@ def test_a_user_class_naming_profile_gets_the_simulation_s(user_module):
 
 
 @pytest.mark.parametrize("spec, reason", [
-    ("nope", "unknown strategy 'nope': choose one of greedy, model, or give an import path module:Class"),
+    ("nope", "unknown strategy 'nope': choose one of greedy, learned, model, or give an import path module:Class"),
     ("", "a strategy must be a name or module:Class"),
     ("user_strategies:", "unknown strategy"),
     ("no_such_module_xyz:Step", "no module 'no_such_module_xyz' on the Python path"),

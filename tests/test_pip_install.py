@@ -87,10 +87,12 @@ def python(bin_dir: Path, code: str, cwd: Path) -> subprocess.CompletedProcess:
 
 def test_no_ros_in_the_venv_and_the_package_is_the_installed_one(plain_venv, tmp_path):
     assert python(plain_venv, "import rospy", tmp_path).returncode != 0
-    where = python(plain_venv, "import importlib.metadata as m, ur10_catch, ur10_catch.robot.bullet as b; "
-                               "print(m.version('ur10_catch'), ur10_catch.__file__, b.URDF_PATH.is_file())", tmp_path)
-    version, path, urdf = where.stdout.split()
-    assert (version, urdf) == (ur10_catch.__version__, "True") and str(plain_venv.parent) in path, where.stderr
+    where = python(plain_venv, "import importlib.metadata as m, ur10_catch, ur10_catch.robot.bullet as b, "
+                               "ur10_catch.strategies.learned.policy as p; print(m.version('ur10_catch'), "
+                               "ur10_catch.__file__, b.URDF_PATH.is_file(), p.load().inputs > 0)", tmp_path)
+    version, path, urdf, policy = where.stdout.split()
+    assert (version, urdf, policy) == (ur10_catch.__version__, "True", "True") and str(plain_venv.parent) in path, \
+        where.stderr
 
 
 @pytest.mark.parametrize("command", [["python", "-m", "ur10_catch.bench"], ["ur10-catch-bench"]])
@@ -113,9 +115,10 @@ def test_on_noetic_s_python_the_held_numpy_and_scipy_install_and_the_bench_runs(
     versions = python(noetic_venv, "import sys, numpy, scipy; print(sys.version_info[1], numpy.__version__, "
                                    "scipy.__version__)", tmp_path)
     assert versions.stdout.split() == ["8", "1.17.4", "1.3.3"], versions.stderr
-    run = subprocess.run([str(noetic_venv / "ur10-catch-bench"), "--throws", "2", "--strategies", "greedy,model",
-                          "--no-progress"], capture_output=True, text=True, timeout=300, cwd=tmp_path, env=PLAIN)
-    assert run.returncode == 0 and "greedy" in run.stdout, (run.stdout + run.stderr)[-3000:]
+    run = subprocess.run([str(noetic_venv / "ur10-catch-bench"), "--throws", "2", "--strategies",
+                          "greedy,model,learned", "--no-progress"], capture_output=True, text=True, timeout=300,
+                         cwd=tmp_path, env=PLAIN)
+    assert run.returncode == 0 and "greedy" in run.stdout and "learned" in run.stdout, (run.stdout + run.stderr)[-3000:]
 
 
 def test_without_the_env_extra_the_environment_says_what_it_needs(noetic_venv, tmp_path):

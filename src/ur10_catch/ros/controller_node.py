@@ -23,7 +23,7 @@ class CatchControllerNode:
 
     Publishers: ~summary (std_msgs/String, latched): e.g. "caught 5/5 throws; moves per throw median 61,
         max 88; simulated time median 95 s", once the throws are done.
-    Parameters: ~strategy (greedy | model | an import path module:Class), ~strategy_options (its options: a
+    Parameters: ~strategy (greedy | model | learned | an import path module:Class), ~strategy_options (its options: a
         YAML/JSON mapping, e.g. "{max_attempts: 8}"; they override the greedy ones below), ~throws (int,
         0 = forever), ~max_moves (per throw, 300),
         ~home_selection (all | fixed, greedy only), ~motion (move_j | move_l, for relative moves),

@@ -8,10 +8,11 @@ from ..config import NoiseConfig
 from ..game.profiles import DEFAULT_PROFILE, Profile
 from .base import Strategy
 from .greedy import GreedyConfig, GreedyStrategy
+from .learned.strategy import LearnedConfig, LearnedStrategy
 from .loading import StrategyError, configured, constructed, options_by_strategy, parse_options, strategy_class
 from .model.strategy import ModelConfig, ModelStrategy
 
-STRATEGIES = {"greedy": GreedyStrategy, "model": ModelStrategy}
+STRATEGIES = {"greedy": GreedyStrategy, "model": ModelStrategy, "learned": LearnedStrategy}
 
 
 def make_strategy(name: str, log=print, profile: Profile = DEFAULT_PROFILE, options: Mapping | None = None,
@@ -32,8 +33,12 @@ def make_strategy(name: str, log=print, profile: Profile = DEFAULT_PROFILE, opti
         config = configured(ModelConfig(profile=profile, noise=noise or NoiseConfig()), options, name,
                             reserved=("profile", "noise"))
         return ModelStrategy(config, log=log)
+    if cls is LearnedStrategy:
+        config = configured(LearnedConfig(profile=profile), options, name, reserved=("profile",))
+        return LearnedStrategy(config, log=log)
     return constructed(cls, name, options, log=log, profile=profile, noise=noise or NoiseConfig())
 
 
-__all__ = ["Strategy", "GreedyStrategy", "GreedyConfig", "ModelStrategy", "ModelConfig", "STRATEGIES",
+__all__ = ["Strategy", "GreedyStrategy", "GreedyConfig", "LearnedStrategy", "LearnedConfig", "ModelStrategy",
+           "ModelConfig", "STRATEGIES",
            "StrategyError", "make_strategy", "options_by_strategy", "parse_options", "strategy_class"]
