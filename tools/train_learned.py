@@ -5,7 +5,8 @@ strategy's observation (``history``), action (``scaled``) and reward (``progress
 ``--observation/--control/--reward-type`` give the ablations (docs/learned.md). Every ``--eval-every`` env steps
 the policy so far, exported to numpy exactly as it ships, plays ``--eval-throws`` held-out throws deterministically:
 those rows (env steps, wall time s, catch rate, median moves per catch) are the learning curve, written to
-OUT/curve.csv and plotted. The best exported policy by that catch rate is OUT/policy.npz, copied to ``--ship``.
+OUT/curve.csv and plotted. The best exported policy by that catch rate (of equals, the later) is OUT/policy.npz,
+copied to ``--ship``.
 
   build/venv-train/bin/python tools/train_learned.py --minutes 55 --ship src/ur10_catch/data/learned_policy.npz
 """
