@@ -13,6 +13,7 @@ from ur10_catch.game.arm import InProcessArm
 from ur10_catch.game.feedback import Feedback
 from ur10_catch.game.profiles import COURSEWORK, EXACT
 from ur10_catch.game.runner import run_throws
+from ur10_catch.robot import kinematics
 from ur10_catch.robot.transforms import Pose, quat_to_matrix, rotvec_to_quat
 from ur10_catch.strategies import make_strategy
 from ur10_catch.strategies.learned import features, policy
@@ -169,10 +170,5 @@ def test_a_throw_starts_from_the_start_joints_where_the_policy_was_trained(make_
     first = records[0]
     assert first.moves == 3
     assert world.moves == 3
-    np.testing.assert_allclose(first.trace[0][2:], _tool_position_at(START_JOINTS_RAD), atol=1e-6)
-
-
-def _tool_position_at(joints) -> np.ndarray:
-    from ur10_catch.robot import kinematics
-
-    return kinematics.forward(np.asarray(joints))[:3, 3]
+    np.testing.assert_allclose(first.trace[0][2:], kinematics.forward(np.asarray(START_JOINTS_RAD))[:3, 3],
+                               atol=1e-6)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import json
 import os
 import shutil
@@ -151,8 +152,7 @@ def main(argv=None) -> int:
     step = EnvConfig().action.scaled
     config = {"features": features.VERSION if args.observation == "history" else args.observation,
               "slopes": not args.no_slopes,
-              "step": {"move_gain": step.move_gain, "distance_bounds_m": list(step.distance_bounds_m),
-                       "turn_gain": step.turn_gain, "angle_bounds_deg": list(step.angle_bounds_deg)},
+              "step": dataclasses.asdict(step),
               "env": env_kwargs, "budget_moves": DEFAULT_BUDGET, "algorithm": "PPO (stable-baselines3)",
               "seed": args.seed, "gamma": args.gamma}
     venv = make_vec_env(f"ur10_catch.envs:{ENV_ID}", n_envs=args.envs, seed=args.seed, env_kwargs=env_kwargs,

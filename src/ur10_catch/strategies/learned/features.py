@@ -1,6 +1,6 @@
 """What the learned policy sees: the readings now and how they and the tool pose changed over the last moves.
 
-Every feature is scale free, so one policy serves a throw 1 m away and one 5 cm away: a past tool position
+The history enters scale free, so one policy serves a throw 1 m away and one 5 cm away: a past tool position
 enters as its offset from the current one divided by the current distance reading, a past reading as its
 ratio to the current one. From K such (offset, reading) pairs the direction to the flight follows (the
 distance's gradient is the unit vector from the flight's nearest point to the tool), and the same for the
